@@ -1,0 +1,51 @@
+# ludingplugin.so: Luding's cohesive-frictional contact model for LAMMPS.
+#
+#   cmake -S plugin -B build/plugin -DLAMMPS_SOURCE_DIR=/path/to/lammps
+#   cmake --build build/plugin
+#
+# LAMMPS loads every *plugin.so in the folders of LAMMPS_PLUGIN_PATH, or one
+# file with `plugin load /path/to/ludingplugin.so`.
+cmake_minimum_required(VERSION 3.16)
+project(ludingplugin VERSION 0.1.0 LANGUAGES CXX)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
+  message(FATAL_ERROR "Build out of source: cmake -S plugin -B build/plugin")
+endif()
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/../cmake")
+set(LAMMPS_SOURCE_DIR "" CACHE PATH "LAMMPS source tree (the folder that holds src/)")
+include(LAMMPSPluginInterface)
+
+# The OpenMP variant derives from LAMMPS' OPENMP package (ThrOMP): only build it
+# when the LAMMPS it is loaded into has that package.
+option(LUDING_OPENMP "Build pair_style luding/omp (LAMMPS must have the OPENMP package)" ON)
+
+set(LUDING_SOURCES ludingplugin.cpp pair_luding.cpp fix_grow.cpp)
+add_library(ludingplugin MODULE ${LUDING_SOURCES})
+target_link_libraries(ludingplugin PRIVATE LAMMPS::headers)
+target_compile_options(ludingplugin PRIVATE -Wall -Wextra)
+set_target_properties(ludingplugin PROPERTIES PREFIX "" SUFFIX ".so")
+
+if(LUDING_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  target_sources(ludingplugin PRIVATE pair_luding_omp.cpp)
+  target_include_directories(ludingplugin PRIVATE "${LAMMPS_SOURCE_DIR}/src/OPENMP")
+  target_compile_definitions(ludingplugin PRIVATE LUDING_OPENMP LMP_OPENMP LAMMPS_OMP_COMPAT=4)
+  target_link_libraries(ludingplugin PRIVATE OpenMP::OpenMP_CXX)
+endif()
+
+install(TARGETS ludingplugin LIBRARY DESTINATION lib/lammps/plugins)
+
+# Tests (CTest) need a LAMMPS executable built with the PLUGIN package.
+set(LAMMPS_BINARY "" CACHE FILEPATH "lmp executable used by the tests")
+set(LUDING_PYTHON "" CACHE FILEPATH "Python with LAMMPS' module, used by the tests")
+if(LAMMPS_BINARY)
+  enable_testing()
+  add_subdirectory(../tests tests)
+endif()

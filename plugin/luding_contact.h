@@ -1,0 +1,228 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   Luding's cohesive-frictional contact: the per-contact kernel.
+
+   Shared by pair_style luding and luding/omp.  The model (and every sign
+   convention) is the one stated in docs/pair_luding.md; n points from j to i,
+   forces and torques are those acting on i unless named _j.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_LUDING_CONTACT_H
+#define LMP_LUDING_CONTACT_H
+
+#include <cmath>
+#include <type_traits>
+
+namespace LAMMPS_NS {
+namespace Luding {
+
+  // which optional modes a model has (bit mask)
+  enum Mode { SLIDE = 1, ROLL = 2, TWIST = 4 };
+
+  // history slots: delta_max, then the springs of the active modes
+  constexpr int history_size(int modes)
+  {
+    return 1 + ((modes & SLIDE) ? 3 : 0) + ((modes & ROLL) ? 3 : 0) + ((modes & TWIST) ? 1 : 0);
+  }
+  constexpr int slide_slot(int) { return 1; }
+  constexpr int roll_slot(int modes) { return 1 + ((modes & SLIDE) ? 3 : 0); }
+  constexpr int twist_slot(int modes) { return roll_slot(modes) + ((modes & ROLL) ? 3 : 0); }
+
+  // one stick/slip mode (sliding, rolling or torsion)
+  struct Friction {
+    double k = 0.0, gamma = 0.0, mu_s = 0.0, mu_d = 0.0;
+  };
+
+  // coefficients of one type pair
+  struct Coeffs {
+    double k1 = 0.0, k2 = 0.0, kc = 0.0, phi_f = 0.0, gamma_n = 0.0, f0 = 0.0;
+    Friction slide, roll, twist;
+    // derived: delta*_max = plastic_depth * 2 a12 (infinite when k1 == k2)
+    double plastic_depth = 0.0;
+  };
+
+  // what a contact evaluation returns besides forces (for single() and tallies)
+  struct Report {
+    double delta, delta_max, fn, ft, fr, fo, energy;
+    int sliding;    // Mode bits of the modes that slipped
+  };
+
+  inline double dot3(const double *a, const double *b)
+  {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  }
+
+  inline void cross3(const double *a, const double *b, double *c)
+  {
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+  }
+
+  // keep a tangential spring in the tangent plane as the contact turns:
+  // project it onto the plane normal to n and restore its length
+  inline void rotate_into_plane(double *xi, const double *n)
+  {
+    const double old2 = dot3(xi, xi);
+    if (old2 == 0.0) return;
+    const double xn = dot3(xi, n);
+    for (int d = 0; d < 3; d++) xi[d] -= xn * n[d];
+    const double new2 = dot3(xi, xi);
+    const double scale = (new2 > 0.0) ? std::sqrt(old2 / new2) : 0.0;
+    for (int d = 0; d < 3; d++) xi[d] *= scale;
+  }
+
+  // the one stick/slip routine of the model, for a spring of DIM components:
+  // force f from spring xi and relative velocity v under the Coulomb force
+  // f_coulomb; advances xi over dt.  Returns true when the mode slips.
+  template <int DIM>
+  inline bool stick_slip(const Friction &c, double f_coulomb, const double *v, double *xi,
+                         double *f, double dt)
+  {
+    double f2 = 0.0;
+    for (int d = 0; d < DIM; d++) {
+      f[d] = -c.k * xi[d] - c.gamma * v[d];
+      f2 += f[d] * f[d];
+    }
+    const double limit = c.mu_s * f_coulomb;
+    if (f2 <= limit * limit) {
+      for (int d = 0; d < DIM; d++) xi[d] += v[d] * dt;
+      return false;
+    }
+    // slip: cap the force at the dynamic limit, keep the spring consistent with it
+    const double scale = c.mu_d * f_coulomb / std::sqrt(f2);
+    for (int d = 0; d < DIM; d++) {
+      f[d] *= scale;
+      xi[d] = -(f[d] + c.gamma * v[d]) / c.k;
+    }
+    return true;
+  }
+
+  // Elasto-plastic adhesive normal law: returns f_hys, updates delta_max and
+  // stores the unloading stiffness k2 (for the energy f_hys^2 / 2 k2).
+  inline double hysteretic_force(const Coeffs &c, double delta, double a12, double &delta_max,
+                                 double &k2)
+  {
+    const double delta_star = c.plastic_depth * 2.0 * a12;
+    if (delta > delta_max) delta_max = (delta < delta_star) ? delta : delta_star;
+    k2 = (delta_max < delta_star) ? c.k1 + (c.k2 - c.k1) * delta_max / delta_star : c.k2;
+    const double delta0 = (1.0 - c.k1 / k2) * delta_max;
+    double f_hys = k2 * (delta - delta0);
+    if (f_hys < -c.kc * delta) {
+      // on the adhesive branch: move delta_max so that reloading leaves it on a k2 line
+      f_hys = -c.kc * delta;
+      delta_max = (k2 + c.kc) / (k2 - c.k1) * delta;
+    }
+    return f_hys;
+  }
+
+  struct Pair {
+    const double *del;       // x_i - x_j
+    double rsq, radi, radj;
+    const double *vi, *vj, *wi, *wj;
+  };
+
+  // Forces and torques of one contact in touch (rsq < (radi+radj)^2).
+  // f: force on i (j gets -f); ti, tj: torques on i and j.
+  // history holds delta_max and the springs; it is advanced in place.
+  template <int MODES>
+  inline void contact(const Coeffs &c, const Pair &p, double *history, double dt, double *f,
+                      double *ti, double *tj, Report &out)
+  {
+    const double r = std::sqrt(p.rsq);
+    const double rinv = 1.0 / r;
+    const double n[3] = {p.del[0] * rinv, p.del[1] * rinv, p.del[2] * rinv};
+    const double delta = p.radi + p.radj - r;
+    const double a12 = p.radi * p.radj / (p.radi + p.radj);
+    const double vrel[3] = {p.vi[0] - p.vj[0], p.vi[1] - p.vj[1], p.vi[2] - p.vj[2]};
+    const double vrel_n = dot3(vrel, n);
+
+    double k2;
+    const double f_hys = hysteretic_force(c, delta, a12, history[0], k2);
+    const double fn = f_hys - c.gamma_n * vrel_n - c.f0;
+    for (int d = 0; d < 3; d++) f[d] = fn * n[d];
+
+    out.delta = delta;
+    out.delta_max = history[0];
+    out.fn = fn;
+    out.ft = out.fr = out.fo = 0.0;
+    out.energy = 0.5 * f_hys * f_hys / k2;
+    out.sliding = 0;
+    for (int d = 0; d < 3; d++) ti[d] = tj[d] = 0.0;
+    if constexpr (MODES == 0) return;
+
+    // the adhesive part does not reduce friction
+    const double f_coulomb = std::fmax(0.0, fn + c.kc * delta + c.f0);
+    const double ai = p.radi - 0.5 * delta, aj = p.radj - 0.5 * delta;
+    const double aij = 2.0 * ai * aj / (ai + aj);
+    double t[3];
+
+    if constexpr ((MODES & SLIDE) != 0) {
+      double *xi = history + slide_slot(MODES);
+      double nxwi[3], nxwj[3], vt[3], ft[3];
+      cross3(n, p.wi, nxwi);
+      cross3(n, p.wj, nxwj);
+      for (int d = 0; d < 3; d++) vt[d] = vrel[d] - vrel_n * n[d] + ai * nxwi[d] + aj * nxwj[d];
+      rotate_into_plane(xi, n);
+      if (stick_slip<3>(c.slide, f_coulomb, vt, xi, ft, dt)) out.sliding |= SLIDE;
+      cross3(n, ft, t);
+      for (int d = 0; d < 3; d++) {
+        f[d] += ft[d];
+        ti[d] -= ai * t[d];
+        tj[d] -= aj * t[d];
+      }
+      out.ft = std::sqrt(dot3(ft, ft));
+      out.energy += 0.5 * c.slide.k * dot3(xi, xi);
+    }
+
+    if constexpr ((MODES & ROLL) != 0) {
+      double *xi = history + roll_slot(MODES);
+      double dw[3], nxw[3], vr[3], fr[3];
+      for (int d = 0; d < 3; d++) dw[d] = p.wi[d] - p.wj[d];
+      cross3(n, dw, nxw);
+      for (int d = 0; d < 3; d++) vr[d] = -aij * nxw[d];
+      rotate_into_plane(xi, n);
+      if (stick_slip<3>(c.roll, f_coulomb, vr, xi, fr, dt)) out.sliding |= ROLL;
+      cross3(n, fr, t);
+      for (int d = 0; d < 3; d++) {
+        ti[d] += aij * t[d];
+        tj[d] -= aij * t[d];
+      }
+      out.fr = std::sqrt(dot3(fr, fr));
+      out.energy += 0.5 * c.roll.k * dot3(xi, xi);
+    }
+
+    if constexpr ((MODES & TWIST) != 0) {
+      // the torsion spring lies along n: keep its component only
+      double *xi = history + twist_slot(MODES);
+      const double vo = aij * (dot3(n, p.wi) - dot3(n, p.wj));
+      double fo;
+      if (stick_slip<1>(c.twist, f_coulomb, &vo, xi, &fo, dt)) out.sliding |= TWIST;
+      for (int d = 0; d < 3; d++) {
+        ti[d] += aij * fo * n[d];
+        tj[d] -= aij * fo * n[d];
+      }
+      out.fo = std::fabs(fo);
+      out.energy += 0.5 * c.twist.k * xi[0] * xi[0];
+    }
+  }
+
+  // call body(std::integral_constant<int, MODES>) for the run-time mode set, so
+  // that each set gets its own kernel and switched-off modes cost nothing
+  template <class Body> inline void with_modes(int modes, Body &&body)
+  {
+    switch (modes) {
+      case 0: body(std::integral_constant<int, 0>()); break;
+      case SLIDE: body(std::integral_constant<int, SLIDE>()); break;
+      case ROLL: body(std::integral_constant<int, ROLL>()); break;
+      case SLIDE | ROLL: body(std::integral_constant<int, SLIDE | ROLL>()); break;
+      case TWIST: body(std::integral_constant<int, TWIST>()); break;
+      case SLIDE | TWIST: body(std::integral_constant<int, SLIDE | TWIST>()); break;
+      case ROLL | TWIST: body(std::integral_constant<int, ROLL | TWIST>()); break;
+      default: body(std::integral_constant<int, SLIDE | ROLL | TWIST>()); break;
+    }
+  }
+
+}    // namespace Luding
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,546 @@
+/* ----------------------------------------------------------------------
+   pair_style luding: Luding's elasto-plastic adhesive contact law with
+   sliding, rolling and torsion resistance.  See docs/pair_luding.md.
+------------------------------------------------------------------------- */
+
+#include "pair_luding.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix.h"
+#include "fix_dummy.h"
+#include "fix_neigh_history.h"
+#include "force.h"
+#include "math_const.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+using namespace LAMMPS_NS;
+using namespace Luding;
+using MathConst::MY_2PI;
+
+namespace {
+// moment of inertia of a solid sphere is 2/5 m a^2, so a^2/I = 2.5/m
+constexpr double A2_OVER_I_TIMES_M = 2.5;
+// a time step above this fraction of the shortest contact period earns a warning
+constexpr double PERIOD_FRACTION_WARN = 1.0 / 20.0;
+
+const char *mode_name(int mode)
+{
+  switch (mode) {
+    case SLIDE: return "tangential";
+    case ROLL: return "rolling";
+    case TWIST: return "twisting";
+    default: return "normal";
+  }
+}
+
+std::string modes_text(int modes)
+{
+  std::string text = "normal";
+  for (int mode : {SLIDE, ROLL, TWIST})
+    if (modes & mode) text += std::string(" ") + mode_name(mode);
+  return text;
+}
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+PairLuding::PairLuding(LAMMPS *lmp) :
+    Pair(lmp), modes(-1), maxrad(nullptr), fix_dummy(nullptr), fix_history(nullptr),
+    overlap_count(0), overlap_worst(0.0)
+{
+  single_enable = 1;
+  no_virial_fdotr_compute = 1;
+  finitecutflag = 1;
+  size_history = 1;
+  nondefault_history_transfer = 1;
+  single_extra = 9;
+  svector = new double[single_extra];
+
+  // placeholder so that the history fix keeps its place in the fix list
+  history_id = "NEIGH_HISTORY_LUDING" + std::to_string(instance_me);
+  fix_dummy = dynamic_cast<FixDummy *>(modify->add_fix(history_id + "_DUMMY all DUMMY"));
+}
+
+PairLuding::~PairLuding()
+{
+  if (copymode) return;
+  delete[] svector;
+  if (modify->get_fix_by_id(history_id)) modify->delete_fix(history_id);
+  if (modify->get_fix_by_id(history_id + "_DUMMY")) modify->delete_fix(history_id + "_DUMMY");
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    delete[] maxrad;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairLuding::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes + 1;
+  memory->create(setflag, n, n, "pair:setflag");
+  memory->create(cutsq, n, n, "pair:cutsq");
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) setflag[i][j] = 0;
+  coeffs.assign(n * n, Coeffs());
+  pair_modes.assign(n * n, -1);
+  maxrad = new double[n];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairLuding::settings(int narg, char **arg)
+{
+  if (narg > 0) error->all(FLERR, "Illegal pair_style luding command: unexpected argument {}", arg[0]);
+}
+
+/* ----------------------------------------------------------------------
+   read the numbers of one block (keyword at arg[iarg]) into values;
+   returns the index after the block
+------------------------------------------------------------------------- */
+
+int PairLuding::parse_block(const std::string &names, int iarg, int narg, char **arg,
+                            double *values, int nvalues)
+{
+  const std::string block = arg[iarg];
+  int given = 0;
+  while (iarg + 1 + given < narg && utils::is_double(arg[iarg + 1 + given])) given++;
+  if (given < nvalues) {
+    const std::string next = (iarg + 1 + given < narg) ? arg[iarg + 1 + given] : "end of line";
+    error->all(FLERR, "pair_coeff luding: block '{}' needs {} numbers ({}), got {} before '{}'",
+               block, nvalues, names, given, next);
+  }
+  for (int k = 0; k < nvalues; k++) values[k] = utils::numeric(FLERR, arg[iarg + 1 + k], false, lmp);
+  return iarg + 1 + nvalues;
+}
+
+namespace {
+void check_friction(Error *error, const char *block, const Friction &c)
+{
+  if (c.k <= 0.0) error->all(FLERR, "pair_coeff luding: {} stiffness must be > 0, got {}", block, c.k);
+  if (c.gamma < 0.0) error->all(FLERR, "pair_coeff luding: {} viscosity must be >= 0, got {}", block, c.gamma);
+  if (c.mu_s < 0.0 || c.mu_d < 0.0)
+    error->all(FLERR, "pair_coeff luding: {} coefficients must be >= 0, got static {} dynamic {}",
+               block, c.mu_s, c.mu_d);
+  if (c.mu_d > c.mu_s)
+    error->all(FLERR, "pair_coeff luding: {} dynamic coefficient {} exceeds the static one {}", block,
+               c.mu_d, c.mu_s);
+}
+}    // namespace
+
+void PairLuding::coeff(int narg, char **arg)
+{
+  if (narg < 3) utils::missing_cmd_args(FLERR, "pair_coeff luding", error);
+  if (!allocated) allocate();
+
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+
+  Coeffs c;
+  int blocks = 0;
+  bool has_normal = false;
+  int iarg = 2;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    double v[5];
+    if (key == "normal") {
+      iarg = parse_block("k1 k2 kc phi_f gamma_n", iarg, narg, arg, v, 5);
+      c.k1 = v[0], c.k2 = v[1], c.kc = v[2], c.phi_f = v[3], c.gamma_n = v[4];
+      has_normal = true;
+    } else if (key == "pulloff") {
+      iarg = parse_block("f0", iarg, narg, arg, v, 1);
+      c.f0 = v[0];
+      if (c.f0 < 0.0) error->all(FLERR, "pair_coeff luding: pulloff f0 must be >= 0, got {}", c.f0);
+    } else if (key == "tangential" || key == "rolling" || key == "twisting") {
+      const int mode = (key == "tangential") ? SLIDE : (key == "rolling") ? ROLL : TWIST;
+      iarg = parse_block("k gamma mu_s mu_d", iarg, narg, arg, v, 4);
+      Friction &f = (mode == SLIDE) ? c.slide : (mode == ROLL) ? c.roll : c.twist;
+      f = Friction{v[0], v[1], v[2], v[3]};
+      // with zero coefficients the mode can carry no force: leave it out
+      if (f.mu_s == 0.0 && f.mu_d == 0.0) {
+        f = Friction();
+        blocks &= ~mode;
+      } else {
+        check_friction(error, key.c_str(), f);
+        blocks |= mode;
+      }
+    } else {
+      error->all(FLERR, "pair_coeff luding: unknown block '{}' (expected normal, pulloff, "
+                 "tangential, rolling or twisting)", key);
+    }
+  }
+
+  if (!has_normal) error->all(FLERR, "pair_coeff luding: the 'normal' block is required");
+  if (c.k1 <= 0.0) error->all(FLERR, "pair_coeff luding: normal k1 must be > 0, got {}", c.k1);
+  if (c.k2 <= 0.0) error->all(FLERR, "pair_coeff luding: normal k2 must be > 0, got {}", c.k2);
+  if (c.k1 > c.k2)
+    error->all(FLERR, "pair_coeff luding: normal k1 = {} exceeds k2 = {} (loading is softer than unloading)",
+               c.k1, c.k2);
+  if (c.kc < 0.0) error->all(FLERR, "pair_coeff luding: normal kc must be >= 0, got {}", c.kc);
+  if (c.phi_f <= 0.0) error->all(FLERR, "pair_coeff luding: normal phi_f must be > 0, got {}", c.phi_f);
+  if (c.gamma_n < 0.0) error->all(FLERR, "pair_coeff luding: normal gamma_n must be >= 0, got {}", c.gamma_n);
+  set_derived(c);
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      coeff_of(i, j) = coeff_of(j, i) = c;
+      pair_modes[i * (atom->ntypes + 1) + j] = pair_modes[j * (atom->ntypes + 1) + i] = blocks;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients: no type pair in {} {}", arg[0], arg[1]);
+}
+
+void PairLuding::set_derived(Coeffs &c) const
+{
+  // delta*_max = k2 / (k2 - k1) phi_f 2 a12; without plasticity it is never reached
+  c.plastic_depth = (c.k2 > c.k1) ? c.k2 / (c.k2 - c.k1) * c.phi_f
+                                  : std::numeric_limits<double>::infinity();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairLuding::init_style()
+{
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Pair luding requires atom attributes radius, rmass, omega and torque "
+               "(atom_style sphere)");
+  if (comm->ghost_velocity == 0)
+    error->all(FLERR, "Pair luding requires ghost atoms to store velocities: use comm_modify vel yes");
+
+  // all type pairs share one set of modes, so one history layout serves all
+  const int n = atom->ntypes + 1;
+  modes = -1;
+  for (int i = 1; i < n; i++)
+    for (int j = i; j < n; j++) {
+      if (!setflag[i][j]) continue;
+      const int m = pair_modes[i * n + j];
+      if (modes < 0) modes = m;
+      else if (m != modes)
+        error->all(FLERR, "Pair luding: type pair {} {} uses blocks '{}' but others use '{}'; "
+                   "all type pairs must use the same blocks", i, j, modes_text(m), modes_text(modes));
+    }
+  if (modes < 0) error->all(FLERR, "All pair coeffs are not set");
+  size_history = history_size(modes);
+
+  neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_HISTORY);
+
+  if (fix_history == nullptr) {
+    const std::string cmd = history_id + " all NEIGH_HISTORY " + std::to_string(size_history);
+    fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(history_id + "_DUMMY", cmd, 1));
+    fix_history->pair = this;
+    fix_dummy = nullptr;
+  } else {
+    fix_history = dynamic_cast<FixNeighHistory *>(modify->get_fix_by_id(history_id));
+    if (!fix_history) error->all(FLERR, "Pair luding: could not find its history fix {}", history_id);
+    if (fix_history->get_dnum() != size_history)
+      error->all(FLERR, "Pair luding: the blocks changed between runs ('{}' now); issue pair_style "
+                 "luding again to start with fresh contact history", modes_text(modes));
+  }
+
+  set_max_radii();
+}
+
+/* ----------------------------------------------------------------------
+   largest radius each type has or will reach: the pair cutoff (and so the
+   ghost cutoff) must cover particles that grow during the run
+------------------------------------------------------------------------- */
+
+void PairLuding::set_max_radii()
+{
+  const int n = atom->ntypes + 1;
+  std::vector<double> local(n, 0.0);
+  for (int itype = 1; itype < n; itype++)
+    for (const auto &fix : modify->get_fix_list()) {
+      int dim = itype;
+      auto *r = static_cast<double *>(fix->extract("radius", dim));
+      if (r && *r > local[itype]) local[itype] = *r;
+    }
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  for (int i = 0; i < atom->nlocal; i++) local[type[i]] = MAX(local[type[i]], radius[i]);
+  MPI_Allreduce(local.data(), maxrad, n, MPI_DOUBLE, MPI_MAX, world);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairLuding::mix(int i, int j)
+{
+  const int n = atom->ntypes + 1;
+  if (pair_modes[i * n + i] != pair_modes[j * n + j])
+    error->all(FLERR, "Pair luding: cannot mix types {} ('{}') and {} ('{}'): they use different "
+               "blocks; set pair_coeff {} {} explicitly", i, modes_text(pair_modes[i * n + i]), j,
+               modes_text(pair_modes[j * n + j]), i, j);
+  const Coeffs &a = coeff_of(i, i), &b = coeff_of(j, j);
+  auto geo = [](double x, double y) { return std::sqrt(x * y); };
+  auto geo_friction = [&](const Friction &x, const Friction &y) {
+    return Friction{geo(x.k, y.k), geo(x.gamma, y.gamma), geo(x.mu_s, y.mu_s), geo(x.mu_d, y.mu_d)};
+  };
+  Coeffs c;
+  c.k1 = geo(a.k1, b.k1);
+  c.k2 = geo(a.k2, b.k2);
+  c.kc = geo(a.kc, b.kc);
+  c.phi_f = geo(a.phi_f, b.phi_f);
+  c.gamma_n = geo(a.gamma_n, b.gamma_n);
+  c.f0 = geo(a.f0, b.f0);
+  c.slide = geo_friction(a.slide, b.slide);
+  c.roll = geo_friction(a.roll, b.roll);
+  c.twist = geo_friction(a.twist, b.twist);
+  set_derived(c);
+  coeff_of(i, j) = coeff_of(j, i) = c;
+  pair_modes[i * n + j] = pair_modes[j * n + i] = pair_modes[i * n + i];
+}
+
+double PairLuding::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) mix(i, j);
+  double cut = maxrad[i] + maxrad[j];
+  if (cut == 0.0) {
+    // no particle of these types (yet): any positive cutoff keeps the bins sane
+    for (int k = 1; k <= atom->ntypes; k++) cut = MAX(cut, 2.0 * maxrad[k]);
+  }
+  return cut;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairLuding::setup()
+{
+  overlap_count = 0;
+  overlap_worst = 0.0;
+  last_guard_message.clear();
+  check_timestep();
+}
+
+void PairLuding::reset_dt()
+{
+  check_timestep();
+}
+
+/* ----------------------------------------------------------------------
+   Time-step guard.  Each mode is a damped oscillator of stiffness k and
+   damping gamma on an effective mass (normal: m12; sliding: m12 with the
+   rolling of both spheres, 2/7 m12; rolling and torsion: I a^-2 = 2/5 m12).
+   Velocity Verlet as LAMMPS runs it (forces from half-step velocities) is
+   stable for omega0 dt < 2 (sqrt(1 + zeta^2) - zeta), zeta = gamma / (2 m omega0).
+------------------------------------------------------------------------- */
+
+void PairLuding::check_timestep()
+{
+  if (!allocated || modes < 0) return;
+  const int n = atom->ntypes + 1;
+  std::vector<double> local(n, std::numeric_limits<double>::max()), mmin(n);
+  for (int i = 0; i < atom->nlocal; i++)
+    local[atom->type[i]] = MIN(local[atom->type[i]], atom->rmass[i]);
+  MPI_Allreduce(local.data(), mmin.data(), n, MPI_DOUBLE, MPI_MIN, world);
+
+  const double dt = update->dt;
+  double worst_ratio = 0.0;    // dt over its stability limit
+  double shortest_period = std::numeric_limits<double>::max();
+  std::string worst, overdamped;
+  for (int i = 1; i < n; i++)
+    for (int j = i; j < n; j++) {
+      if (mmin[i] == std::numeric_limits<double>::max() || mmin[j] == std::numeric_limits<double>::max())
+        continue;
+      const Coeffs &c = coeff_of(i, j);
+      const double inv_m12 = 1.0 / mmin[i] + 1.0 / mmin[j];
+      struct Oscillator { int mode; double k, gamma, inv_mass; };
+      const Oscillator modes_here[] = {
+          {0, c.k2, c.gamma_n, inv_m12},
+          {SLIDE, c.slide.k, c.slide.gamma, (1.0 + A2_OVER_I_TIMES_M) * inv_m12},
+          {ROLL, c.roll.k, c.roll.gamma, A2_OVER_I_TIMES_M * inv_m12},
+          {TWIST, c.twist.k, c.twist.gamma, A2_OVER_I_TIMES_M * inv_m12}};
+      for (const auto &o : modes_here) {
+        if (o.mode && !(modes & o.mode)) continue;
+        const double omega0 = std::sqrt(o.k * o.inv_mass);
+        const double zeta = 0.5 * o.gamma * o.inv_mass / omega0;
+        const double dt_stable = 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta) / omega0;
+        const double period = MY_2PI / omega0;
+        if (dt / dt_stable > worst_ratio) {
+          worst_ratio = dt / dt_stable;
+          worst = fmt::format("{} mode of types {} {} (period {:.4g}, damping ratio {:.3g}, "
+                              "stable below dt = {:.4g})", mode_name(o.mode), i, j, period, zeta,
+                              dt_stable);
+        }
+        shortest_period = MIN(shortest_period, period);
+        if (zeta > 1.0 && overdamped.empty())
+          overdamped = fmt::format("{} mode of types {} {} is overdamped (damping ratio {:.3g})",
+                                   mode_name(o.mode), i, j, zeta);
+      }
+    }
+  if (worst.empty()) return;
+  if (worst_ratio >= 1.0)
+    error->all(FLERR, "Pair luding: timestep {} makes the integration unstable: {}", dt, worst);
+
+  std::string message;
+  if (dt > PERIOD_FRACTION_WARN * shortest_period || worst_ratio > 0.5)
+    message = fmt::format("Pair luding: timestep {} is large: {}; use dt below {:.4g} "
+                          "(1/20 of the period)", dt, worst, PERIOD_FRACTION_WARN * shortest_period);
+  if (!overdamped.empty()) message += (message.empty() ? "Pair luding: " : "; ") + overdamped;
+  if (!message.empty() && message != last_guard_message && comm->me == 0) error->warning(FLERR, message);
+  last_guard_message = message;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairLuding::finish()
+{
+  bigint count = 0;
+  double worst = 0.0;
+  MPI_Allreduce(&overlap_count, &count, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  MPI_Allreduce(&overlap_worst, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (count > 0 && comm->me == 0)
+    error->warning(FLERR, "Pair luding: {} contact evaluations had an overlap larger than the "
+                   "smaller radius (worst overlap {:.3g} radii): the contact law is not meant "
+                   "for such overlaps; lower the growth rate or the time step", count, worst);
+  overlap_count = 0;
+  overlap_worst = 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+// serial tallies straight into the pair's accumulators
+struct PairLuding::SerialSink {
+  PairLuding *pair;
+  bigint overlaps = 0;
+  double worst = 0.0;
+  void tally(int i, int j, int nlocal, int newton_pair, double energy, const double *fc,
+             const double *del)
+  {
+    pair->ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, fc[0], fc[1], fc[2], del[0], del[1],
+                       del[2]);
+  }
+  void overlap(double ratio)
+  {
+    overlaps++;
+    worst = MAX(worst, ratio);
+  }
+};
+
+void PairLuding::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  SerialSink sink{this};
+  with_modes(modes, [&](auto m) {
+    constexpr int MODES = decltype(m)::value;
+    if (evflag) eval<MODES, 1>(0, list->inum, atom->f, atom->torque, sink);
+    else eval<MODES, 0>(0, list->inum, atom->f, atom->torque, sink);
+  });
+  report_overlap(sink.overlaps, sink.worst);
+}
+
+void PairLuding::report_overlap(bigint count, double worst)
+{
+  overlap_count += count;
+  overlap_worst = MAX(overlap_worst, worst);
+}
+
+/* ----------------------------------------------------------------------
+   single(): the contact as it stands, without advancing its history.
+   svector: delta, delta_max, f_n, |f_t|, |f_r|, |f_o|, and 1/0 for
+   sliding, rolling and twisting slipping.
+------------------------------------------------------------------------- */
+
+double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double /*factor_coul*/,
+                          double /*factor_lj*/, double &fforce)
+{
+  const double *radius = atom->radius;
+  const double radsum = radius[i] + radius[j];
+  for (int m = 0; m < single_extra; m++) svector[m] = 0.0;
+  fforce = 0.0;
+  if (rsq >= radsum * radsum || modes < 0) return 0.0;
+
+  // find this contact's history in the pair's neighbor list of i
+  double history[8] = {0.0};
+  const int *jlist = list->firstneigh[i];
+  for (int jj = 0; jj < list->numneigh[i]; jj++)
+    if ((jlist[jj] & NEIGHMASK) == j) {
+      memcpy(history, &fix_history->firstvalue[i][size_history * jj], size_history * sizeof(double));
+      break;
+    }
+
+  double **x = atom->x;
+  const double del[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+  const Luding::Pair p{del, rsq, radius[i], radius[j], atom->v[i], atom->v[j], atom->omega[i], atom->omega[j]};
+  double fc[3], ti[3], tj[3];
+  Report r;
+  const Coeffs &c = coeff_of(itype, jtype);
+  const double dt = update->dt;
+  with_modes(modes, [&](auto m) { contact<decltype(m)::value>(c, p, history, dt, fc, ti, tj, r); });
+  fforce = r.fn / std::sqrt(rsq);
+  const double values[] = {r.delta, r.delta_max, r.fn, r.ft, r.fr, r.fo,
+                           double((r.sliding & SLIDE) != 0), double((r.sliding & ROLL) != 0),
+                           double((r.sliding & TWIST) != 0)};
+  memcpy(svector, values, sizeof(values));
+  return r.energy;
+}
+
+/* ----------------------------------------------------------------------
+   history of contact (i,j) as seen from (j,i): n flips, so delta_max and the
+   rolling spring (odd in both n and omega_i - omega_j) and the torsion scalar
+   keep their values; the sliding spring flips with the relative velocity
+------------------------------------------------------------------------- */
+
+void PairLuding::transfer_history(double *source, double *target, int, int)
+{
+  for (int k = 0; k < size_history; k++) target[k] = source[k];
+  if (modes & SLIDE)
+    for (int d = 0; d < 3; d++) target[slide_slot(modes) + d] = -source[slide_slot(modes) + d];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairLuding::write_restart(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) {
+        fwrite(&coeff_of(i, j), sizeof(Coeffs), 1, fp);
+        fwrite(&pair_modes[i * (atom->ntypes + 1) + j], sizeof(int), 1, fp);
+      }
+    }
+}
+
+void PairLuding::read_restart(FILE *fp)
+{
+  allocate();
+  const int me = comm->me;
+  const int n = atom->ntypes + 1;
+  for (int i = 1; i < n; i++)
+    for (int j = i; j < n; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (!setflag[i][j]) continue;
+      Coeffs &c = coeff_of(i, j);
+      if (me == 0) {
+        utils::sfread(FLERR, &c, sizeof(Coeffs), 1, fp, nullptr, error);
+        utils::sfread(FLERR, &pair_modes[i * n + j], sizeof(int), 1, fp, nullptr, error);
+      }
+      MPI_Bcast(&c, sizeof(Coeffs), MPI_BYTE, 0, world);
+      MPI_Bcast(&pair_modes[i * n + j], 1, MPI_INT, 0, world);
+      coeff_of(j, i) = c;
+      pair_modes[j * n + i] = pair_modes[i * n + j];
+    }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairLuding::memory_usage()
+{
+  return Pair::memory_usage() + coeffs.size() * sizeof(Coeffs) + pair_modes.size() * sizeof(int);
+}

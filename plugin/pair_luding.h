@@ -1,0 +1,159 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   pair_style luding: Luding's elasto-plastic adhesive contact law with
+   sliding, rolling and torsion resistance (Granular Matter 10, 235, 2008).
+   See docs/pair_luding.md.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_PAIR_LUDING_H
+#define LMP_PAIR_LUDING_H
+
+#include "luding_contact.h"
+#include "atom.h"
+#include "fix_neigh_history.h"
+#include "force.h"
+#include "neigh_list.h"
+#include "pair.h"
+#include "update.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairLuding : public Pair {
+ public:
+  PairLuding(class LAMMPS *);
+  ~PairLuding() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void setup() override;
+  void finish() override;
+  void reset_dt() override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  void transfer_history(double *, double *, int, int) override;
+  double memory_usage() override;
+
+  // re-check the time step against the current particle masses; fixes that
+  // change sizes or masses call this
+  void check_timestep();
+
+ protected:
+  int modes;    // Luding::Mode bits shared by all type pairs, -1 until known
+  std::vector<Luding::Coeffs> coeffs;    // (ntypes+1)^2, indexed by type pair
+  std::vector<int> pair_modes;           // modes of each type pair given or mixed
+  double *maxrad;                        // largest radius a type can reach
+  class FixDummy *fix_dummy;
+  class FixNeighHistory *fix_history;
+  std::string history_id;
+
+  bigint overlap_count;    // contacts deeper than the smaller radius, this run
+  double overlap_worst;    // largest delta / min(a_i, a_j) seen
+  std::string last_guard_message;
+
+  const Luding::Coeffs &coeff_of(int itype, int jtype) const
+  {
+    return coeffs[itype * (atom->ntypes + 1) + jtype];
+  }
+  Luding::Coeffs &coeff_of(int itype, int jtype)
+  {
+    return coeffs[itype * (atom->ntypes + 1) + jtype];
+  }
+
+  void allocate();
+  int parse_block(const std::string &names, int iarg, int narg, char **arg, double *values,
+                  int nvalues);
+  void set_derived(Luding::Coeffs &) const;
+  void mix(int, int);
+  void set_max_radii();
+
+  int size_history;    // doubles of history per contact
+
+  struct SerialSink;
+
+  // loop over the neighbors of ilist[iifrom..iito): forces into f and torque,
+  // energy, virial and overlap reports into sink (serial or per thread)
+  template <int MODES, int EVFLAG, class Sink>
+  void eval(int iifrom, int iito, double **f, double **torque, Sink &sink);
+  void report_overlap(bigint count, double worst);
+};
+
+/* ---------------------------------------------------------------------- */
+
+template <int MODES, int EVFLAG, class Sink>
+void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &sink)
+{
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const double dt = update->dt;
+  // the set-up force evaluation must not advance the history
+  const bool advance = !update->setupflag;
+  constexpr int nh = Luding::history_size(MODES);
+  const int ntp1 = atom->ntypes + 1;
+
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  int **firsttouch = fix_history->firstflag;
+  double **firsthistory = fix_history->firstvalue;
+
+  for (int ii = iifrom; ii < iito; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const double radi = radius[i];
+    const int *jlist = firstneigh[i];
+    int *touch = firsttouch[i];
+    double *allhistory = firsthistory[i];
+
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double del[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      const double rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+      const double radsum = radi + radius[j];
+      double *history = &allhistory[nh * jj];
+
+      if (rsq >= radsum * radsum) {
+        // contact ended (or never began): it keeps no memory
+        touch[jj] = 0;
+        for (int k = 0; k < nh; k++) history[k] = 0.0;
+        continue;
+      }
+      touch[jj] = 1;
+
+      double scratch[nh];
+      if (!advance) {
+        for (int k = 0; k < nh; k++) scratch[k] = history[k];
+        history = scratch;
+      }
+      const Luding::Pair p{del, rsq, radi, radius[j], v[i], v[j], omega[i], omega[j]};
+      double fc[3], ti[3], tj[3];
+      Luding::Report report;
+      Luding::contact<MODES>(coeffs[itype * ntp1 + type[j]], p, history, dt, fc, ti, tj, report);
+
+      for (int d = 0; d < 3; d++) {
+        f[i][d] += fc[d];
+        torque[i][d] += ti[d];
+      }
+      if (newton_pair || j < nlocal)
+        for (int d = 0; d < 3; d++) {
+          f[j][d] -= fc[d];
+          torque[j][d] += tj[d];
+        }
+      const double amin = (radi < radius[j]) ? radi : radius[j];
+      if (report.delta > amin) sink.overlap(report.delta / amin);
+      if (EVFLAG) sink.tally(i, j, nlocal, newton_pair, report.energy, fc, del);
+    }
+  }
+}
+
+}    // namespace LAMMPS_NS
+
+#endif
