@@ -1,0 +1,64 @@
+"""Shared fixtures: every test runs the project's LAMMPS with the plugin loaded.
+
+The environment of build/env.sh (PATH, LAMMPS_PLUGIN_PATH, MPI settings) is
+applied here, so `python -m pytest tests` works without sourcing it first.
+"""
+
+from __future__ import annotations
+
+import os
+import shlex
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+BUILD = Path(os.environ.get("BUILD_DIR", ROOT / "build"))
+
+
+def _load_env_sh() -> None:
+    env_sh = BUILD / "env.sh"
+    if not env_sh.exists():
+        raise RuntimeError(f"{env_sh} not found: run `make test` (or cmake/setup.sh) first")
+    out = subprocess.run(
+        ["bash", "-c", f"source {shlex.quote(str(env_sh))} && env -0"],
+        check=True, capture_output=True).stdout
+    for entry in out.split(b"\0"):
+        if b"=" in entry:
+            key, value = entry.decode().split("=", 1)
+            os.environ[key] = value
+
+
+_load_env_sh()
+
+from lammps import lammps  # noqa: E402  (needs the environment above)
+
+
+def new_lammps(*, screen: bool = False) -> lammps:
+    """A LAMMPS instance with the plugin loaded from LAMMPS_PLUGIN_PATH."""
+    args = ["-log", "none", "-nocite"]
+    if not screen:
+        args += ["-screen", "none"]
+    return lammps(cmdargs=args)
+
+
+@pytest.fixture
+def lmp():
+    instance = new_lammps()
+    yield instance
+    instance.close()
+
+
+def run_lmp(script: str, tmp_path: Path, *, np: int = 1, extra: list[str] | None = None,
+            check: bool = True) -> subprocess.CompletedProcess:
+    """Run an input script with the lmp executable (under mpirun when np > 1)."""
+    deck = tmp_path / "in.test"
+    deck.write_text(script)
+    cmd = ["lmp", "-in", str(deck), "-log", str(tmp_path / "log.lammps"), "-nocite"] + (extra or [])
+    if np > 1:
+        cmd = ["mpirun", "-np", str(np)] + cmd
+    proc = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    return proc

@@ -1,0 +1,145 @@
+"""An independent implementation of the contact law of shared/contact-model.md.
+
+Written from the model page, not from the plugin, in plain Python and numpy:
+the tests drive two spheres through prescribed motions in LAMMPS and replay
+the recorded states through this model, step by step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Mode:
+    k: float
+    gamma: float
+    mu_s: float
+    mu_d: float
+
+
+@dataclass
+class Model:
+    k1: float
+    k2: float
+    kc: float
+    phi_f: float
+    gamma_n: float
+    slide: Mode | None = None
+    roll: Mode | None = None
+    twist: Mode | None = None
+
+    def pair_coeff(self) -> str:
+        words = ["normal", self.k1, self.k2, self.kc, self.phi_f, self.gamma_n]
+        for name, mode in (("tangential", self.slide), ("rolling", self.roll), ("twisting", self.twist)):
+            if mode is not None:
+                words += [name, mode.k, mode.gamma, mode.mu_s, mode.mu_d]
+        return "pair_coeff * * " + " ".join(str(w) for w in words)
+
+
+@dataclass
+class Contact:
+    """History of one contact, as the model page defines it."""
+    delta_max: float = 0.0
+    xi_t: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    xi_r: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    xi_o: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+
+@dataclass
+class Result:
+    force_i: np.ndarray
+    torque_i: np.ndarray
+    torque_j: np.ndarray
+    f_hys: float
+    f_n: float
+    sliding: dict
+
+
+def normal_force(m: Model, delta: float, a12: float, c: Contact) -> tuple[float, float]:
+    """f_hys and k2 after updating c.delta_max."""
+    if m.k2 > m.k1:
+        dstar = m.k2 / (m.k2 - m.k1) * m.phi_f * 2 * a12
+    else:
+        dstar = np.inf
+    if delta > c.delta_max:
+        c.delta_max = min(delta, dstar)
+    if c.delta_max < dstar:
+        k2 = m.k1 + (m.k2 - m.k1) * c.delta_max / dstar
+    else:
+        k2 = m.k2
+    delta0 = (1 - m.k1 / k2) * c.delta_max
+    f = k2 * (delta - delta0)
+    if f < -m.kc * delta:
+        f = -m.kc * delta
+        c.delta_max = (k2 + m.kc) / (k2 - m.k1) * delta
+    return f, k2
+
+
+def _in_plane(xi: np.ndarray, n: np.ndarray) -> np.ndarray:
+    length = np.linalg.norm(xi)
+    if length == 0:
+        return xi
+    projected = xi - np.dot(xi, n) * n
+    plen = np.linalg.norm(projected)
+    return projected * (length / plen) if plen > 0 else np.zeros(3)
+
+
+def _stick_slip(mode: Mode, f_coulomb: float, v: np.ndarray, xi: np.ndarray, dt: float):
+    f0 = -mode.k * xi - mode.gamma * v
+    if np.linalg.norm(f0) <= mode.mu_s * f_coulomb:
+        return f0, xi + v * dt, False
+    f = mode.mu_d * f_coulomb * f0 / np.linalg.norm(f0)
+    return f, -(f + mode.gamma * v) / mode.k, True
+
+
+def contact(m: Model, c: Contact, xi_pos, xj_pos, vi, vj, wi, wj, ai, aj, dt) -> Result:
+    """Force and torques on i (and torque on j) of the contact i-j; advances c."""
+    d = np.asarray(xi_pos) - np.asarray(xj_pos)
+    r = np.linalg.norm(d)
+    n = d / r
+    delta = ai + aj - r
+    a12 = ai * aj / (ai + aj)
+    f_hys, _ = normal_force(m, delta, a12, c)
+    v_n = -np.dot(np.asarray(vi) - np.asarray(vj), n)
+    f_n = f_hys + m.gamma_n * v_n
+    force = f_n * n
+    torque_i = np.zeros(3)
+    torque_j = np.zeros(3)
+    f_coulomb = max(0.0, f_n + m.kc * delta)
+    api, apj = ai - delta / 2, aj - delta / 2
+    apij = 2 * api * apj / (api + apj)
+    wi, wj = np.asarray(wi), np.asarray(wj)
+    sliding = {}
+    if m.slide is not None:
+        dv = np.asarray(vi) - np.asarray(vj)
+        v_t = dv - np.dot(dv, n) * n + api * np.cross(n, wi) + apj * np.cross(n, wj)
+        c.xi_t = _in_plane(c.xi_t, n)
+        f_t, c.xi_t, sliding["slide"] = _stick_slip(m.slide, f_coulomb, v_t, c.xi_t, dt)
+        force = force + f_t
+        torque_i -= api * np.cross(n, f_t)
+        torque_j -= apj * np.cross(n, f_t)
+    if m.roll is not None:
+        v_r = -apij * (np.cross(n, wi) - np.cross(n, wj))
+        c.xi_r = _in_plane(c.xi_r, n)
+        f_r, c.xi_r, sliding["roll"] = _stick_slip(m.roll, f_coulomb, v_r, c.xi_r, dt)
+        torque_i += apij * np.cross(n, f_r)
+        torque_j -= apij * np.cross(n, f_r)
+    if m.twist is not None:
+        v_o = apij * np.dot(n, wi - wj) * n
+        # the torsion spring lies along n: turn it with n, keeping its length
+        c.xi_o = np.copysign(np.linalg.norm(c.xi_o), np.dot(c.xi_o, n)) * n
+        f_o, c.xi_o, sliding["twist"] = _stick_slip(m.twist, f_coulomb, v_o, c.xi_o, dt)
+        torque_i += apij * f_o
+        torque_j -= apij * f_o
+    return Result(force, torque_i, torque_j, f_hys, f_n, sliding)
+
+
+def restitution_and_duration(k: float, gamma: float, m12: float) -> tuple[float, float]:
+    """Eqs. (3) and (4) of the seed: coefficient of restitution and contact duration."""
+    eta = gamma / (2 * m12)
+    omega = np.sqrt(k / m12 - eta**2)
+    t_c = np.pi / omega
+    return float(np.exp(-eta * t_c)), float(t_c)

@@ -1,0 +1,199 @@
+"""pair_style luding against closed forms and an independent implementation."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import new_lammps
+from luding_reference import Contact, Mode, Model, contact, restitution_and_duration
+
+RHO = 2000.0
+TABLE2 = Model(20, 100, 100, 0.05, 2e-4, Mode(20, 5e-5, 1, 1), Mode(20, 5e-5, 0.1, 0.1),
+               Mode(20, 5e-5, 0.1, 0.1))
+
+
+def two_spheres(model: Model, a1: float, a2: float, x2: float, dt: float, extra: str = ""):
+    """Sphere 1 at the origin, sphere 2 on the +x axis; neither is integrated
+    unless `extra` adds a fix."""
+    lmp = new_lammps()
+    lmp.commands_string(f"""
+        units lj
+        atom_style sphere
+        atom_modify map array
+        comm_modify vel yes
+        boundary p p p
+        region box block -0.01 0.01 -0.01 0.01 -0.01 0.01
+        create_box 2 box
+        create_atoms 1 single 0 0 0
+        create_atoms 2 single {x2} 0 0
+        set atom 1 diameter {2 * a1}
+        set atom 2 diameter {2 * a2}
+        set atom * density {RHO}
+        group one id 1
+        group two id 2
+        neighbor {0.5 * min(a1, a2)} bin
+        neigh_modify delay 0 every 1 check yes
+        pair_style luding
+        {model.pair_coeff()}
+        timestep {dt}
+        {extra}
+    """)
+    return lmp
+
+
+def state(lmp):
+    """Positions, velocities, angular velocities, forces and torques of both atoms."""
+    get = lmp.numpy.extract_atom
+    order = np.argsort(get("id"))
+    return {name: np.array(get(name)[order], dtype=float) for name in ("x", "v", "omega", "f", "torque")}
+
+
+def replay(model: Model, lmp, steps: int, a1: float, a2: float, dt: float, segments):
+    """Run `steps` steps per segment (each a list of LAMMPS commands), and
+    compare every step's force and torques with the reference model."""
+    ref = Contact()
+    worst = 0.0
+    records = []
+    for commands in segments:
+        lmp.commands_list(commands)
+        for step in range(steps):
+            # new fixes take part only after a set-up (which leaves the history alone)
+            lmp.command("run 1 post no" if step == 0 else "run 1 pre no post no")
+            s = state(lmp)
+            d = s["x"][0] - s["x"][1]
+            if np.linalg.norm(d) >= a1 + a2:
+                ref = Contact()
+                assert np.allclose(s["f"][0], 0.0, atol=0.0)
+                continue
+            r = contact(model, ref, s["x"][0], s["x"][1], s["v"][0], s["v"][1], s["omega"][0],
+                        s["omega"][1], a1, a2, dt)
+            scale = max(np.abs(r.force_i).max(), 1e-300)
+            worst = max(worst, np.abs(s["f"][0] - r.force_i).max() / scale)
+            assert np.allclose(s["f"][1], -s["f"][0], rtol=0, atol=1e-14 * scale)
+            tscale = max(np.abs(r.torque_i).max(), np.abs(r.torque_j).max(), 1e-300)
+            worst = max(worst, np.abs(s["torque"][0] - r.torque_i).max() / tscale,
+                        np.abs(s["torque"][1] - r.torque_j).max() / tscale)
+            records.append((np.linalg.norm(d), r, s))
+    return worst, records
+
+
+def move(how: str, first: bool = False, group: str = "two", fix: str = "move") -> list[str]:
+    """Commands that replace the prescribed motion of a group."""
+    return ([] if first else [f"unfix {fix}"]) + [f"fix {fix} {group} move {how}"]
+
+
+# --------------------------------------------------------------------- normal law
+
+def test_restitution_and_contact_duration():
+    """Head-on collision with k1 = k2, kc = 0: Eqs. (3)-(4) of the seed to 0.5%."""
+    a, k, gamma = 5e-4, 100.0, 2e-3
+    m = RHO * 4 / 3 * math.pi * a**3
+    r_theory, tc_theory = restitution_and_duration(k, gamma, m / 2)
+    dt = tc_theory / 2000
+    v0 = 1e-2
+    lmp = two_spheres(Model(k, k, 0, 0.05, gamma), a, a, 2 * a + 2 * v0 * dt, dt,
+                      f"fix nve all nve/sphere\nvelocity all set 0 0 0\n"
+                      f"set atom 1 vx {v0}\nset atom 2 vx {-v0}")
+    in_contact = 0
+    for _ in range(3000):
+        lmp.command("run 1 pre no post no")
+        s = state(lmp)
+        if np.linalg.norm(s["x"][0] - s["x"][1]) < 2 * a:
+            in_contact += 1
+    s = state(lmp)
+    restitution = (s["v"][1][0] - s["v"][0][0]) / (2 * v0)
+    assert restitution == pytest.approx(r_theory, rel=5e-3)
+    assert in_contact * dt == pytest.approx(tc_theory, rel=5e-3)
+    assert restitution < 0.95  # the damping really acts: 2e-3 gives r ~ 0.86
+    lmp.close()
+
+
+def test_loading_unloading_reloading_path():
+    """Prescribed approach and retreat through every branch of the normal law,
+    against the independent implementation, to 1e-10 relative."""
+    model = Model(20, 100, 100, 0.05, 0.0)
+    a1, a2, dt = 5e-4, 7e-4, 1e-6
+    a12 = a1 * a2 / (a1 + a2)
+    dstar = 100 / 80 * 0.05 * 2 * a12
+    steps = 100
+    # targets in units of delta*: load, adhesive unload, reload past delta*,
+    # unload, reload, separate (history reset), load again
+    targets = [0.6, 0.05, 1.5, 0.3, 0.8, -0.1, 0.3]
+    lmp = two_spheres(model, a1, a2, a1 + a2, dt)
+    delta = 0.0
+    segments = []
+    for t in targets:
+        speed = (t * dstar - delta) / (steps * dt)  # approach speed of sphere 2
+        segments.append(move(f"linear {-speed} 0 0", first=not segments))
+        delta = t * dstar
+    worst, records = replay(model, lmp, steps, a1, a2, dt, segments)
+    assert worst < 1e-10
+    f_hys = np.array([r.f_hys for _, r, _ in records])
+    # every branch was visited: adhesive (f = -kc delta), tensile, beyond delta*
+    overlap = np.array([a1 + a2 - dist for dist, _, _ in records])
+    assert np.any(np.isclose(f_hys, -100 * overlap, rtol=1e-12))
+    assert np.any(overlap > dstar)
+    assert f_hys.max() > 20 * dstar
+    lmp.close()
+
+
+# ------------------------------------------------------- sliding, rolling, torsion
+
+@pytest.mark.parametrize("retreat, mu_d", [(0.0, 0.5), (0.3, 0.5), (0.0, 0.3)])
+def test_sliding_stick_then_slip(retreat, mu_d):
+    """Tangential ramp at fixed overlap: sticks with f_t = -k_t xi - gamma v_t until
+    |f_t| = mu_s f_N, then slips at mu_d f_N (steadily when mu_d = mu_s, in
+    stick-slip cycles when mu_d < mu_s).  With retreat > 0 the contact is first
+    loaded deeper and then pulls (f_n < 0): f_N = f_n + kc delta matters."""
+    model = Model(20, 100, 100, 0.05, 1e-4, slide=Mode(20, 5e-5, 0.5, mu_d))
+    a, dt, steps = 5e-4, 1e-6, 100
+    dstar = 100 / 80 * 0.05 * 2 * (a / 2)
+    lmp = two_spheres(model, a, a, 2 * a, dt)
+    segments = [move(f"linear {-0.6 * dstar / (steps * dt)} 0 0", first=True),
+                move(f"linear {retreat * dstar / (steps * dt)} 0 0"),
+                move("linear 0 0 0")]
+    # then spin sphere 2 about its centre: a steady tangential velocity at fixed overlap
+    x2 = 2 * a - (0.6 - retreat) * dstar
+    segments += [move(f"rotate {x2} 0 0 0 0 1 5e-3")] + [[]] * 2
+    worst, records = replay(model, lmp, steps, a, a, dt, segments)
+    lmp.close()
+    assert worst < 1e-10
+    shear = records[3 * steps:]
+    f_t = np.array([np.linalg.norm(s["f"][0] - np.dot(s["f"][0], n) * n)
+                    for _, _, s in shear
+                    for n in [(s["x"][0] - s["x"][1]) / np.linalg.norm(s["x"][0] - s["x"][1])]])
+    f_coulomb = np.array([r.f_n + 100 * (2 * a - dist) for dist, r, _ in shear])
+    stuck = np.array([not r.sliding["slide"] for _, r, _ in shear])
+    first_slip = int(np.argmin(stuck))
+    assert stuck[:first_slip].all() and first_slip > 10
+    assert np.all(f_t[stuck] <= 0.5 * f_coulomb[stuck] * (1 + 1e-12))
+    np.testing.assert_allclose(f_t[~stuck], mu_d * f_coulomb[~stuck], rtol=1e-9)
+    if mu_d == 0.5:  # mu_d = mu_s: once it slips, the force stays at the limit
+        np.testing.assert_allclose(f_t[first_slip:], mu_d * f_coulomb[first_slip:], rtol=1e-9)
+    else:  # mu_d < mu_s: it sticks again after each slip (stick-slip cycles)
+        assert stuck[first_slip:].sum() > 10 and (~stuck[first_slip:]).sum() >= 2
+    if retreat:
+        assert max(r.f_n for _, r, _ in shear) < 0  # pulling, yet friction holds
+
+
+def test_all_modes_against_reference():
+    """Sliding, rolling and torsion at once under a mixed motion (approach,
+    shear, spin of both spheres), against the independent implementation."""
+    a1, a2, dt, steps = 5e-4, 6e-4, 2e-6, 200
+    dstar = 100 / 80 * 0.05 * 2 * (a1 * a2 / (a1 + a2))
+    x2 = a1 + a2 - 0.7 * dstar
+    lmp = two_spheres(TABLE2, a1, a2, a1 + a2, dt)
+    segments = [
+        move(f"linear {-0.7 * dstar / (steps * dt)} 0 0", first=True),
+        move("linear 0 3e-3 1e-3") + ["fix spin one move rotate 0 0 0 0.3 0.5 1 2e-2"],
+        move(f"rotate {x2} 0 0 1 -0.2 0.1 1e-2") + ["unfix spin"],
+        move(f"rotate {x2} 0 0 1 0 0 5e-3"),
+    ]
+    worst, records = replay(TABLE2, lmp, steps, a1, a2, dt, segments)
+    lmp.close()
+    assert worst < 1e-9
+    slipped = {k for _, r, _ in records for k, v in r.sliding.items() if v}
+    assert {"slide", "roll", "twist"} <= slipped, slipped
