@@ -1,0 +1,115 @@
+"""Structure of a packing: pair correlation g(r), contacts, coordination numbers and rattlers."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from MDAnalysis.lib.distances import self_capped_distance
+
+
+@dataclass
+class PairCorrelation:
+    """g(r) on bins of r/d (d the mean diameter used as unit)."""
+
+    r: np.ndarray        # bin centres, in units of d
+    edges: np.ndarray    # bin edges, in units of d
+    g: np.ndarray
+    counts: np.ndarray   # pairs per bin
+    unit: float          # d, in length units
+    n: int
+
+    def coordination_integral(self, r_max: float, density: float) -> float:
+        """Mean number of neighbours closer than r_max (in units of d), density in particles per d^3."""
+        shell = 4.0 / 3.0 * np.pi * (self.edges[1:] ** 3 - self.edges[:-1] ** 3)
+        keep = self.edges[1:] <= r_max + 1e-12
+        return float(np.sum((self.g * shell * density)[keep]))
+
+
+def _check_box(box: np.ndarray, r_max: float) -> None:
+    if r_max > 0.5 * float(np.min(box)) * (1 + 1e-12):
+        raise ValueError(f"r_max = {r_max:g} exceeds half the box ({0.5 * float(np.min(box)):g}): "
+                         "minimum-image distances would be wrong")
+
+
+def pair_correlation(positions: np.ndarray, box: np.ndarray, unit: float, r_max: float = 5.0,
+                     n_bins: int = 200, r_min: float = 0.0) -> PairCorrelation:
+    """Periodic g(r) of identical particles, r in units of `unit` (the mean diameter).
+
+    Normalised by the ideal-gas pair count N(N-1)/2 * shell/V, so an ideal gas gives
+    exactly 1 in expectation for any N (r_max must stay below half the box).
+    """
+    positions = np.asarray(positions, dtype=float)
+    box = np.asarray(box, dtype=float)
+    _check_box(box, r_max * unit)
+    n = len(positions)
+    dims = np.concatenate([box, [90.0, 90.0, 90.0]]).astype(np.float32)
+    _, dist = self_capped_distance(positions.astype(np.float32), max_cutoff=r_max * unit, box=dims)
+    edges = np.linspace(r_min, r_max, n_bins + 1)
+    counts, _ = np.histogram(np.asarray(dist, dtype=float) / unit, bins=edges)
+    shell = 4.0 / 3.0 * np.pi * (edges[1:] ** 3 - edges[:-1] ** 3) * unit ** 3
+    ideal = 0.5 * n * (n - 1) * shell / float(np.prod(box))
+    return PairCorrelation(0.5 * (edges[1:] + edges[:-1]), edges, counts / ideal, counts, unit, n)
+
+
+def contacts(positions: np.ndarray, radii: np.ndarray, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Overlapping pairs (i < j) and their overlaps a_i + a_j - |r_ij| > 0, periodic.
+
+    MDAnalysis finds candidate pairs (in float32) with a slightly generous cutoff;
+    the overlap itself is recomputed in float64, as fresh contacts overlap by
+    far less than float32 resolves at the box scale.
+    """
+    positions = np.asarray(positions, dtype=float)
+    radii = np.asarray(radii, dtype=float)
+    box = np.asarray(box, dtype=float)
+    cutoff = 2.0 * float(radii.max()) + 1e-5 * float(box.max())
+    _check_box(box, cutoff)
+    dims = np.concatenate([box, [90.0, 90.0, 90.0]]).astype(np.float32)
+    pairs, _ = self_capped_distance(positions.astype(np.float32), max_cutoff=cutoff, box=dims)
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    d = positions[pairs[:, 1]] - positions[pairs[:, 0]]
+    d -= box * np.round(d / box)
+    overlap = radii[pairs[:, 0]] + radii[pairs[:, 1]] - np.sqrt(np.sum(d * d, axis=1))
+    keep = overlap > 0
+    pairs = np.sort(pairs[keep], axis=1)
+    return pairs, overlap[keep]
+
+
+@dataclass
+class Coordination:
+    """Contacts per particle and what follows from them."""
+
+    per_particle: np.ndarray
+    n_contacts: int
+    rattler_threshold: int
+
+    @property
+    def n(self) -> int:
+        return len(self.per_particle)
+
+    @property
+    def mean(self) -> float:
+        """C = 2 N_contacts / N (as the deck's thermo column C)."""
+        return 2.0 * self.n_contacts / self.n
+
+    @property
+    def rattler_fraction(self) -> float:
+        return float(np.mean(self.per_particle < self.rattler_threshold))
+
+    @property
+    def mean_without_rattlers(self) -> float:
+        keep = self.per_particle >= self.rattler_threshold
+        return float(np.mean(self.per_particle[keep])) if keep.any() else float("nan")
+
+    def distribution(self) -> tuple[np.ndarray, np.ndarray]:
+        """(contact number z, fraction of particles with z contacts)."""
+        counts = np.bincount(self.per_particle)
+        return np.arange(len(counts)), counts / self.n
+
+
+def coordination(positions: np.ndarray, radii: np.ndarray, box: np.ndarray,
+                 rattler_threshold: int = 2) -> Coordination:
+    """Coordination numbers from overlapping pairs; rattlers have fewer than `rattler_threshold` contacts."""
+    pairs, _ = contacts(positions, radii, box)
+    per = np.bincount(pairs.ravel(), minlength=len(positions))
+    return Coordination(per, len(pairs), rattler_threshold)
