@@ -41,7 +41,7 @@ def test_simple_cubic_matches_shell_counts() -> None:
     np.testing.assert_allclose(pc.g, expected, rtol=1e-9, atol=0)
     # running coordination number up to just past r = 1, sqrt 2, sqrt 3: 6, 18, 26
     rho = (N - 1) / box.prod() * a ** 3  # g is normalised by the N - 1 other particles
-    for r, z in ((1.05, 6), (1.45, 18), (1.75, 26)):
+    for r, z in ((1.1, 6), (1.5, 18), (1.8, 26)):
         assert pc.coordination_integral(r, rho) == pytest.approx(z, rel=1e-9)
 
 
