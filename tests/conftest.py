@@ -31,6 +31,9 @@ def _load_env_sh() -> None:
 
 
 _load_env_sh()
+# a developer can point the tests at another build of the plugin
+if os.environ.get("LUDING_PLUGIN_DIR"):
+    os.environ["LAMMPS_PLUGIN_PATH"] = os.environ["LUDING_PLUGIN_DIR"]
 
 from lammps import lammps  # noqa: E402  (needs the environment above)
 

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Runs CTest (plugin loading, smoke decks, set-up checks) and pytest (physics),
+# then prints one summary line; exits non-zero if anything failed or nothing ran.
+set -uo pipefail
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+BUILD_DIR=${BUILD_DIR:-$ROOT/build}
+source "$BUILD_DIR/env.sh"
+
+ctest_log=$(mktemp)
+(cd "$BUILD_DIR/plugin" && ctest --output-on-failure) 2>&1 | tee "$ctest_log"
+ctest_rc=${PIPESTATUS[0]}
+ctest_total=$(sed -n 's/.*tests passed, \([0-9]*\) tests failed out of \([0-9]*\).*/\2/p' "$ctest_log")
+ctest_failed=$(sed -n 's/.*tests passed, \([0-9]*\) tests failed out of.*/\1/p' "$ctest_log")
+
+pytest_log=$(mktemp)
+(cd "$ROOT" && python -m pytest tests analysis -q -p no:cacheprovider) 2>&1 | tee "$pytest_log"
+pytest_rc=${PIPESTATUS[0]}
+py_passed=$(grep -Eo '[0-9]+ passed' "$pytest_log" | tail -1 | cut -d' ' -f1)
+py_failed=$(grep -Eo '[0-9]+ (failed|error)' "$pytest_log" | awk '{s+=$1} END {print s+0}')
+py_skipped=$(grep -Eo '[0-9]+ skipped' "$pytest_log" | tail -1 | cut -d' ' -f1)
+
+passed=$(( ${ctest_total:-0} - ${ctest_failed:-0} + ${py_passed:-0} ))
+failed=$(( ${ctest_failed:-0} + ${py_failed:-0} ))
+echo
+echo "summary: $passed passed, $failed failed, ${py_skipped:-0} skipped"
+rm -f "$ctest_log" "$pytest_log"
+[ "$ctest_rc" -eq 0 ] && [ "$pytest_rc" -eq 0 ] && [ "$passed" -gt 0 ]

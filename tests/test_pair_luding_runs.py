@@ -1,0 +1,218 @@
+"""pair_style luding in many-particle runs: MPI, newton, OpenMP, restart,
+LAMMPS' granular as an independent implementation, and bad input."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import new_lammps, run_lmp
+
+FULL = ("normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 "
+        "rolling 20 5e-5 0.1 0.1 twisting 20 5e-5 0.1 0.1")
+
+# 512 spheres on a jittered lattice, 10% overlapping (nu = 0.70): a dense, contact-rich packing
+PACKING = """
+units        lj
+atom_style   sphere
+atom_modify  map array
+comm_modify  vel yes
+newton       {newton}
+boundary     p p p
+lattice      sc 1e9  # lj units: reduced density, spacing (1/1e9)^(1/3) = 1e-3
+region       box block 0 8 0 8 0 8
+create_box   1 box
+create_atoms 1 box
+displace_atoms all random 5e-5 5e-5 5e-5 8765
+set          type 1 diameter 1.1e-3
+set          type 1 density 2000
+velocity     all create 1e-9 4928459 dist gaussian
+velocity     all set NULL NULL NULL sum yes
+set          type 1 omega 0 0 0
+neighbor     1e-4 bin
+neigh_modify delay 0 every 1 check yes
+pair_style   {pair}
+pair_coeff   * * {coeff}
+fix          integrate all nve/sphere
+timestep     2e-6
+thermo_style custom step pe press
+thermo_modify format float %.15g
+thermo       {every}
+"""
+
+
+def thermo_rows(log: Path) -> np.ndarray:
+    rows, take = [], False
+    for line in log.read_text().splitlines():
+        if line.split()[:2] == ["Step", "PotEng"]:
+            take = True
+            continue
+        if take:
+            if line.startswith("Loop time"):
+                take = False
+                continue
+            rows.append([float(w) for w in line.split()])
+    return np.array(rows)
+
+
+def forces(path: Path) -> np.ndarray:
+    data = np.loadtxt(path, skiprows=9)
+    return data[np.argsort(data[:, 0])][:, 1:]
+
+
+def packing_run(tmp_path: Path, *, np_: int = 1, newton: str = "on", pair: str = "luding",
+                coeff: str = FULL, steps: int = 1000, extra: str = "", suffix: list[str] | None = None):
+    script = PACKING.format(newton=newton, pair=pair, coeff=coeff, every=steps) + extra + f"""
+dump         forces all custom 1 forces.dump id fx fy fz tqx tqy tqz
+dump_modify  forces sort id format float %.17g
+run          0
+undump       forces
+run          {steps}
+write_dump   all custom final.dump id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g
+"""
+    run_lmp(script, tmp_path, np=np_, extra=suffix)
+    return forces(tmp_path / "forces.dump"), thermo_rows(tmp_path / "log.lammps"), \
+        forces(tmp_path / "final.dump")
+
+
+@pytest.fixture(scope="module")
+def serial_reference(tmp_path_factory):
+    return packing_run(tmp_path_factory.mktemp("serial"))
+
+
+@pytest.mark.parametrize("np_, newton", [(1, "off"), (2, "on"), (2, "off")])
+def test_mpi_and_newton_agree(serial_reference, tmp_path, np_, newton):
+    """Same packing on 1 and 2 ranks, newton on and off: identical forces and
+    torques at step 0, same pressure, E_p and contacts after 1000 steps."""
+    f0, thermo0, _ = serial_reference
+    f1, thermo1, _ = packing_run(tmp_path, np_=np_, newton=newton)
+    # forces and torques, each against its own scale: equal up to summation order
+    assert np.all(np.abs(f1 - f0).max(axis=0) < 1e-11 * np.abs(f0).max(axis=0))
+    assert thermo0[-1][1] > 0 and thermo0[-1][2] > 1000  # a dense, loaded state
+    np.testing.assert_allclose(thermo1[-1][1:3], thermo0[-1][1:3], rtol=1e-8)
+
+
+def test_openmp_variant_gives_the_same_forces(serial_reference, tmp_path):
+    f0, thermo0, _ = serial_reference
+    f1, thermo1, _ = packing_run(tmp_path, suffix=["-sf", "omp", "-pk", "omp", "2"])
+    assert "luding/omp" in (tmp_path / "log.lammps").read_text()
+    assert np.all(np.abs(f1 - f0).max(axis=0) < 1e-11 * np.abs(f0).max(axis=0))
+    np.testing.assert_allclose(thermo1[-1][1:3], thermo0[-1][1:3], rtol=1e-8)
+
+
+def test_restart_continues_the_trajectory(tmp_path):
+    """run 500 + run 500 against run 500, write_restart, read_restart, run 500."""
+    a, b = tmp_path / "a", tmp_path / "b"
+    a.mkdir(), b.mkdir()
+    base = PACKING.format(newton="on", pair="luding", coeff=FULL, every=100)
+    run_lmp(base + """
+run 500
+write_restart state.restart
+run 500
+write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g
+""", a)
+    (b / "state.restart").write_bytes((a / "state.restart").read_bytes())
+    run_lmp("""
+read_restart state.restart
+neighbor     1e-4 bin
+neigh_modify delay 0 every 1 check yes
+comm_modify  vel yes
+fix          integrate all nve/sphere
+timestep     2e-6
+thermo_style custom step pe press
+thermo_modify format float %.15g
+thermo       100
+run 500
+write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g
+""", b)
+    assert "pair_coeff" not in (b / "in.test").read_text()  # coefficients came from the restart
+    continued, restarted = forces(a / "final.dump"), forces(b / "final.dump")
+    assert np.abs(restarted - continued).max(axis=0)[:3].max() < 1e-12
+    ta, tb = thermo_rows(a / "log.lammps"), thermo_rows(b / "log.lammps")
+    np.testing.assert_allclose(tb[-1][1:], ta[-1][1:], rtol=1e-10)
+
+
+def test_normal_law_matches_granular_hooke(tmp_path):
+    """k1 = k2, kc = 0, normal only is LAMMPS' granular hooke with velocity
+    damping: same forces and the same trajectory to round-off."""
+    (tmp_path / "luding").mkdir()
+    (tmp_path / "granular").mkdir()
+    ours = packing_run(tmp_path / "luding", coeff="normal 100 100 0 0.05 2e-4", steps=500)
+    theirs = packing_run(tmp_path / "granular", pair="granular",
+                         coeff="hooke 100 2e-4 tangential linear_nohistory 0 0 damping velocity",
+                         steps=500)
+    assert np.abs(ours[0] - theirs[0])[:, :3].max() < 1e-11 * np.abs(theirs[0]).max()
+    assert np.abs(ours[2][:, :3] - theirs[2][:, :3]).max() < 1e-12  # positions after 500 steps
+    np.testing.assert_allclose(ours[2][:, 3:6], theirs[2][:, 3:6], rtol=0, atol=1e-9 * np.abs(theirs[2][:, 3:6]).max())
+
+
+# ------------------------------------------------------------------- bad input
+
+TWO = """
+units lj
+atom_style sphere
+comm_modify vel {vel}
+region box block 0 0.01 0 0.01 0 0.01
+create_box 1 box
+create_atoms 1 single 0.004 0.005 0.005
+create_atoms 1 single 0.005 0.005 0.005
+set atom * diameter 0.00101
+set atom * density 2000
+neighbor 1e-4 bin
+pair_style luding {style_args}
+pair_coeff * * {coeff}
+fix 1 all nve/sphere
+timestep {dt}
+run 0
+"""
+
+BAD = [
+    ({"coeff": "tangential 20 5e-5 1 1"}, "the 'normal' block is required"),
+    ({"coeff": "normal 20 100 100 0.05"}, "block 'normal' needs 5 numbers .* got 4"),
+    ({"coeff": "normal 20 100 100 0.05 2e-4 tangential 20 1 1"}, "block 'tangential' needs 4 numbers .* got 3"),
+    ({"coeff": "normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 abc"}, "block 'tangential' needs 4 numbers .* got 3 before 'abc'"),
+    ({"coeff": "normal 20 100 100 0.05 2e-4 sliding 20 5e-5 1 1"}, "unknown block 'sliding'"),
+    ({"coeff": "normal 0 100 100 0.05 2e-4"}, "normal k1 must be > 0, got 0"),
+    ({"coeff": "normal 20 -1 100 0.05 2e-4"}, "normal k2 must be > 0, got -1"),
+    ({"coeff": "normal 200 100 100 0.05 2e-4"}, "normal k1 = 200 exceeds k2 = 100"),
+    ({"coeff": "normal 20 100 100 0 2e-4"}, "normal phi_f must be > 0, got 0"),
+    ({"coeff": "normal 20 100 100 0.05 -2e-4"}, "normal gamma_n must be >= 0, got -0.0002"),
+    ({"coeff": "normal 20 100 -1 0.05 2e-4"}, "normal kc must be >= 0, got -1"),
+    ({"coeff": "normal 20 100 100 0.05 2e-4 rolling 0 5e-5 0.1 0.1"}, "rolling stiffness must be > 0, got 0"),
+    ({"coeff": "normal 20 100 100 0.05 2e-4 twisting 20 -1 0.1 0.1"}, "twisting viscosity must be >= 0, got -1"),
+    ({"coeff": "normal 20 100 100 0.05 2e-4 tangential 20 5e-5 -1 -1"}, "tangential coefficients must be >= 0"),
+    ({"coeff": "normal 20 100 100 0.05 2e-4 tangential 20 5e-5 0.5 1"}, "tangential dynamic coefficient 1 exceeds the static one 0.5"),
+    ({"style_args": "0.1"}, "Illegal pair_style luding command: unexpected argument 0.1"),
+    ({"vel": "no"}, "use comm_modify vel yes"),
+    ({"dt": "1e-3"}, "timestep 0.001 makes the integration unstable: normal mode of types 1 1"),
+]
+
+
+@pytest.mark.parametrize("change, message", BAD, ids=[m[:40] for _, m in BAD])
+def test_bad_input_is_refused(change, message):
+    params = {"vel": "yes", "style_args": "", "coeff": "normal 20 100 100 0.05 2e-4", "dt": "2e-6"}
+    params.update(change)
+    lmp = new_lammps()
+    with pytest.raises(Exception) as err:
+        lmp.commands_string(TWO.format(**params))
+    lmp.close()
+    assert re.search(message, str(err.value)), str(err.value)
+
+
+def test_atom_style_without_rotation_is_refused():
+    lmp = new_lammps()
+    with pytest.raises(Exception, match="requires atom attributes radius, rmass, omega and torque"):
+        lmp.commands_string("""
+            units lj
+            atom_style atomic
+            region box block 0 1 0 1 0 1
+            create_box 1 box
+            create_atoms 1 single 0.5 0.5 0.5
+            mass 1 1
+            pair_style luding
+            pair_coeff * * normal 20 100 100 0.05 2e-4
+            run 0""")
+    lmp.close()
