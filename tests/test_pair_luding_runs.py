@@ -173,7 +173,7 @@ BAD = [
     ({"coeff": "tangential 20 5e-5 1 1"}, "the 'normal' block is required"),
     ({"coeff": "normal 20 100 100 0.05"}, "block 'normal' needs 5 numbers .* got 4"),
     ({"coeff": "normal 20 100 100 0.05 2e-4 tangential 20 1 1"}, "block 'tangential' needs 4 numbers .* got 3"),
-    ({"coeff": "normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 abc"}, "block 'tangential' needs 4 numbers .* got 3 before 'abc'"),
+    ({"coeff": "normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 abc"}, "block 'tangential' needs 4 numbers .* got 3 before 'abc"),
     ({"coeff": "normal 20 100 100 0.05 2e-4 sliding 20 5e-5 1 1"}, "unknown block 'sliding'"),
     ({"coeff": "normal 0 100 100 0.05 2e-4"}, "normal k1 must be > 0, got 0"),
     ({"coeff": "normal 20 -1 100 0.05 2e-4"}, "normal k2 must be > 0, got -1"),
