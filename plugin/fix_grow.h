@@ -13,7 +13,72 @@ namespace LAMMPS_NS {
 class FixGrow : public Fix {
  public:
   FixGrow(class LAMMPS *, int, char **);
+  ~FixGrow() override;
+
   int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void setup_post_neighbor() override;
+  void post_integrate() override;
+  void post_neighbor() override;
+  void reset_dt() override;
+  double compute_vector(int) override;
+  void *extract(const char *, int &) override;
+
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+  double memory_usage() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+
+ private:
+  double rate;       // g_r: da/dt = rate * a
+  double target;     // numax (rate > 0) or numin (rate < 0); 0 = none
+  int growing;       // 1 while radii change, 0 once the target is reached
+
+  // per-atom state; rho and aref travel with their atoms
+  double *rho;       // material density, fixed when the fix first sees the atom
+  double *aref;      // radius at the base of the current growth segment
+  double **xbuild;   // positions at the last neighbor-list build
+  int nmax_build;
+  bool have_build;   // xbuild holds the last build's positions
+
+  // growth segment: radius = aref * exp(lnscale), lnscale = nevents * dlog,
+  // so radii follow the closed form to rounding, however many steps pass
+  double dlog;       // rate * dt * nevery: growth of ln(a) per event
+  bigint nevents;    // growth events since the base
+  double lnscale;    // ln(a / aref) now
+  double volref;     // sum of (4/3) pi aref^3 over the group
+  double sumref;     // sum of aref over the group
+  double amaxref;    // largest aref in the group
+  double aother;     // largest radius outside the group (does not change)
+  double mminref;    // smallest mass in the group at the base
+  bigint count;      // atoms in the group
+
+  double amax_build;    // largest radius at the last neighbor-list build
+  double mmin_check;    // smallest mass when the pair last checked the time step
+  double extract_radius;
+
+  double box_volume() const;
+  double volume_fraction() const;
+  double scale() const;
+  void set_densities();
+  void rebase();
+  void fold();
+  void apply();
+  void grow_event();
+  void check_neighbor_safety();
+  void record_build();
+  void notify_pair();
+  bool reached(double nu, double slack) const;
 };
 
 }    // namespace LAMMPS_NS
