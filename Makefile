@@ -12,7 +12,7 @@ setup:
 	@bash cmake/setup.sh
 
 run: setup
-	@bash tests/run_main.sh
+	@bash cmake/run_main.sh
 
 test: setup
 	@bash tests/run_all.sh
