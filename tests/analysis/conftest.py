@@ -49,3 +49,17 @@ def run_dir(tmp_path: Path) -> Path:
         jit = pos + rng.normal(0, 0.02 * a, pos.shape)
         write_dump(d / f"dump.{step}.lammpstrj", [(step, jit, np.full(len(pos), 0.51 * a))], L)
     return d
+
+
+@pytest.fixture
+def big_run(tmp_path: Path) -> Path:
+    """A RUN_DIR whose log follows the paper's two branches (enough points for every fit)."""
+    import sys
+    sys.path.insert(0, str(FIXTURES))
+    from make_fixtures import two_branch_log
+
+    d = tmp_path / "run_two"
+    d.mkdir()
+    two_branch_log(d / "log.lammps")
+    shutil.copy(FIXTURES / "provenance.json", d / "provenance.json")
+    return d

@@ -76,7 +76,8 @@ def read_frames(path: str | os.PathLike[str], steps: Sequence[int] | None = None
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # guessed masses, missing dt: irrelevant here
-            u = mda.Universe(str(path), format="LAMMPSDUMP", additional_columns=extra)
+            # dt given only to silence the "no dt" warning: times are not used, steps are
+            u = mda.Universe(str(path), format="LAMMPSDUMP", additional_columns=extra, dt=1.0)
     except Exception as exc:  # MDAnalysis raises many kinds on malformed files
         raise DumpError(f"MDAnalysis cannot read dump {path}: {exc}") from exc
     wanted = None if steps is None else set(int(s) for s in steps)

@@ -1,0 +1,362 @@
+"""Command line: luding-analysis {inspect,fit,structure,figures,compare}."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections import defaultdict
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from . import __version__
+from .errors import AnalysisError, DumpError
+from .logs import parse_aliases
+from .paper import EKEP_MAX, PAPER_WINDOWS
+from .provenance import product_provenance
+from .runs import FitSettings, Run, RunFits, fit_run, format_report, load_run
+
+EXIT_ERROR = 1  # data problems; argparse exits 2 on usage errors
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("file names (defaults: see analysis/README.md)")
+    g.add_argument("--log", metavar="NAME", help="log file inside RUN_DIR (default: log.lammps, else the one *.log / log.*)")
+    g.add_argument("--provenance", metavar="NAME", help="provenance JSON inside RUN_DIR (default: provenance.json)")
+    g.add_argument("--dumps", metavar="GLOB", help="dump file pattern inside RUN_DIR (default: dump.*.lammpstrj, *.lammpstrj, dump.*)")
+    g.add_argument("--alias", metavar="RAW=NAME", action="append", default=[],
+                   help="rename a thermo column, e.g. --alias c_ek=Ek (repeatable; LIGGGHTS logs)")
+    g.add_argument("--alias-file", metavar="JSON", help="JSON object of RAW: NAME column renames")
+
+
+def _curve_opts(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("e(p) curve")
+    g.add_argument("--branch", choices=("loading", "unloading", "all"), default="loading",
+                   help="which lines to use (default: loading; from the 'grow' column, else from nu rising)")
+    g.add_argument("--no-qs-filter", action="store_true", help="keep all states, not only E_k/E_p < EKEP_MAX")
+    g.add_argument("--ekep-max", type=float, default=EKEP_MAX, help="quasi-static threshold on E_k/E_p (default 0.1)")
+
+
+def _fit_opts(p: argparse.ArgumentParser) -> None:
+    _curve_opts(p)
+    g = p.add_argument_group("fits")
+    g.add_argument("--window", nargs=2, type=float, action="append", metavar=("LO", "HI"),
+                   help="a fixed fit window in paper pressure units; give it twice (default: 20 200 and 500 2000)")
+    g.add_argument("--search-range", nargs=2, type=float, default=(20.0, 2000.0), metavar=("LO", "HI"),
+                   help="pressure range of the crossover search (default 20 2000)")
+    g.add_argument("--no-search", action="store_true", help="skip the crossover search")
+    g.add_argument("--bootstrap", type=int, default=200, metavar="N",
+                   help="block-bootstrap resamples per fixed-window fit (0: naive errors only; default 200)")
+    g.add_argument("--min-points", type=int, default=8, help="fewest points a fit window may hold (default 8)")
+    g.add_argument("--seed", type=int, default=12345, help="random seed of the bootstrap")
+
+
+def _aliases(args: argparse.Namespace) -> dict[str, str]:
+    out: dict[str, str] = {}
+    if getattr(args, "alias_file", None):
+        path = Path(args.alias_file)
+        try:
+            data = json.loads(path.read_text())
+        except FileNotFoundError:
+            raise AnalysisError(f"alias file not found: {path}") from None
+        except (OSError, json.JSONDecodeError) as exc:
+            raise AnalysisError(f"cannot read alias file {path}: {exc}") from exc
+        if not isinstance(data, dict):
+            raise AnalysisError(f"alias file {path} must hold a JSON object RAW: NAME")
+        out.update({str(k): str(v) for k, v in data.items()})
+    try:
+        out.update(parse_aliases(getattr(args, "alias", [])))
+    except ValueError as exc:
+        raise AnalysisError(str(exc)) from exc
+    return out
+
+
+def _load(args: argparse.Namespace, path: str) -> Run:
+    return load_run(path, args.log, args.provenance, args.dumps, _aliases(args))
+
+
+def _settings(args: argparse.Namespace) -> FitSettings:
+    windows = args.window or list(PAPER_WINDOWS)
+    if len(windows) != 2:
+        raise AnalysisError(f"give --window exactly twice (low and high branch), not {len(windows)} time(s)")
+    return FitSettings(windows=(tuple(windows[0]), tuple(windows[1])),  # type: ignore[arg-type]
+                       search_range=tuple(args.search_range), auto_crossover=not args.no_search,  # type: ignore[arg-type]
+                       n_boot=args.bootstrap, min_points=args.min_points, branch=args.branch,
+                       quasistatic=not args.no_qs_filter, ekep_max=args.ekep_max, seed=args.seed)
+
+
+def _settings_dict(s: FitSettings) -> dict[str, Any]:
+    return {"windows": [list(w) for w in s.windows], "search_range": list(s.search_range),
+            "auto_crossover": s.auto_crossover, "n_boot": s.n_boot, "min_points": s.min_points,
+            "branch": s.branch, "quasistatic": s.quasistatic, "ekep_max": s.ekep_max, "seed": s.seed}
+
+
+def _out(args: argparse.Namespace, run_dir: str) -> Path:
+    if args.out:
+        return Path(args.out)
+    p = Path(run_dir)
+    return (p.parent if p.is_file() else p) / "analysis"
+
+
+def _json_default(o: Any) -> Any:
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    return str(o)
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def cmd_inspect(args: argparse.Namespace) -> int:
+    run = _load(args, args.run_dir)
+    log = run.log
+    print(f"{log.path}: {log.program or 'unknown program'} {log.version}".rstrip())
+    print(f"provenance: {run.files.provenance or 'none found'}; dumps: {len(run.files.dumps)} file(s)")
+    for r in log.runs:
+        state = "complete" if r.complete else "NOT complete (killed or errored)"
+        steps = f"steps {r['Step'][0]}..{r['Step'][-1]}" if len(r) and "Step" in r else ""
+        print(f"  run {r.index}: {len(r)} lines, {steps}, {state}; skipped {r.skipped_lines} odd line(s)")
+        print(f"    columns: {' '.join(r.names)}")
+        if r.renamed:
+            print(f"    renamed: {', '.join(f'{a}->{b}' for a, b in r.renamed.items())}")
+        if r.derived:
+            print(f"    derived: {', '.join(r.derived)}")
+    if log.truncated_last_line:
+        print("  last line was cut off (no newline) and dropped")
+    for lineno, text in log.warnings[:10]:
+        print(f"  line {lineno}: {text}")
+    if len(log.warnings) > 10:
+        print(f"  ... and {len(log.warnings) - 10} more warnings")
+    for lineno, text in log.errors:
+        print(f"  line {lineno}: {text}")
+    return 0
+
+
+def cmd_fit(args: argparse.Namespace) -> int:
+    run = _load(args, args.run_dir)
+    settings = _settings(args)
+    fits = fit_run(run, settings)
+    print(format_report(fits))
+    out = _out(args, args.run_dir)
+    prov = product_provenance([(run.name, run.prov)], {"settings": _settings_dict(settings)})
+    from .tables import write_paper_comparison, write_results
+
+    out.mkdir(parents=True, exist_ok=True)
+    written = write_results([fits], out, prov) + write_paper_comparison([fits], out, prov)
+    fit_json = out / "fit.json"
+    fit_json.write_text(json.dumps({"provenance": prov, **fits.as_dict()}, indent=1, default=_json_default) + "\n")
+    print(f"wrote {', '.join(str(p) for p in [fit_json, *written])}")
+    return 0
+
+
+def _pick_steps(available: list[int], wanted: Sequence[int] | None, count: int) -> list[int]:
+    if wanted:
+        missing = sorted(set(wanted) - set(available))
+        if missing:
+            raise DumpError(f"no dump frame at step(s) {', '.join(map(str, missing))} "
+                            f"(frames at {', '.join(map(str, available[:12]))}{' ...' if len(available) > 12 else ''})")
+        return sorted(wanted)
+    if len(available) <= count:
+        return available
+    idx = np.unique(np.linspace(0, len(available) - 1, count).round().astype(int))
+    return [available[i] for i in idx]
+
+
+def _structure(run: Run, steps: Sequence[int] | None, count: int, r_max: float, bins: int,
+               rattler: int) -> tuple[list[dict[str, Any]], list[tuple[str, Any]], list[tuple[int, Any]]]:
+    from .dumps import list_frames, load_frames
+    from .structure import coordination, pair_correlation
+
+    if not run.files.dumps:
+        raise DumpError(f"no dump files in {run.files.root} (looked for dump.*.lammpstrj, *.lammpstrj, dump.*; "
+                        "use --dumps GLOB)")
+    available = sorted({s for s, _ in list_frames(run.files.dumps)})
+    chosen = _pick_steps(available, steps, count)
+    frames = load_frames(run.files.dumps, chosen)
+    rows_log = run.log.concatenated()
+    out_rows, grs, coords = [], [], []
+    for fr in frames:
+        row: dict[str, Any] = {"step": fr.step, "file": fr.source.name, "N": fr.n}
+        if "Step" in rows_log and len(rows_log["Step"]):
+            i = int(np.argmin(np.abs(rows_log["Step"] - fr.step)))
+            row["log_step"] = int(rows_log["Step"][i])
+            for name in ("p", "nu", "C"):
+                if name in rows_log:
+                    row[f"log_{name}"] = float(rows_log[name][i])
+        if fr.radii is None:
+            raise DumpError(f"{fr.source}: no radius column (dump custom ... radius) for contacts and g(r) units")
+        row["nu"] = fr.volume_fraction
+        pc = pair_correlation(fr.positions, fr.box, fr.mean_diameter, r_max=min(r_max, 0.5 * fr.box.min() / fr.mean_diameter),
+                              n_bins=bins)
+        co = coordination(fr.positions, fr.radii, fr.box, rattler)
+        i_peak = int(np.argmax(pc.g))
+        row.update({"C": co.mean, "C_no_rattlers": co.mean_without_rattlers, "rattler_fraction": co.rattler_fraction,
+                    "g_peak_r": float(pc.r[i_peak]), "g_peak": float(pc.g[i_peak])})
+        out_rows.append(row)
+        p_label = f"p = {row['log_p']:.3g}" if "log_p" in row else f"step {fr.step}"
+        grs.append((f"{p_label} (step {fr.step}, nu = {row['nu']:.3f})", pc))
+        coords.append((fr.step, co))
+    # how much the structure still changes: rms difference of g(r) to the last frame
+    last = grs[-1][1].g
+    for row, (_, pc) in zip(out_rows, grs):
+        row["g_rms_diff_to_last"] = float(np.sqrt(np.mean((pc.g - last) ** 2)))
+    return out_rows, grs, coords
+
+
+def cmd_structure(args: argparse.Namespace) -> int:
+    from .figures import pair_correlations
+    from .tables import markdown, write_csv
+
+    run = _load(args, args.run_dir)
+    rows, grs, coords = _structure(run, args.steps, args.count, args.rmax, args.bins, args.rattler)
+    out = _out(args, args.run_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    prov = product_provenance([(run.name, run.prov)], {"r_max": args.rmax, "bins": args.bins,
+                                                       "rattler_threshold": args.rattler})
+    write_csv(rows, out / "structure.csv")
+    cols = ["step", "log_p", "nu", "C", "C_no_rattlers", "rattler_fraction", "g_peak_r", "g_peak", "g_rms_diff_to_last"]
+    (out / "structure.md").write_text(f"# Structure of {run.name}\n\nRattlers: fewer than {args.rattler} contacts "
+                                      "(contacts = overlapping pairs). g_rms_diff_to_last: rms difference of g(r) "
+                                      "to the last frame.\n\n" + markdown(rows, cols)
+                                      + f"\n<!-- provenance: {json.dumps(prov)} -->\n")
+    gr_rows = [{"r_over_d": float(r), **{f"g_step{step}": float(pc.g[i]) for (step, _), (_, pc) in zip(coords, grs)}}
+               for i, r in enumerate(grs[0][1].r)] if len({len(pc.r) for _, pc in grs}) == 1 else []
+    if gr_rows:
+        write_csv(gr_rows, out / "gr.csv")
+    zmax = max(len(co.distribution()[0]) for _, co in coords)
+    write_csv([{"step": s, **{f"P(z={z})": float(f) for z, f in zip(*co.distribution())},
+                **{f"P(z={z})": 0.0 for z in range(len(co.distribution()[0]), zmax)}} for s, co in coords],
+              out / "coordination.csv")
+    pair_correlations(grs, out, prov, stem=f"gr_{run.name}")
+    print(markdown(rows, cols))
+    print(f"wrote structure.csv, structure.md, gr.csv, coordination.csv, gr_{run.name}.png/.pdf in {out}")
+    return 0
+
+
+def cmd_figures(args: argparse.Namespace) -> int:
+    from . import figures as F
+
+    runs = [_load(args, d) for d in args.run_dirs]
+    out = Path(args.out)
+    settings = _settings(args)
+    prov = product_provenance([(r.name, r.prov) for r in runs], {"settings": _settings_dict(settings)})
+    written = F.pressure_density(runs, out, prov)
+    written += F.pore_number_sweep(runs, out, prov, settings.quasistatic, settings.ekep_max)
+    for run in runs:
+        fits = fit_run(run, settings)
+        stem = "fig3_bauer" if len(runs) == 1 else f"fig3_bauer_{run.name}"
+        written += F.bauer_branches(fits, out, product_provenance([(run.name, run.prov)],
+                                                                  {"settings": _settings_dict(settings)}), stem=stem)
+        if run.files.dumps and not args.no_gr:
+            _, grs, _ = _structure(run, args.gr_steps, args.gr_count, 5.0, 200, 2)
+            written += F.pair_correlations(grs, out, product_provenance([(run.name, run.prov)]),
+                                           stem="fig4_gr" if len(runs) == 1 else f"fig4_gr_{run.name}")
+    print("wrote " + ", ".join(p.name for p in written) + f" in {out}")
+    return 0
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from .tables import markdown, results_rows, with_errors, write_ensembles, write_paper_comparison, write_results
+
+    runs = [_load(args, d) for d in args.run_dirs]
+    settings = _settings(args)
+    fits: list[RunFits] = [fit_run(r, settings) for r in runs]
+    out = Path(args.out) if args.out else Path("comparison")
+    prov = product_provenance([(r.name, r.prov) for r in runs], {"settings": _settings_dict(settings)})
+    written = write_results(fits, out, prov) + write_paper_comparison(fits, out, prov)
+    groups: dict[str, list[RunFits]] = defaultdict(list)
+    for f in fits:
+        key = " ".join(f"{k}={v}" for k, v in f.run.prov.group_key()) or "(no parameters)"
+        groups[key].append(f)
+    written += write_ensembles(groups, out, prov)
+    rows = [r for r in results_rows(fits) if r["fit"] in ("data (model-free)", "window low", "window high")]
+    print(markdown(with_errors(rows), ["run", "label", "fit", "n", "e0", "hs", "ns", "e(20)", "e(100)",
+                                       "e(500)", "e(1500)"]))
+    for f in fits:
+        if f.comparison:
+            print(f"{f.run.name}: best by AIC {f.comparison.best('aic')}, by BIC {f.comparison.best('bic')}"
+                  + (f"; crossover p = {f.search.crossover:.4g}" if f.search else ""))
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="luding-analysis",
+        description="Analyse isotropic-compression runs: e(p) curves, Bauer fits, structure, figures, tables. "
+                    "A RUN_DIR holds log.lammps (or one *.log / log.*), provenance.json and dumps "
+                    "(dump.*.lammpstrj); a log file may be given instead of the folder.")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = sub.add_parser("inspect", help="list the runs, columns and oddities of a log",
+                       description="List the runs, columns, warnings and oddities of a run's log.")
+    p.add_argument("run_dir", metavar="RUN_DIR")
+    _common(p)
+    p.set_defaults(func=cmd_inspect)
+
+    p = sub.add_parser("fit", help="Bauer fits of one run (two windows, crossover search, model comparison)",
+                       description="Fit Bauer's law to the e(p) curve of one run: the seed's two windows, a "
+                                   "crossover search, single-branch and power-law alternatives; writes fit.json, "
+                                   "results.csv/.md and paper_comparison.csv/.md.")
+    p.add_argument("run_dir", metavar="RUN_DIR")
+    p.add_argument("--out", metavar="DIR", help="output folder (default RUN_DIR/analysis)")
+    _common(p)
+    _fit_opts(p)
+    p.set_defaults(func=cmd_fit)
+
+    p = sub.add_parser("structure", help="g(r), coordination numbers and rattlers at dumps of one run",
+                       description="Pair correlation g(r) (r in mean diameters), coordination-number distribution "
+                                   "and rattler fraction at chosen dumps of one run.")
+    p.add_argument("run_dir", metavar="RUN_DIR")
+    p.add_argument("--steps", type=int, nargs="+", metavar="STEP", help="dump steps to analyse (default: spread over all)")
+    p.add_argument("--count", type=int, default=6, help="how many dumps when --steps is not given (default 6)")
+    p.add_argument("--rmax", type=float, default=5.0, help="largest r / mean diameter (default 5, at most half the box)")
+    p.add_argument("--bins", type=int, default=200, help="g(r) bins (default 200)")
+    p.add_argument("--rattler", type=int, default=2, help="rattlers have fewer contacts than this (default 2)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default RUN_DIR/analysis)")
+    _common(p)
+    p.set_defaults(func=cmd_structure)
+
+    p = sub.add_parser("figures", help="the seed's Figs. 1-3 and g(r) for one or more runs",
+                       description="Fig. 1 (p d/k against nu), Fig. 2 (e against p, all runs), Fig. 3 (two Bauer "
+                                   "branches, per run) and g(r) at several pressures; PNG + PDF + caption file.")
+    p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")
+    p.add_argument("--out", metavar="DIR", required=True, help="output folder")
+    p.add_argument("--no-gr", action="store_true", help="skip the g(r) figure")
+    p.add_argument("--gr-steps", type=int, nargs="+", metavar="STEP", help="dump steps for g(r)")
+    p.add_argument("--gr-count", type=int, default=5, help="how many dumps for g(r) (default 5)")
+    _common(p)
+    _fit_opts(p)
+    p.set_defaults(func=cmd_figures)
+
+    p = sub.add_parser("compare", help="results table of several runs, against the paper and over seeds",
+                       description="Fit every run; write results.csv/.md (one row per run and fit), "
+                                   "paper_comparison.csv/.md and, for runs equal but for their seed, ensembles.csv/.md.")
+    p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")
+    p.add_argument("--out", metavar="DIR", help="output folder (default ./comparison)")
+    _common(p)
+    _fit_opts(p)
+    p.set_defaults(func=cmd_compare)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except AnalysisError as exc:
+        print(f"luding-analysis: error: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+    except ValueError as exc:  # bad numbers in options, r_max beyond half the box, ...
+        print(f"luding-analysis: error: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,149 @@
+"""Command line: every command's --help, its outputs, and each error case with its message."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from luding_analysis.cli import main
+
+FAST = ["--bootstrap", "20"]
+
+
+def run_cli(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+@pytest.mark.parametrize("command", ["inspect", "fit", "structure", "figures", "compare"])
+def test_help(command: str, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main([command, "--help"])
+    assert exc.value.code == 0
+    assert f"usage: luding-analysis {command}" in capsys.readouterr().out
+
+
+def test_top_level_help(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["--help"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    assert all(c in out for c in ("inspect", "fit", "structure", "figures", "compare"))
+
+
+def test_missing_run_dir(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run_cli(capsys, "fit", str(tmp_path / "nowhere"))
+    assert code == 1 and "no such run directory or log file" in err
+
+
+def test_folder_without_log(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run_cli(capsys, "fit", str(tmp_path))
+    assert code == 1 and "no log file in" in err and "--log NAME" in err
+
+
+def test_named_log_missing(run_dir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run_cli(capsys, "inspect", str(run_dir), "--log", "log.other")
+    assert code == 1 and "log file not found" in err
+
+
+def test_empty_log(tmp_path: Path, fixtures: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    shutil.copy(fixtures / "log.empty", tmp_path / "log.lammps")
+    code, _, err = run_cli(capsys, "fit", str(tmp_path))
+    assert code == 1 and "is empty" in err
+
+
+def test_unreadable_logs(tmp_path: Path, fixtures: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "log.lammps").write_bytes(bytes(range(256)) * 4)
+    code, _, err = run_cli(capsys, "fit", str(tmp_path))
+    assert code == 1 and "not a text file" in err
+    code, _, err = run_cli(capsys, "fit", str(fixtures / "log.nothermo"))
+    assert code == 1 and "holds no thermo output" in err
+
+
+def test_log_without_needed_columns(fixtures: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run_cli(capsys, "fit", str(fixtures / "log.nopressure"), "--out", "/tmp/unused-la")
+    assert code == 1 and "missing column(s) p, Ek_Ep" in err and "columns present: Step Time nu e pdk" in err
+    # LIGGGHTS log: p and nu come by default aliases, E_k/E_p needs the user's
+    code, _, err = run_cli(capsys, "fit", str(fixtures / "log.liggghts"))
+    assert code == 1 and "missing column(s) Ek_Ep" in err and "--alias" in err
+
+
+def test_fit_window_with_too_few_points(big_run: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run_cli(capsys, "fit", str(big_run), *FAST, "--window", "20", "20.5", "--window", "500", "2000")
+    assert code == 1 and "window p in [20, 20.5] has" in err and "need at least 8" in err
+    code, _, err = run_cli(capsys, "fit", str(big_run), "--window", "20", "200")
+    assert code == 1 and "give --window exactly twice" in err
+
+
+def test_bad_alias(big_run: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run_cli(capsys, "inspect", str(big_run), "--alias", "nonsense")
+    assert code == 1 and "RAW=NAME" in err
+
+
+def test_inspect(fixtures: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run_cli(capsys, "inspect", str(fixtures / "log.killed.lammps"))
+    assert code == 0
+    assert "LAMMPS 4 Feb 2025" in out and "run 1: 30 lines" in out and "NOT complete" in out
+    assert "last line was cut off" in out
+    code, out, _ = run_cli(capsys, "inspect", str(fixtures / "log.liggghts"), "--alias", "c_ek=Ek", "--alias", "c_ep=Ep")
+    assert code == 0 and "v_p->p" in out and "derived: e, Ek_Ep" in out
+
+
+def test_fit_outputs(big_run: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run_cli(capsys, "fit", str(big_run), *FAST)
+    assert code == 0, err
+    assert "two fixed windows" in out and "best by AIC: two-branch Bauer" in out
+    res = json.loads((big_run / "analysis" / "fit.json").read_text())
+    assert res["curve"]["removed_quasistatic"] == 30
+    assert abs(res["crossover_search"]["crossover"] / 320 - 1) < 0.05
+    low = res["two_windows"]["low"]
+    assert abs(low["params"]["e0"] - 0.605) < 3 * low["stderr"]["e0"]
+    assert low["corr"]["e0-ns"] < -0.9
+    assert set(low["e_at"]) == {"20", "50", "100", "200", "500", "1000", "1500"}
+    assert res["provenance"]["runs"][0]["params"]["mu"] == 1.0
+    for name in ("results.csv", "results.md", "paper_comparison.csv", "paper_comparison.md"):
+        assert (big_run / "analysis" / name).stat().st_size > 200
+    md = (big_run / "analysis" / "paper_comparison.md").read_text()
+    assert "| e0 | 0.605 |" in md and "| hs | 1620 |" in md and "| ns | 0.766 |" in md
+
+
+def test_structure(run_dir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run_cli(capsys, "structure", str(run_dir), "--rmax", "2.5", "--bins", "50")
+    assert code == 0, err
+    text = (run_dir / "analysis" / "structure.csv").read_text().splitlines()
+    assert len(text) == 3 and text[0].startswith("step,file,N,log_step,log_p")
+    assert (run_dir / "analysis" / "gr_run_mu1.png").exists()
+    code, _, err = run_cli(capsys, "structure", str(run_dir), "--steps", "12345")
+    assert code == 1 and "no dump frame at step(s) 12345" in err
+    code, _, err = run_cli(capsys, "structure", str(run_dir), "--dumps", "none.*")
+    assert code == 1 and "no dump files" in err
+
+
+def test_figures_and_compare(big_run: Path, run_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from PIL import Image
+
+    other = tmp_path / "run_two_b"
+    shutil.copytree(big_run, other)
+    prov = json.loads((other / "provenance.json").read_text())
+    prov["params"]["seed"] = 99
+    (other / "provenance.json").write_text(json.dumps(prov))
+    out = tmp_path / "figs"
+    code, _, err = run_cli(capsys, "figures", str(big_run), str(other), "--out", str(out), *FAST)
+    assert code == 0, err
+    for stem in ("fig1_pdk_nu", "fig2_e_p_sweep", "fig3_bauer_run_two", "fig3_bauer_run_two_b"):
+        assert (out / f"{stem}.png").exists() and (out / f"{stem}.pdf").exists()
+        caption = (out / f"{stem}.caption.md").read_text()
+        assert "## Provenance" in caption and "inputs/in.compress" in caption
+    meta = Image.open(out / "fig3_bauer_run_two.png").info
+    assert json.loads(meta["Provenance"])["runs"][0]["params"]["seed"] == 4711
+    assert b"inputs/in.compress" in (out / "fig1_pdk_nu.pdf").read_bytes()
+    cmp_out = tmp_path / "cmp"
+    code, out_text, err = run_cli(capsys, "compare", str(big_run), str(other), "--out", str(cmp_out), *FAST)
+    assert code == 0, err
+    assert "run_two_b" in out_text and (cmp_out / "ensembles.md").exists()
+    assert "| e0 | mean" not in (cmp_out / "ensembles.md").read_text()
+    assert "n_runs" in (cmp_out / "ensembles.md").read_text()
