@@ -1,7 +1,8 @@
-"""Shared fixtures: every test runs the project's LAMMPS with the plugin loaded.
+"""Helpers for tests that run the project's LAMMPS with the plugin loaded.
 
-The environment of build/env.sh (PATH, LAMMPS_PLUGIN_PATH, MPI settings) is
-applied here, so `python -m pytest tests` works without sourcing it first.
+Importing this module applies the environment of build/env.sh (PATH,
+LAMMPS_PLUGIN_PATH, MPI settings), so `python -m pytest tests` works without
+sourcing it first.
 """
 
 from __future__ import annotations
@@ -10,8 +11,6 @@ import os
 import shlex
 import subprocess
 from pathlib import Path
-
-import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = Path(os.environ.get("BUILD_DIR", ROOT / "build"))
@@ -46,11 +45,15 @@ def new_lammps(*, screen: bool = False) -> lammps:
     return lammps(cmdargs=args)
 
 
-@pytest.fixture
-def lmp():
-    instance = new_lammps()
-    yield instance
-    instance.close()
+_MPI_SETTINGS = {"OMPI_ALLOW_RUN_AS_ROOT", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM",
+                 "OMPI_MCA_rmaps_base_oversubscribe"}
+
+
+def _child_env() -> dict[str, str]:
+    """The environment without what MPI set up for this (singleton) process:
+    a child mpirun would take it for its own and fail without a word."""
+    return {k: v for k, v in os.environ.items()
+            if k in _MPI_SETTINGS or not k.startswith(("OMPI_", "PMIX_", "OPAL_", "PRTE_"))}
 
 
 def run_lmp(script: str, tmp_path: Path, *, np: int = 1, extra: list[str] | None = None,
@@ -61,7 +64,8 @@ def run_lmp(script: str, tmp_path: Path, *, np: int = 1, extra: list[str] | None
     cmd = ["lmp", "-in", str(deck), "-log", str(tmp_path / "log.lammps"), "-nocite"] + (extra or [])
     if np > 1:
         cmd = ["mpirun", "-np", str(np)] + cmd
-    proc = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    proc = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600,
+                          env=_child_env())
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
     return proc

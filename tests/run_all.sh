@@ -15,9 +15,12 @@ ctest_failed=$(sed -n 's/.*tests passed, \([0-9]*\) tests failed out of.*/\1/p' 
 pytest_log=$(mktemp)
 (cd "$ROOT" && python -m pytest tests analysis -q -p no:cacheprovider) 2>&1 | tee "$pytest_log"
 pytest_rc=${PIPESTATUS[0]}
-py_passed=$(grep -Eo '[0-9]+ passed' "$pytest_log" | tail -1 | cut -d' ' -f1)
-py_failed=$(grep -Eo '[0-9]+ (failed|error)' "$pytest_log" | awk '{s+=$1} END {print s+0}')
-py_skipped=$(grep -Eo '[0-9]+ skipped' "$pytest_log" | tail -1 | cut -d' ' -f1)
+# pytest's closing line, e.g. "3 failed, 52 passed, 1 skipped, 2 errors in 9.81s"
+closing=$(grep -E '^(=+ )?[0-9]+ [a-z]+.* in [0-9.]+s' "$pytest_log" | tail -1)
+count() { grep -Eo "[0-9]+ $1" <<<"$closing" | cut -d' ' -f1; }
+py_passed=$(count passed)
+py_failed=$(( $(count failed || echo 0) + $(count error || echo 0) ))
+py_skipped=$(count skipped)
 
 passed=$(( ${ctest_total:-0} - ${ctest_failed:-0} + ${py_passed:-0} ))
 failed=$(( ${ctest_failed:-0} + ${py_failed:-0} ))

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import new_lammps
+from lammps_helpers import new_lammps
 from luding_reference import Contact, Mode, Model, contact, restitution_and_duration
 
 RHO = 2000.0

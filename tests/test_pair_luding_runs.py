@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import new_lammps, run_lmp
+from lammps_helpers import new_lammps, run_lmp
 
 FULL = ("normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 "
         "rolling 20 5e-5 0.1 0.1 twisting 20 5e-5 0.1 0.1")
