@@ -118,6 +118,15 @@ def write_results(fits: Sequence[RunFits], out: Path, provenance: dict[str, Any]
     return [csv_path, md_path]
 
 
+def paper_crossing() -> float:
+    """Pressure where the seed's two Bauer branches meet (about 320)."""
+    from scipy.optimize import brentq
+
+    low = [PAPER_BAUER[n][0] for n in ("e0", "hs", "ns")]
+    high = [PAPER_BAUER[n][1] for n in ("e0", "hs", "ns")]
+    return float(brentq(lambda x: B.bauer(x, *low) - B.bauer(x, *high), 200.0, 500.0))
+
+
 def paper_rows(f: RunFits) -> list[dict[str, Any]]:
     """The seed's two-branch parameters and e(p) beside this run's fixed-window fit."""
     rows = []
@@ -134,7 +143,7 @@ def paper_rows(f: RunFits) -> list[dict[str, Any]]:
     pl = B.bauer(p, *(PAPER_BAUER[n][0] for n in ("e0", "hs", "ns")))
     ph = B.bauer(p, *(PAPER_BAUER[n][1] for n in ("e0", "hs", "ns")))
     # the paper's composite: low branch below the meeting point of its branches (about p = 320)
-    paper_e = np.where(p <= 320.0, pl, ph)
+    paper_e = np.where(p <= paper_crossing(), pl, ph)
     for i, pr in enumerate(FIXED_PRESSURES):
         rows.append({"quantity": f"e({pr:g})", "paper low": pl[i], "paper high": ph[i], "paper": paper_e[i],
                      "run data": f.e_data[i], "run fit": two.e_fixed[i] if two else None,
