@@ -147,3 +147,13 @@ def test_figures_and_compare(big_run: Path, run_dir: Path, tmp_path: Path, capsy
     assert "run_two_b" in out_text and (cmp_out / "ensembles.md").exists()
     assert "| e0 | mean" not in (cmp_out / "ensembles.md").read_text()
     assert "n_runs" in (cmp_out / "ensembles.md").read_text()
+
+
+def test_figures_skip_a_run_without_fit(run_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The small fixture log has no quasi-static points in [20, 200]: Fig. 3 is skipped (exit 1), the rest made."""
+    out = tmp_path / "figs"
+    code, _, err = run_cli(capsys, "figures", str(run_dir), "--out", str(out), *FAST)
+    assert code == 1 and "skipped fig3_bauer" in err and "window p in [20, 200]" in err
+    for stem in ("fig1_pdk_nu", "fig2_e_p_sweep", "fig4_gr"):
+        assert (out / f"{stem}.png").exists() and (out / f"{stem}.caption.md").exists()
+    assert not (out / "fig3_bauer.png").exists()

@@ -246,17 +246,24 @@ def cmd_figures(args: argparse.Namespace) -> int:
     prov = product_provenance([(r.name, r.prov) for r in runs], {"settings": _settings_dict(settings)})
     written = F.pressure_density(runs, out, prov)
     written += F.pore_number_sweep(runs, out, prov, settings.quasistatic, settings.ekep_max)
+    skipped = []
     for run in runs:
-        fits = fit_run(run, settings)
         stem = "fig3_bauer" if len(runs) == 1 else f"fig3_bauer_{run.name}"
-        written += F.bauer_branches(fits, out, product_provenance([(run.name, run.prov)],
-                                                                  {"settings": _settings_dict(settings)}), stem=stem)
+        try:
+            fits = fit_run(run, settings)
+        except AnalysisError as exc:  # one run without a fit must not cost the other figures
+            skipped.append(f"{stem}: {exc}")
+        else:
+            written += F.bauer_branches(fits, out, product_provenance([(run.name, run.prov)],
+                                                                      {"settings": _settings_dict(settings)}), stem=stem)
         if run.files.dumps and not args.no_gr:
             _, grs, _ = _structure(run, args.gr_steps, args.gr_count, 5.0, 200, 2)
             written += F.pair_correlations(grs, out, product_provenance([(run.name, run.prov)]),
                                            stem="fig4_gr" if len(runs) == 1 else f"fig4_gr_{run.name}")
     print("wrote " + ", ".join(p.name for p in written) + f" in {out}")
-    return 0
+    for note in skipped:
+        print(f"luding-analysis: skipped {note}", file=sys.stderr)
+    return 1 if skipped else 0
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
