@@ -56,6 +56,7 @@ class Result:
     f_hys: float
     f_n: float
     sliding: dict
+    energy: float
 
 
 def normal_force(m: Model, delta: float, a12: float, c: Contact) -> tuple[float, float]:
@@ -102,7 +103,8 @@ def contact(m: Model, c: Contact, xi_pos, xj_pos, vi, vj, wi, wj, ai, aj, dt) ->
     n = d / r
     delta = ai + aj - r
     a12 = ai * aj / (ai + aj)
-    f_hys, _ = normal_force(m, delta, a12, c)
+    f_hys, k2 = normal_force(m, delta, a12, c)
+    energy = f_hys**2 / (2 * k2)
     v_n = -np.dot(np.asarray(vi) - np.asarray(vj), n)
     f_n = f_hys + m.gamma_n * v_n
     force = f_n * n
@@ -121,12 +123,14 @@ def contact(m: Model, c: Contact, xi_pos, xj_pos, vi, vj, wi, wj, ai, aj, dt) ->
         force = force + f_t
         torque_i -= api * np.cross(n, f_t)
         torque_j -= apj * np.cross(n, f_t)
+        energy += 0.5 * m.slide.k * np.dot(c.xi_t, c.xi_t)
     if m.roll is not None:
         v_r = -apij * (np.cross(n, wi) - np.cross(n, wj))
         c.xi_r = _in_plane(c.xi_r, n)
         f_r, c.xi_r, sliding["roll"] = _stick_slip(m.roll, f_coulomb, v_r, c.xi_r, dt)
         torque_i += apij * np.cross(n, f_r)
         torque_j -= apij * np.cross(n, f_r)
+        energy += 0.5 * m.roll.k * np.dot(c.xi_r, c.xi_r)
     if m.twist is not None:
         v_o = apij * np.dot(n, wi - wj) * n
         # the torsion spring lies along n: turn it with n, keeping its length
@@ -134,7 +138,8 @@ def contact(m: Model, c: Contact, xi_pos, xj_pos, vi, vj, wi, wj, ai, aj, dt) ->
         f_o, c.xi_o, sliding["twist"] = _stick_slip(m.twist, f_coulomb, v_o, c.xi_o, dt)
         torque_i += apij * f_o
         torque_j -= apij * f_o
-    return Result(force, torque_i, torque_j, f_hys, f_n, sliding)
+        energy += 0.5 * m.twist.k * np.dot(c.xi_o, c.xi_o)
+    return Result(force, torque_i, torque_j, f_hys, f_n, sliding, energy)
 
 
 def restitution_and_duration(k: float, gamma: float, m12: float) -> tuple[float, float]:

@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
 
-from lammps_helpers import new_lammps
+from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR, LMP_TYPE_VECTOR
+from lammps_helpers import new_lammps, run_lmp
 from luding_reference import Contact, Mode, Model, contact, restitution_and_duration
 
 RHO = 2000.0
+VOLUME = 0.02**3  # the box of two_spheres()
 TABLE2 = Model(20, 100, 100, 0.05, 2e-4, Mode(20, 5e-5, 1, 1), Mode(20, 5e-5, 0.1, 0.1),
                Mode(20, 5e-5, 0.1, 0.1))
 
@@ -39,16 +42,23 @@ def two_spheres(model: Model, a1: float, a2: float, x2: float, dt: float, extra:
         pair_style luding
         {model.pair_coeff()}
         timestep {dt}
+        thermo 1
+        thermo_modify norm no
         {extra}
     """)
     return lmp
 
 
 def state(lmp):
-    """Positions, velocities, angular velocities, forces and torques of both atoms."""
+    """Positions, velocities, angular velocities, forces and torques of both atoms,
+    the pair energy and the virial."""
     get = lmp.numpy.extract_atom
     order = np.argsort(get("id"))
-    return {name: np.array(get(name)[order], dtype=float) for name in ("x", "v", "omega", "f", "torque")}
+    s = {name: np.array(get(name)[order], dtype=float)
+         for name in ("x", "v", "omega", "f", "torque", "rmass")}
+    s["energy"] = lmp.extract_compute("thermo_pe", LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR)
+    s["virial"] = np.array(lmp.extract_compute("thermo_press", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)[:3])
+    return s
 
 
 def replay(model: Model, lmp, steps: int, a1: float, a2: float, dt: float, segments):
@@ -76,6 +86,10 @@ def replay(model: Model, lmp, steps: int, a1: float, a2: float, dt: float, segme
             tscale = max(np.abs(r.torque_i).max(), np.abs(r.torque_j).max(), 1e-300)
             worst = max(worst, np.abs(s["torque"][0] - r.torque_i).max() / tscale,
                         np.abs(s["torque"][1] - r.torque_j).max() / tscale)
+            # E_p is the elastic energy; the pressure is (sum m v v + f l) / V
+            worst = max(worst, abs(s["energy"] - r.energy) / max(r.energy, 1e-300))
+            virial = (r.force_i * d + (s["rmass"][:, None] * s["v"] ** 2).sum(axis=0)) / VOLUME
+            worst = max(worst, np.abs(s["virial"] - virial).max() / max(np.abs(virial).max(), 1e-300))
             records.append((np.linalg.norm(d), r, s))
     return worst, records
 
@@ -197,3 +211,97 @@ def test_all_modes_against_reference():
     assert worst < 1e-9
     slipped = {k for _, r, _ in records for k, v in r.sliding.items() if v}
     assert {"slide", "roll", "twist"} <= slipped, slipped
+
+
+# ----------------------------------------------------------------- objectivity
+
+@pytest.mark.parametrize("axis", ["0 0 1", "1 0 0"])
+def test_rigid_rotation_keeps_the_springs(axis):
+    """Load all three springs (stick), then turn the touching pair rigidly: about
+    an axis in the tangent plane (z) and about the contact normal (x).  No
+    spring may grow or shrink; the sliding spring turns with the pair (about z).
+    The model's projection does not turn springs about n itself: only their
+    lengths are checked there."""
+    a, dt, steps = 5e-4, 2e-6, 100
+    dstar = 100 / 80 * 0.05 * 2 * (a / 2)
+    lmp = two_spheres(TABLE2, a, a, 2 * a, dt)
+    x2 = 2 * a - 0.5 * dstar
+    lmp.commands_string("""
+        compute pl all pair/local p4 p5 p6
+        compute springs all reduce max c_pl[1] c_pl[2] c_pl[3] inputs local
+        thermo_style custom step pe press c_springs[1] c_springs[2] c_springs[3]""")
+    segments = [move(f"linear {-0.5 * dstar / (steps * dt)} 0 0", first=True),
+                move(f"rotate {x2} 0 0 0.3 0.2 1 0.5")]  # small spins: all springs stick
+    worst, records = replay(TABLE2, lmp, steps // 10, a, a, dt, segments[:1] * 10 + segments[1:])
+    assert worst < 1e-9 and not any(any(r.sliding.values()) for _, r, _ in records)
+    springs = lambda: np.array(lmp.extract_compute("springs", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)[:3])
+    lmp.commands_list(move("linear 0 0 0") + ["set group two omega 0 0 0"])
+    lmp.command("run 0 post no")  # springs at rest: single() gives k |xi|
+    before = springs()
+    assert np.all(before > 0)
+    f_before = state(lmp)["f"][0]
+    f_t_before = f_before - np.array([f_before[0], 0, 0])  # n is along x
+    lmp.commands_list(["unfix move", f"fix turn all move rotate {a - 0.25 * dstar} 0 0 {axis} 2e-3"])
+    quarter = int(round(2e-3 / 4 / dt))
+    lmp.command(f"run {quarter} post no")
+    after = springs()
+    np.testing.assert_allclose(after, before, rtol=1e-10)
+    if axis == "0 0 1":  # a quarter turn about z takes the pair's frame with it
+        s = state(lmp)
+        n = (s["x"][0] - s["x"][1]) / np.linalg.norm(s["x"][0] - s["x"][1])
+        f_t = s["f"][0] - np.dot(s["f"][0], n) * n
+        turned = np.array([-f_t_before[1], f_t_before[0], f_t_before[2]])
+        # projecting and rescaling turns the spring with the pair to first order in
+        # the turn per step (6e-3 rad here); an unturned spring would be off by 100%
+        np.testing.assert_allclose(f_t, turned, atol=1e-2 * np.linalg.norm(f_t_before))
+    lmp.close()
+
+
+# ------------------------------------------------------------- time-step guard
+
+GUARD = """
+units lj
+atom_style sphere
+comm_modify vel yes
+region box block 0 0.01 0 0.01 0 0.01
+create_box 1 box
+create_atoms 1 single 0.004 0.005 0.005
+create_atoms 1 single {x2} 0.005 0.005
+set atom * diameter 1e-3
+set atom * density 2000
+neighbor 1e-4 bin
+pair_style luding
+pair_coeff * * {coeff}
+fix 1 all nve/sphere
+timestep {dt}
+run 10
+"""
+
+
+@pytest.mark.parametrize("coeff, dt, message", [
+    # normal: omega0 = sqrt(k2 (2/m)) = 13817, stable below 2/omega0 = 1.447e-4
+    ("normal 20 100 100 0.05 0", 1.5e-4, "ERROR: .*unstable: normal mode of types 1 1 .*stable below dt = 0.0001447"),
+    ("normal 20 100 100 0.05 0", 3e-5, "WARNING: Pair luding: timestep 3e-05 is large: normal mode"),
+    # sliding sees 3.5 (2/m), rolling and torsion 2.5 (2/m)
+    ("normal 20 100 0 0.05 0 tangential 1000 0 1 1", 2.5e-5, "ERROR: .*unstable: tangential mode .*stable below dt = 2.446e-05"),
+    ("normal 20 100 0 0.05 0 rolling 1000 0 1 1", 2.9e-5, "ERROR: .*unstable: rolling mode .*stable below dt = 2.894e-05"),
+    ("normal 20 100 0 0.05 0 twisting 1000 0 1 1", 2.9e-5, "ERROR: .*unstable: twisting mode .*stable below dt = 2.894e-05"),
+    # strong damping: zeta = 6.9, stable below 2 (sqrt(1 + zeta^2) - zeta) / omega0
+    ("normal 20 100 100 0.05 0.1", 1.1e-5, "ERROR: .*unstable: normal mode .*damping ratio 6.91"),
+    ("normal 20 100 100 0.05 0.1", 2e-6, "WARNING: Pair luding: normal mode of types 1 1 is overdamped"),
+])
+def test_time_step_guard(tmp_path, coeff, dt, message):
+    proc = run_lmp(GUARD.format(coeff=coeff, dt=dt, x2=0.005), tmp_path, check=False)
+    assert re.search(message, proc.stdout), proc.stdout[-2000:]
+
+
+def test_guard_is_quiet_on_table2(tmp_path):
+    coeff = TABLE2.pair_coeff().replace("pair_coeff * * ", "")
+    proc = run_lmp(GUARD.format(coeff=coeff, dt=2e-6, x2=0.005), tmp_path)
+    assert "WARNING" not in proc.stdout
+
+
+def test_deep_overlap_is_reported(tmp_path):
+    proc = run_lmp(GUARD.format(coeff="normal 20 100 100 0.05 2e-4", dt=2e-7, x2=0.0044), tmp_path)
+    assert re.search(r"WARNING: Pair luding: \d+ contact evaluations had an overlap larger than "
+                     r"the smaller radius \(worst overlap 1.2 radii\)", proc.stdout), proc.stdout
