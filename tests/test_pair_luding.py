@@ -18,7 +18,8 @@ TABLE2 = Model(20, 100, 100, 0.05, 2e-4, Mode(20, 5e-5, 1, 1), Mode(20, 5e-5, 0.
                Mode(20, 5e-5, 0.1, 0.1))
 
 
-def two_spheres(model: Model, a1: float, a2: float, x2: float, dt: float, extra: str = ""):
+def two_spheres(model: Model, a1: float, a2: float, x2: float, dt: float, extra: str = "",
+                pair: str = ""):
     """Sphere 1 at the origin, sphere 2 on the +x axis; neither is integrated
     unless `extra` adds a fix."""
     lmp = new_lammps()
@@ -39,8 +40,8 @@ def two_spheres(model: Model, a1: float, a2: float, x2: float, dt: float, extra:
         group two id 2
         neighbor {0.5 * min(a1, a2)} bin
         neigh_modify delay 0 every 1 check yes
-        pair_style luding
-        {model.pair_coeff()}
+        {pair or "pair_style luding"}
+        {"" if pair else model.pair_coeff()}
         timestep {dt}
         thermo 1
         thermo_modify norm no
@@ -305,3 +306,34 @@ def test_deep_overlap_is_reported(tmp_path):
     proc = run_lmp(GUARD.format(coeff="normal 20 100 100 0.05 2e-4", dt=2e-7, x2=0.0044), tmp_path)
     assert re.search(r"WARNING: Pair luding: \d+ contact evaluations had an overlap larger than "
                      r"the smaller radius \(worst overlap 1.2 radii\)", proc.stdout), proc.stdout
+
+
+def test_sliding_matches_granular_linear_history_one_step_later():
+    """granular linear_history adds v_t dt to the spring before it takes the force,
+    the model page after: in a steady tangential ramp granular's force at step n
+    is ours at step n + 1.  Slip forces (mu f_n) agree at the same step."""
+    a, dt, steps, mu = 5e-4, 1e-6, 150, 0.1
+    dstar = 100 / 80 * 0.05 * 2 * (a / 2)
+    x2 = 2 * a - 0.5 * dstar
+    model = Model(100, 100, 0, 0.05, 2e-4, slide=Mode(20, 5e-5, mu, mu))
+    granular = ("pair_style granular\npair_coeff * * hooke 100 2e-4 tangential linear_history "
+                f"20 0.25 {mu} damping velocity")
+    tangential = []
+    for pair in ("", granular):
+        lmp = two_spheres(model, a, a, x2, dt, pair=pair)
+        lmp.commands_list(move("linear 0 0 0.1", first=True))
+        f = []
+        for step in range(steps):
+            lmp.command("run 1 post no" if step == 0 else "run 1 pre no post no")
+            s = state(lmp)
+            n = (s["x"][0] - s["x"][1]) / np.linalg.norm(s["x"][0] - s["x"][1])
+            f.append(np.linalg.norm(s["f"][0] - np.dot(s["f"][0], n) * n))
+        lmp.close()
+        tangential.append(np.array(f))
+    ours, theirs = tangential
+    slipping = ours > 0.999 * ours.max()
+    assert 20 < np.argmax(slipping) < steps - 20  # sticks, then slides
+    stick = ~slipping[1:]
+    # the contact turns by 1e-2 rad: the two codes rotate their springs alike to 1e-4
+    np.testing.assert_allclose(theirs[:-1][stick], ours[1:][stick], rtol=5e-4)
+    np.testing.assert_allclose(theirs[slipping], ours[slipping], rtol=1e-6)
