@@ -99,8 +99,8 @@ FixGrow::FixGrow(LAMMPS *lmp, int narg, char **arg) :
   const AtomVec *avec = atom->avec;
   if (!has_field(avec->fields_comm, "radius") || !has_field(avec->fields_comm, "rmass") ||
       !has_field(avec->fields_comm_vel, "radius") || !has_field(avec->fields_comm_vel, "rmass"))
-    error->all(FLERR, "Fix grow changes atom radii but the atom style does not communicate them "
-               "every step: use atom_style sphere 1 (dynamic radii)");
+    error->all(FLERR, "Fix grow requires atom_style sphere 1: only with dynamic radii does LAMMPS "
+               "send the new radii and masses to the ghost atoms every step");
   if (domain->dimension != 3)
     error->all(FLERR, "Fix grow requires a 3d simulation (it grows spheres)");
   if (target > 0.0 && !(domain->xperiodic && domain->yperiodic && domain->zperiodic))
@@ -518,9 +518,9 @@ void FixGrow::record_build()
   const double allowed = neighbor->cutneighmax - neighbor->skin;
   const double needed = amax_build + std::max(amax_build, aother);
   if (needed > allowed * (1.0 + CUTOFF_SLACK))
-    error->all(FLERR, "Fix grow {}: particles grew to radius {:.6g}, beyond what the pair cutoff "
-               "{:.6g} allows (contacts would be missed); give numax so that the pair style can "
-               "size its cutoff for the final radius", id, amax_build, allowed);
+    error->all(FLERR, "Fix grow: radius {:.6g} is beyond the pair cutoff ({:.6g} for a pair), "
+               "contacts would be missed; give numax so that the pair style sizes its cutoff for "
+               "the final radius", amax_build, allowed);
 }
 
 /* ----------------------------------------------------------------------

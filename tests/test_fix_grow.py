@@ -1,0 +1,343 @@
+"""fix grow: closed forms, exact stops, neighbor safety, ghosts, restarts, errors."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+from grow_helpers import brute_force_contacts, gas_scene, read_dump, read_local_dump
+from lammps_helpers import ROOT, _child_env, new_lammps, run_lmp
+
+TIGHT = 1e-12
+ELASTIC = "pair_style luding\npair_coeff * * normal 100 100 0 0.05 0"
+
+
+def atoms(lmp) -> dict[str, np.ndarray]:
+    """Owned atoms sorted by tag."""
+    n = lmp.extract_setting("nlocal")
+    tag = np.array(lmp.numpy.extract_atom("id", nelem=n))
+    order = np.argsort(tag)
+    out = {"id": tag[order]}
+    for name in ("radius", "rmass"):
+        out[name] = np.array(lmp.numpy.extract_atom(name, nelem=n))[order]
+    x = np.array(lmp.numpy.extract_atom("x", nelem=n))
+    out["x"] = x[order]
+    return out
+
+
+def box_volume(lmp) -> float:
+    lo, hi = lmp.extract_box()[:2]
+    return float(np.prod(np.array(hi) - np.array(lo)))
+
+
+def nu_of(lmp) -> float:
+    a = atoms(lmp)["radius"]
+    return float(np.sum(4.0 / 3.0 * np.pi * a ** 3) / box_volume(lmp))
+
+
+def relerr(a, b) -> float:
+    return float(np.max(np.abs(np.asarray(a) / np.asarray(b) - 1.0)))
+
+
+def vec(lmp, fix: str, i: int) -> float:
+    return lmp.extract_fix(fix, 0, 1, i)
+
+
+def steps_to(nu_target: float, nu0: float, rate: float, dt: float, every: int = 1) -> int:
+    """Growth events needed to reach nu_target, times every."""
+    return every * math.ceil(math.log(nu_target / nu0) / (3 * rate * dt * every))
+
+
+# ---------------------------------------------------------------- closed forms
+
+@pytest.mark.parametrize("every", [1, 3])
+def test_closed_form_growth_dilute_gas(lmp, every):
+    lmp.commands_string(gas_scene(vel=1e-9))
+    lmp.command(f"fix g all grow 0.5 every {every}")
+    lmp.command("run 0")
+    a0, nu0 = atoms(lmp), nu_of(lmp)
+    rho = a0["rmass"] / (4.0 / 3.0 * np.pi * a0["radius"] ** 3)
+    assert len(set(np.round(rho))) == 2  # two materials: each keeps its own density
+    steps = 3000
+    lmp.command(f"run {steps}")
+    t = steps * 1e-4
+    a = atoms(lmp)
+    assert relerr(a["radius"], a0["radius"] * np.exp(0.5 * t)) < TIGHT
+    assert relerr(a["rmass"], a0["rmass"] * np.exp(1.5 * t)) < TIGHT
+    assert relerr(a["rmass"] / (4.0 / 3.0 * np.pi * a["radius"] ** 3), rho) < TIGHT
+    assert abs(nu_of(lmp) / (nu0 * np.exp(1.5 * t)) - 1) < TIGHT
+    assert abs(vec(lmp, "g", 0) / nu_of(lmp) - 1) < TIGHT
+    assert abs(vec(lmp, "g", 1) - (1 / nu_of(lmp) - 1)) < TIGHT * vec(lmp, "g", 1)
+    assert abs(vec(lmp, "g", 2) / (2 * a["radius"].mean()) - 1) < TIGHT
+    assert vec(lmp, "g", 3) == 1.0
+
+
+def test_stops_exactly_at_numax(lmp):
+    lmp.commands_string(gas_scene(vel=1e-9))
+    lmp.command("run 0")
+    nu0 = nu_of(lmp)
+    numax = 2.7 * nu0
+    k = steps_to(numax, nu0, 0.5, 1e-4)
+    lmp.command(f"fix g all grow 0.5 numax {numax!r}")
+    lmp.command(f"run {k - 1}")
+    assert vec(lmp, "g", 3) == 1.0 and nu_of(lmp) < numax
+    lmp.command("run 1")
+    assert vec(lmp, "g", 3) == 0.0
+    assert abs(nu_of(lmp) / numax - 1) < TIGHT
+    assert abs(vec(lmp, "g", 0) / numax - 1) < TIGHT
+    before = atoms(lmp)
+    lmp.command("run 200")
+    after = atoms(lmp)
+    assert np.array_equal(before["radius"], after["radius"])
+    assert np.array_equal(before["rmass"], after["rmass"])
+
+
+def test_unloads_exactly_to_numin(lmp):
+    lmp.commands_string(gas_scene(vel=1e-9))
+    lmp.command("run 0")
+    nu0 = nu_of(lmp)
+    numin = nu0 / 1.9
+    k = steps_to(numin, nu0, -0.5, 1e-4)
+    lmp.command(f"fix g all grow -0.5 numin {numin!r}")
+    lmp.command(f"run {k - 1}")
+    assert vec(lmp, "g", 3) == 1.0 and nu_of(lmp) > numin
+    lmp.command("run 5")
+    assert vec(lmp, "g", 3) == 0.0
+    assert abs(nu_of(lmp) / numin - 1) < TIGHT
+
+
+def test_run_start_stop_matches_one_run():
+    results = []
+    for runs in (["run 3000"], ["run 1000 start 0 stop 3000"] * 3, ["run 1500 pre no post no"] * 2):
+        lmp = new_lammps()
+        lmp.commands_string(gas_scene(vel=1e-8))
+        lmp.command("fix g all grow 0.5")
+        for r in runs:
+            lmp.command(r)
+        results.append(atoms(lmp))
+        lmp.close()
+    for r in results[1:]:
+        assert relerr(r["radius"], results[0]["radius"]) < TIGHT
+        assert relerr(r["rmass"], results[0]["rmass"]) < TIGHT
+
+
+def test_restart_keeps_densities_and_state(tmp_path):
+    restart = tmp_path / "grow.restart"
+    ref = new_lammps()
+    ref.commands_string(gas_scene(vel=1e-8))
+    ref.command("fix g all grow 0.5")
+    ref.command("run 2000")
+    ref.command(f"write_restart {restart}")
+    ref.command("run 1000")
+    expected = atoms(ref)
+    ref.close()
+
+    lmp = new_lammps()
+    lmp.command(f"read_restart {restart}")
+    lmp.command("neighbor 2e-4 bin")
+    lmp.command("timestep 1e-4")
+    # a changed density must not matter: the fix takes its own from the restart
+    lmp.command("set group all density 1000")
+    lmp.command("fix nve all nve/sphere")
+    lmp.command("fix g all grow 0.5")
+    lmp.command("run 1000")
+    got = atoms(lmp)
+    lmp.close()
+    assert np.array_equal(got["id"], expected["id"])
+    assert relerr(got["radius"], expected["radius"]) < TIGHT
+    assert relerr(got["rmass"], expected["rmass"]) < TIGHT
+
+
+def test_restart_after_numax_stays_stopped(tmp_path):
+    restart = tmp_path / "stopped.restart"
+    lmp = new_lammps()
+    lmp.commands_string(gas_scene(vel=1e-9))
+    lmp.command("run 0")
+    numax = 1.5 * nu_of(lmp)
+    lmp.command(f"fix g all grow 0.5 numax {numax!r}")
+    lmp.command("run 4000")
+    assert vec(lmp, "g", 3) == 0.0
+    before = atoms(lmp)
+    lmp.command(f"write_restart {restart}")
+    lmp.close()
+    lmp = new_lammps()
+    lmp.command(f"read_restart {restart}")
+    lmp.command("neighbor 2e-4 bin")
+    lmp.command("fix nve all nve/sphere")
+    lmp.command(f"fix g all grow 0.5 numax {numax!r}")
+    lmp.command("run 500")
+    assert vec(lmp, "g", 3) == 0.0
+    assert relerr(atoms(lmp)["radius"], before["radius"]) < 1e-15
+    lmp.close()
+
+
+def test_extract_radius_sizes_the_pair_cutoff(tmp_path):
+    """With numax the pair cutoff covers the final radius (fix grow's
+    extract("radius")): growth by 7x in volume runs without the fix's cutoff
+    error, and the neighbor cutoff is 2 a_final + skin."""
+    nu0 = 64 * 4 / 3 * math.pi * 1.5e-3 ** 3 / 0.04 ** 3
+    deck = gas_scene(n_side=4, spacing=0.01, radius=1.5e-3, pair=ELASTIC, polydisperse=False) + textwrap.dedent(f"""
+        fix g all grow 5 numax {7 * nu0!r}
+        thermo_style custom step f_g[1] f_g[4]
+        run {steps_to(7 * nu0, nu0, 5, 1e-4) + 2}
+        print "FINAL $(f_g[1]:%.17g) $(f_g[4]) {7 * nu0!r}"
+        """)
+    run_lmp(deck, tmp_path)
+    log = (tmp_path / "log.lammps").read_text()
+    cutoffs = [float(line.split("=")[1]) for line in log.splitlines() if "master list distance cutoff" in line]
+    a_final = 1.5e-3 * 7 ** (1 / 3)
+    assert cutoffs == [pytest.approx(2 * a_final + 2e-4, rel=1e-7)]  # the log prints 8 digits
+    final = [line.split()[1:] for line in log.splitlines() if line.startswith("FINAL")][-1]
+    assert float(final[0]) == pytest.approx(float(final[2]), rel=1e-12) and float(final[1]) == 0.0
+
+
+def test_outgrowing_the_cutoff_without_numax_is_an_error(lmp):
+    lmp.commands_string(gas_scene(n_side=4, spacing=0.01, radius=1.5e-3, pair=ELASTIC))
+    lmp.command("fix g all grow 5")
+    with pytest.raises(Exception, match="is beyond the pair cutoff"):
+        lmp.command("run 3000")
+
+
+# ---------------------------------------------------------------- neighbor safety
+
+SAFETY_DECK = """
+{scene}
+neigh_modify delay 0 every 1000 check no
+fix g all grow 10 numax {numax}
+compute pl all pair/local p1
+dump atoms all custom 100 atoms.dump id x y z radius
+dump_modify atoms format float %.17g sort id
+dump contacts all local 100 contacts.dump c_pl
+dump_modify contacts format float %.17g
+thermo 500
+run {steps}
+"""
+
+
+def safety_run(tmp_path, np_):
+    scene = gas_scene(n_side=6, spacing=0.01, radius=2.5e-3, pair=ELASTIC, vel=2e-7)
+    scene = scene.replace("timestep 1e-4", "timestep 2e-5")
+    nu0 = 216 * 4 / 3 * math.pi * (2.5e-3) ** 3 / 0.06 ** 3  # about; radii are random
+    # numax is not reached: the whole run grows (once growth has stopped, motion
+    # alone is the user's business again, as with any `check no` run)
+    proc = run_lmp(SAFETY_DECK.format(scene=scene, numax=0.6, steps=3000), tmp_path, np=np_)
+    frames = read_dump(tmp_path / "atoms.dump")
+    contacts = read_local_dump(tmp_path / "contacts.dump")
+    counts = []
+    for fr in frames:
+        x = np.stack([fr["x"], fr["y"], fr["z"]], axis=1)
+        brute = brute_force_contacts(x, fr["radius"], fr["box"])
+        listed = int(np.count_nonzero(contacts[fr["step"]][:, 0] > 0))
+        counts.append((fr["step"], brute, listed))
+    builds = int((tmp_path / "log.lammps").read_text().split("Neighbor list builds =")[1].split()[0])
+    assert nu0 > 0 and proc.returncode == 0
+    return counts, builds
+
+
+@pytest.mark.parametrize("np_", [1, 2])
+def test_no_contact_missed_with_lazy_neighbor_lists(tmp_path, np_):
+    counts, builds = safety_run(tmp_path, np_)
+    missed = [(s, b, l) for s, b, l in counts if b != l]
+    assert not missed, f"contacts missed (step, brute force, pair list): {missed}"
+    # the scene must really form new contacts, and the fix must not just rebuild every step
+    assert counts[-1][1] > 100 and counts[0][1] < counts[-1][1] / 5
+    assert 5 < builds < 1000
+
+
+# ---------------------------------------------------------------- ghosts under MPI
+
+GHOST_SCRIPT = """
+import json, sys
+sys.path.insert(0, {tests!r})
+import numpy as np
+from lammps_helpers import new_lammps
+from grow_helpers import gas_scene
+lmp = new_lammps()
+scene = gas_scene(n_side=6, spacing=0.01, radius=2.5e-3, pair={pair!r}, vel=2e-7)
+lmp.commands_string(scene.replace("timestep 1e-4", "timestep 2e-5"))
+lmp.command("fix g all grow 10 numax 0.3")
+lmp.command("run 777")
+me = lmp.extract_setting("world_rank")
+n = lmp.extract_setting("nlocal") + lmp.extract_setting("nghost")
+nlocal = lmp.extract_setting("nlocal")
+tag = np.array(lmp.numpy.extract_atom("id", nelem=n)).tolist()
+rad = np.array(lmp.numpy.extract_atom("radius", nelem=n)).tolist()
+mass = np.array(lmp.numpy.extract_atom("rmass", nelem=n)).tolist()
+with open("rank%d.json" % me, "w") as fh:
+    json.dump(dict(nlocal=nlocal, tag=tag, radius=rad, rmass=mass), fh)
+lmp.close()
+lmp.finalize()  # MPI_Finalize: mpirun calls an exit without it abnormal
+"""
+
+
+def test_ghost_radii_and_masses_follow_their_owners_under_mpi(tmp_path):
+    script = tmp_path / "ghosts.py"
+    script.write_text(GHOST_SCRIPT.format(tests=str(ROOT / "tests"), pair=ELASTIC))
+    proc = subprocess.run(["mpirun", "-np", "2", sys.executable, str(script)], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=300, env=_child_env())
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    ranks = [json.loads((tmp_path / f"rank{r}.json").read_text()) for r in range(2)]
+    owner = {}
+    for d in ranks:
+        for i in range(d["nlocal"]):
+            owner[d["tag"][i]] = (d["radius"][i], d["rmass"][i])
+    assert len(owner) == 216
+    nghost = 0
+    for d in ranks:
+        for i in range(d["nlocal"], len(d["tag"])):
+            nghost += 1
+            assert (d["radius"][i], d["rmass"][i]) == owner[d["tag"][i]], f"ghost of atom {d['tag'][i]}"
+    assert nghost > 100
+    start = 2.5e-3 * 0.6  # smallest possible start radius: everything grew
+    assert min(r for r, _ in owner.values()) > start
+
+
+# ---------------------------------------------------------------- errors
+
+ERRORS = [
+    ("fix g all grow 0", "RATE must be nonzero"),
+    ("fix g all grow 0.0 numax 0.5", "RATE must be nonzero"),
+    ("fix g all grow 0.2 numax 1.2", "numax 1.2 must lie in \\(0, 1\\)"),
+    ("fix g all grow 0.2 numax 0", "numax 0 must lie in \\(0, 1\\)"),
+    ("fix g all grow -0.2 numin 1", "numin 1 must lie in \\(0, 1\\)"),
+    ("fix g all grow -0.2 numax 0.5", "numax needs a positive RATE"),
+    ("fix g all grow 0.2 numin 0.5", "numin needs a negative RATE"),
+    ("fix g all grow 0.2 numax 0.5 numin 0.1", "not both"),
+    ("fix g all grow 0.2 every 0", "every 0 must be a positive integer"),
+    ("fix g all grow 0.2 speed 3", "unknown keyword speed"),
+    ("fix g all grow 0.2 numax", "Illegal fix grow numax command: missing argument"),
+]
+
+
+@pytest.mark.parametrize("command,message", ERRORS)
+def test_bad_arguments(lmp, command, message):
+    lmp.commands_string(gas_scene())
+    with pytest.raises(Exception, match=message):
+        lmp.command(command)
+
+
+def test_atom_style_without_radius(lmp):
+    lmp.commands_string("units lj\natom_style atomic\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n")
+    with pytest.raises(Exception, match="requires atom attributes radius and rmass"):
+        lmp.command("fix g all grow 0.2")
+
+
+def test_static_radius_atom_style(lmp):
+    lmp.commands_string(gas_scene(dynamic=False))
+    with pytest.raises(Exception, match="requires atom_style sphere 1"):
+        lmp.command("fix g all grow 0.2 numax 0.5")
+
+
+def test_non_periodic_box_with_target(lmp):
+    scene = gas_scene().replace("boundary p p p", "boundary p p f")
+    lmp.commands_string(scene)
+    with pytest.raises(Exception, match="requires a periodic box in x, y and z: the volume"):
+        lmp.command("fix g all grow 0.2 numax 0.5")
+    # without a target nu is not needed: growth in a walled box is allowed
+    lmp.command("fix g all grow 0.2")
