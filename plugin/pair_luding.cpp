@@ -383,11 +383,15 @@ void PairLuding::check_timestep()
       }
     }
   if (worst.empty()) return;
-  if (worst_ratio >= 1.0)
+  // only a run that integrates is stopped (run 0 and minimize merely evaluate)
+  const bool integrates = (update->whichflag == 1) && (update->nsteps > 0);
+  if (worst_ratio >= 1.0 && integrates)
     error->all(FLERR, "Pair luding: timestep {} makes the integration unstable: {}", dt, worst);
 
   std::string message;
-  if (dt > PERIOD_FRACTION_WARN * shortest_period || worst_ratio > 0.5)
+  if (worst_ratio >= 1.0)
+    message = fmt::format("Pair luding: timestep {} would make the integration unstable: {}", dt, worst);
+  else if (dt > PERIOD_FRACTION_WARN * shortest_period || worst_ratio > 0.5)
     message = fmt::format("Pair luding: timestep {} is large: {}; use dt below {:.4g} "
                           "(1/20 of the period)", dt, worst, PERIOD_FRACTION_WARN * shortest_period);
   if (!overdamped.empty()) message += (message.empty() ? "Pair luding: " : "; ") + overdamped;

@@ -337,3 +337,10 @@ def test_sliding_matches_granular_linear_history_one_step_later():
     # the contact turns by 1e-2 rad: the two codes rotate their springs alike to 1e-4
     np.testing.assert_allclose(theirs[:-1][stick], ours[1:][stick], rtol=5e-4)
     np.testing.assert_allclose(theirs[slipping], ours[slipping], rtol=1e-6)
+
+
+def test_guard_only_warns_when_nothing_is_integrated(tmp_path):
+    """run 0 evaluates forces without integrating: an unstable step is reported, not fatal."""
+    deck = GUARD.format(coeff="normal 20 100 100 0.05 0", dt=1.5e-4, x2=0.005).replace("run 10", "run 0")
+    proc = run_lmp(deck, tmp_path)
+    assert "WARNING: Pair luding: timestep 0.00015 would make the integration unstable" in proc.stdout

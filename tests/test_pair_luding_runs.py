@@ -38,8 +38,10 @@ pair_style   {pair}
 pair_coeff   * * {coeff}
 fix          integrate all nve/sphere
 timestep     2e-6
-thermo_style custom step pe press
-thermo_modify format float %.15g
+compute      contacts all contact/atom
+compute      ncontact all reduce sum c_contacts
+thermo_style custom step pe press c_ncontact
+thermo_modify norm no format float %.15g
 thermo       {every}
 """
 
@@ -92,6 +94,7 @@ def test_mpi_and_newton_agree(serial_reference, tmp_path, np_, newton):
     # forces and torques, each against its own scale: equal up to summation order
     assert np.all(np.abs(f1 - f0).max(axis=0) < 1e-11 * np.abs(f0).max(axis=0))
     assert thermo0[-1][1] > 0 and thermo0[-1][2] > 1000  # a dense, loaded state
+    assert thermo1[-1][3] == thermo0[-1][3] > 5 * 512  # contacts (2 per contact), C > 5
     np.testing.assert_allclose(thermo1[-1][1:3], thermo0[-1][1:3], rtol=1e-8)
 
 
@@ -122,8 +125,10 @@ neigh_modify delay 0 every 1 check yes
 comm_modify  vel yes
 fix          integrate all nve/sphere
 timestep     2e-6
-thermo_style custom step pe press
-thermo_modify format float %.15g
+compute      contacts all contact/atom
+compute      ncontact all reduce sum c_contacts
+thermo_style custom step pe press c_ncontact
+thermo_modify norm no format float %.15g
 thermo       100
 run 500
 write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g
@@ -166,7 +171,7 @@ pair_style luding {style_args}
 pair_coeff * * {coeff}
 fix 1 all nve/sphere
 timestep {dt}
-run 0
+run 1
 """
 
 BAD = [
