@@ -30,7 +30,10 @@ set(LUDING_SOURCES ludingplugin.cpp pair_luding.cpp fix_grow.cpp)
 add_library(ludingplugin MODULE ${LUDING_SOURCES})
 target_link_libraries(ludingplugin PRIVATE LAMMPS::headers)
 target_compile_options(ludingplugin PRIVATE -Wall -Wextra)
-set_target_properties(ludingplugin PROPERTIES PREFIX "" SUFFIX ".so")
+# only lammpsplugin_init is exported: calls inside the plugin bind locally
+# (no PLT), which lets the compiler inline the contact kernel
+set_target_properties(ludingplugin PROPERTIES PREFIX "" SUFFIX ".so"
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 if(LUDING_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -124,7 +124,11 @@ namespace Luding {
   // Forces and torques of one contact in touch (rsq < (radi+radj)^2).
   // f: force on i (j gets -f); ti, tj: torques on i and j.
   // history holds delta_max and the springs; it is advanced in place.
-  template <int MODES>
+  // what a caller needs besides forces and torques: nothing (plain steps), the
+  // energy (tally steps), or the whole report (single())
+  enum Output { FORCES = 0, ENERGY = 1, REPORT = 2 };
+
+  template <int MODES, int OUTPUT>
   inline void contact(const Coeffs &c, const Pair &p, double *history, double dt, double *f,
                       double *ti, double *tj, Report &out)
   {
@@ -142,26 +146,31 @@ namespace Luding {
     for (int d = 0; d < 3; d++) f[d] = fn * n[d];
 
     out.delta = delta;
-    out.delta_max = history[0];
-    out.fn = fn;
-    out.ft = out.fr = out.fo = 0.0;
-    out.energy = 0.5 * f_hys * f_hys / k2;
     out.sliding = 0;
+    if constexpr (OUTPUT >= ENERGY) out.energy = 0.5 * f_hys * f_hys / k2;
+    if constexpr (OUTPUT == REPORT) {
+      out.delta_max = history[0];
+      out.fn = fn;
+      out.ft = out.fr = out.fo = 0.0;
+    }
     for (int d = 0; d < 3; d++) ti[d] = tj[d] = 0.0;
     if constexpr (MODES == 0) return;
 
     // the adhesive part does not reduce friction
-    const double f_coulomb = std::fmax(0.0, fn + c.kc * delta + c.f0);
+    const double f_normal = fn + c.kc * delta + c.f0;
+    const double f_coulomb = (f_normal > 0.0) ? f_normal : 0.0;
     const double ai = p.radi - 0.5 * delta, aj = p.radj - 0.5 * delta;
     const double aij = 2.0 * ai * aj / (ai + aj);
     double t[3];
 
     if constexpr ((MODES & SLIDE) != 0) {
       double *xi = history + slide_slot(MODES);
-      double nxwi[3], nxwj[3], vt[3], ft[3];
-      cross3(n, p.wi, nxwi);
-      cross3(n, p.wj, nxwj);
-      for (int d = 0; d < 3; d++) vt[d] = vrel[d] - vrel_n * n[d] + ai * nxwi[d] + aj * nxwj[d];
+      // a'_i n x w_i + a'_j n x w_j = n x (a'_i w_i + a'_j w_j)
+      const double w[3] = {ai * p.wi[0] + aj * p.wj[0], ai * p.wi[1] + aj * p.wj[1],
+                           ai * p.wi[2] + aj * p.wj[2]};
+      double nxw[3], vt[3], ft[3];
+      cross3(n, w, nxw);
+      for (int d = 0; d < 3; d++) vt[d] = vrel[d] - vrel_n * n[d] + nxw[d];
       rotate_into_plane(xi, n);
       if (stick_slip<3>(c.slide, f_coulomb, vt, xi, ft, dt)) out.sliding |= SLIDE;
       cross3(n, ft, t);
@@ -170,8 +179,8 @@ namespace Luding {
         ti[d] -= ai * t[d];
         tj[d] -= aj * t[d];
       }
-      out.ft = std::sqrt(dot3(ft, ft));
-      out.energy += 0.5 * c.slide.k * dot3(xi, xi);
+      if constexpr (OUTPUT >= ENERGY) out.energy += 0.5 * c.slide.k * dot3(xi, xi);
+      if constexpr (OUTPUT == REPORT) out.ft = std::sqrt(dot3(ft, ft));
     }
 
     if constexpr ((MODES & ROLL) != 0) {
@@ -187,8 +196,8 @@ namespace Luding {
         ti[d] += aij * t[d];
         tj[d] -= aij * t[d];
       }
-      out.fr = std::sqrt(dot3(fr, fr));
-      out.energy += 0.5 * c.roll.k * dot3(xi, xi);
+      if constexpr (OUTPUT >= ENERGY) out.energy += 0.5 * c.roll.k * dot3(xi, xi);
+      if constexpr (OUTPUT == REPORT) out.fr = std::sqrt(dot3(fr, fr));
     }
 
     if constexpr ((MODES & TWIST) != 0) {
@@ -201,8 +210,8 @@ namespace Luding {
         ti[d] += aij * fo * n[d];
         tj[d] -= aij * fo * n[d];
       }
-      out.fo = std::fabs(fo);
-      out.energy += 0.5 * c.twist.k * xi[0] * xi[0];
+      if constexpr (OUTPUT >= ENERGY) out.energy += 0.5 * c.twist.k * xi[0] * xi[0];
+      if constexpr (OUTPUT == REPORT) out.fo = std::fabs(fo);
     }
   }
 

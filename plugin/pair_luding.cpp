@@ -484,7 +484,7 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
   Report r;
   const Coeffs &c = coeff_of(itype, jtype);
   const double dt = update->dt;
-  with_modes(modes, [&](auto m) { contact<decltype(m)::value>(c, p, history, dt, fc, ti, tj, r); });
+  with_modes(modes, [&](auto m) { contact<decltype(m)::value, REPORT>(c, p, history, dt, fc, ti, tj, r); });
   fforce = r.fn / std::sqrt(rsq);
   const double values[] = {r.delta, r.delta_max, r.fn, r.ft, r.fr, r.fo,
                            double((r.sliding & SLIDE) != 0), double((r.sliding & ROLL) != 0),

@@ -136,7 +136,8 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
       const Luding::Pair p{del, rsq, radi, radius[j], v[i], v[j], omega[i], omega[j]};
       double fc[3], ti[3], tj[3];
       Luding::Report report;
-      Luding::contact<MODES>(coeffs[itype * ntp1 + type[j]], p, history, dt, fc, ti, tj, report);
+      Luding::contact<MODES, EVFLAG ? Luding::ENERGY : Luding::FORCES>(
+          coeffs[itype * ntp1 + type[j]], p, history, dt, fc, ti, tj, report);
 
       for (int d = 0; d < 3; d++) {
         f[i][d] += fc[d];
