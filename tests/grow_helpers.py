@@ -127,3 +127,37 @@ def structure_factor_lattice(x: np.ndarray, box: np.ndarray, n_side: int) -> flo
             q[axis] = sign * 2 * math.pi / spacing[axis]
             values.append(abs(np.exp(1j * (x @ q)).sum()) ** 2 / len(x))
     return float(np.mean(values))
+
+
+def nearest_neighbor_distances(x: np.ndarray, box: np.ndarray) -> np.ndarray:
+    """Distance of every particle to its nearest neighbour (minimum image)."""
+    d = x[:, None, :] - x[None, :, :]
+    d -= box * np.round(d / box)
+    r2 = np.einsum("ijk,ijk->ij", d, d)
+    np.fill_diagonal(r2, np.inf)
+    return np.sqrt(r2.min(axis=1))
+
+
+def hard_sphere_gas(n: int, radius: float, box: np.ndarray, seed: int = 1) -> np.ndarray:
+    """Non-overlapping spheres at uniformly random places (random sequential
+    insertion): the ideal reference for a dilute gas of hard spheres."""
+    rng = np.random.default_rng(seed)
+    x = np.empty((n, 3))
+    k = 0
+    while k < n:
+        trial = rng.random(3) * box
+        d = x[:k] - trial
+        d -= box * np.round(d / box)
+        if k == 0 or np.min(np.einsum("ij,ij->i", d, d)) >= (2 * radius) ** 2:
+            x[k] = trial
+            k += 1
+    return x
+
+
+def ks_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Two-sample Kolmogorov-Smirnov statistic."""
+    a, b = np.sort(a), np.sort(b)
+    grid = np.concatenate([a, b])
+    fa = np.searchsorted(a, grid, side="right") / len(a)
+    fb = np.searchsorted(b, grid, side="right") / len(b)
+    return float(np.max(np.abs(fa - fb)))

@@ -1,0 +1,162 @@
+"""The compression deck inputs/in.compress: disordering stage, the short deck
+on 1 and 2 MPI ranks, output files and provenance."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+from grow_helpers import (HEADER, hard_sphere_gas, ks_distance, nearest_neighbor_distances,
+                          read_dump, structure_factor_lattice, thermo_blocks)
+from lammps_helpers import ROOT, _child_env
+
+WRAPPER = ROOT / "inputs" / "run_compress.sh"
+UNLOAD = 0.6
+ONSET_PDK = 1e-4   # p d / k above which the packing carries load
+
+
+def run_deck(out, *args, np_=1, timeout=300):
+    cmd = ["bash", str(WRAPPER), str(out)] + (["--np", str(np_)] if np_ > 1 else []) + list(args)
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=_child_env())
+    wall = time.perf_counter() - t0
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    return wall
+
+
+@pytest.fixture(scope="module")
+def short_runs(tmp_path_factory):
+    """The short deck with unloading, on 1 and on 2 ranks."""
+    runs = {}
+    for np_ in (1, 2):
+        out = tmp_path_factory.mktemp(f"short{np_}")
+        wall = run_deck(out, "--quick", "-var", "unload", str(UNLOAD), np_=np_)
+        runs[np_] = {"out": out, "wall": wall, "blocks": thermo_blocks(out / "log.lammps")}
+    return runs
+
+
+def growth_rows(blocks, sign):
+    """Thermo rows of the loading (sign 1) or unloading (sign -1) stage, up to
+    and including the first row after it with grow = 0 (the state at its target)."""
+    rows = np.concatenate([r for h, r in blocks[1:] if len(r)])  # blocks[0]: disordering
+    # each run repeats the last step of the one before: keep one row per step
+    rows = rows[np.concatenate([[True], np.diff(rows[:, 0]) > 0])]
+    grow = rows[:, -1]
+    inside = np.nonzero(grow == sign)[0]
+    if not len(inside):
+        return rows[:0]
+    after = np.nonzero((grow == 0) & (np.arange(len(rows)) > inside[-1]))[0]
+    last = after[0] if len(after) else inside[-1]
+    return rows[inside[0]:last + 1]
+
+
+# ---------------------------------------------------------------- disordering
+
+def test_disordering_stage_forgets_the_lattice(tmp_path):
+    """The full-size gas (N = 12) at the end of the disordering stage has no
+    Bragg peaks of the start lattice left and the nearest-neighbour distances
+    of a random hard-sphere gas; a lattice jittered by 0.3 spacings fails both."""
+    run_deck(tmp_path, "-var", "stop", "disorder")
+    frame = read_dump(tmp_path / "dump.disorder.lammpstrj")[0]
+    x = np.stack([frame["x"], frame["y"], frame["z"]], axis=1)
+    box = frame["box"]
+    assert len(x) == 1728 and np.allclose(box, 0.025, rtol=1e-12)
+    ref = hard_sphere_gas(1728, 5e-4, box, seed=11)
+    nn_ref = nearest_neighbor_distances(ref, box)
+
+    s_gas = structure_factor_lattice(x, box, 12)
+    ks_gas = ks_distance(nearest_neighbor_distances(x, box), nn_ref)
+    assert s_gas < 5.0, f"Bragg peaks of the lattice left: S = {s_gas} (lattice 1728, gas ~1)"
+    assert ks_gas < 0.08, f"nearest-neighbour distances unlike a gas: KS = {ks_gas}"
+
+    # the criteria can fail: a barely perturbed lattice
+    spacing = 0.025 / 12
+    grid = (np.stack(np.meshgrid(*[np.arange(12)] * 3, indexing="ij"), -1).reshape(-1, 3) + 0.5) * spacing
+    jittered = grid + np.random.default_rng(5).normal(0, 0.3 * spacing, grid.shape)
+    assert structure_factor_lattice(jittered, box, 12) > 20
+    assert ks_distance(nearest_neighbor_distances(jittered, box), nn_ref) > 0.15
+
+
+# ---------------------------------------------------------------- the short deck
+
+def test_short_deck_is_short(short_runs):
+    assert short_runs[1]["wall"] < 60, f"short deck took {short_runs[1]['wall']:.1f} s"
+
+
+def test_thermo_header_matches_the_analysis_contract(short_runs):
+    headers = {tuple(h) for h, _ in short_runs[1]["blocks"]}
+    assert headers == {tuple(HEADER + ["grow"])}
+
+
+def test_short_deck_reaches_numax_with_rising_pressure(short_runs):
+    load = growth_rows(short_runs[1]["blocks"], 1)
+    nu, p, pdk, ep = load[:, 2], load[:, 4], load[:, 5], load[:, 8]
+    assert nu[-1] == pytest.approx(0.75, rel=1e-9) and load[-1, -1] == 0
+    assert np.all(np.diff(nu) > 0)
+    assert ep[-1] > 0 and load[-1, 10] > 216  # elastic energy and a contact network at numax
+    below = np.nonzero(pdk < ONSET_PDK)[0]
+    onset = below.max() + 1
+    assert 0.15 < nu[onset] < 0.6, f"pressure onset at nu = {nu[onset]}"
+    rising = np.diff(p[onset:])
+    assert np.all(rising > 0), f"pressure falls above the onset at nu = {nu[onset + 1:][rising <= 0]}"
+    assert pdk[-1] > 100 * ONSET_PDK
+
+
+def test_unloading_ends_exactly_at_its_target(short_runs):
+    unload = growth_rows(short_runs[1]["blocks"], -1)
+    nu, p = unload[:, 2], unload[:, 4]
+    assert np.all(np.diff(nu) < 0)
+    assert nu[-1] == pytest.approx(UNLOAD, rel=1e-9) and unload[-1, -1] == 0
+    assert p[-1] < 0.5 * p[0]
+
+
+def test_one_and_two_ranks_agree(short_runs):
+    a = growth_rows(short_runs[1]["blocks"], 1)
+    b = growth_rows(short_runs[2]["blocks"], 1)
+    # nu(t) is the closed form on both: same output steps, same nu
+    assert np.array_equal(a[:, 0], b[:, 0])
+    assert np.allclose(a[:, 2], b[:, 2], rtol=1e-9, atol=0)
+    # p(nu) is chaotic in its details (216 particles, summation order differs):
+    # compare means over windows of nu where the packing is loaded.  Seen: 17 %
+    # at nu = 0.5, 5 % at 0.7; coordination numbers agree to 2 %
+    for lo, tol in ((0.50, 0.3), (0.60, 0.2), (0.70, 0.15)):
+        m = (a[:, 2] >= lo) & (a[:, 2] < lo + 0.05)
+        pa, pb = a[m, 4].mean(), b[m, 4].mean()
+        assert abs(pa / pb - 1) < tol, f"p at nu in [{lo}, {lo + 0.05}): {pa} vs {pb}"
+        ca, cb = a[m, 6].mean(), b[m, 6].mean()
+        assert abs(ca / cb - 1) < 0.05, f"C at nu in [{lo}, {lo + 0.05}): {ca} vs {cb}"
+
+
+def test_output_files_and_provenance(short_runs):
+    out = short_runs[1]["out"]
+    prov = json.loads((out / "provenance.json").read_text())
+    assert prov["command"].startswith("inputs/run_compress.sh") and "--quick" in prov["command"]
+    assert prov["equivalent_command"].startswith("lmp -in inputs/in.compress -var N 6 ")
+    assert len(prov["git_commit"]) == 40
+    assert prov["lammps_version"] == "20250204"
+    params = prov["params"]
+    assert params["N"] == 6 and params["g_r"] == 2 and params["mu"] == 1 and params["mu_r"] == 0.1
+    assert params["unload"] == UNLOAD and params["k"] == 100 and params["a0"] == 5e-4
+
+    expected = {"disorder": None, "load_nu0.500": 0.5, "load_nu0.600": 0.6, "load_nu0.700": 0.7,
+                "load_numax": 0.75, "unload_nu0.600": UNLOAD}
+    for label, nu in expected.items():
+        frame = read_dump(out / f"dump.{label}.lammpstrj")[0]
+        assert len(frame["id"]) == 216
+        assert {"x", "y", "z", "radius", "vx", "vy", "vz", "type"} <= set(frame)
+        nu_dump = np.sum(4 / 3 * np.pi * frame["radius"] ** 3) / np.prod(frame["box"])
+        if nu is not None:
+            exact = label in ("load_numax", f"unload_nu{UNLOAD:.3f}")
+            assert nu_dump == pytest.approx(nu, rel=1e-12 if exact else 1e-3)
+    assert (out / "restart.numax").is_file()
+    assert not list(out.glob(".*")), "helper files left in the output folder"
+
+
+def test_dumps_read_with_mdanalysis(short_runs):
+    mda = pytest.importorskip("MDAnalysis")
+    u = mda.Universe(str(short_runs[1]["out"] / "dump.load_numax.lammpstrj"), format="LAMMPSDUMP")
+    assert len(u.atoms) == 216
