@@ -78,6 +78,19 @@ def test_closed_form_growth_dilute_gas(lmp, every):
     assert vec(lmp, "g", 3) == 1.0
 
 
+def test_time_step_change_keeps_the_closed_form(lmp):
+    lmp.commands_string(gas_scene(vel=1e-9))
+    lmp.command("fix g all grow 0.5")
+    lmp.command("run 0")
+    a0 = atoms(lmp)
+    lmp.command("run 1000")
+    lmp.command("timestep 5e-5")
+    lmp.command("run 1000")
+    lmp.command("run 500 pre no post no")
+    t = 1000 * 1e-4 + 1500 * 5e-5
+    assert relerr(atoms(lmp)["radius"], a0["radius"] * np.exp(0.5 * t)) < TIGHT
+
+
 def test_stops_exactly_at_numax(lmp):
     lmp.commands_string(gas_scene(vel=1e-9))
     lmp.command("run 0")
