@@ -2,11 +2,17 @@
 
 import pytest
 
-from lammps_helpers import new_lammps
+from lammps_helpers import close_all, new_lammps
 
 
 @pytest.fixture
 def lmp():
-    instance = new_lammps()
-    yield instance
-    instance.close()
+    yield new_lammps()
+
+
+@pytest.fixture(autouse=True)
+def _close_lammps_instances():
+    # one LAMMPS with plugins at a time per process: a failed test must not leave
+    # its instance open for the next
+    yield
+    close_all()

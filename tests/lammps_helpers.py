@@ -37,12 +37,28 @@ if os.environ.get("LUDING_PLUGIN_DIR"):
 from lammps import lammps  # noqa: E402  (needs the environment above)
 
 
+_open: list[lammps] = []
+
+
 def new_lammps(*, screen: bool = False) -> lammps:
-    """A LAMMPS instance with the plugin loaded from LAMMPS_PLUGIN_PATH."""
+    """A LAMMPS instance with the plugin loaded from LAMMPS_PLUGIN_PATH.
+
+    LAMMPS keeps one plugin list per process: an instance made while another is
+    still open does not get the plugin's styles, so close each when done
+    (close_all() does it for those a failing test left open)."""
     args = ["-log", "none", "-nocite"]
     if not screen:
         args += ["-screen", "none"]
-    return lammps(cmdargs=args)
+    instance = lammps(cmdargs=args)
+    _open.append(instance)
+    return instance
+
+
+def close_all() -> None:
+    while _open:
+        instance = _open.pop()
+        if instance.lmp is not None:
+            instance.close()
 
 
 _MPI_SETTINGS = {"OMPI_ALLOW_RUN_AS_ROOT", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM",

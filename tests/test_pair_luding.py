@@ -13,7 +13,8 @@ from lammps_helpers import new_lammps, run_lmp
 from luding_reference import Contact, Mode, Model, contact, restitution_and_duration
 
 RHO = 2000.0
-VOLUME = 0.02**3  # the box of two_spheres()
+BOX = 0.02  # the periodic box of two_spheres()
+VOLUME = BOX**3
 TABLE2 = Model(20, 100, 100, 0.05, 2e-4, Mode(20, 5e-5, 1, 1), Mode(20, 5e-5, 0.1, 0.1),
                Mode(20, 5e-5, 0.1, 0.1))
 
@@ -53,7 +54,8 @@ def two_spheres(model: Model, a1: float, a2: float, x2: float, dt: float, extra:
 def state(lmp):
     """Positions, velocities, angular velocities, forces and torques of both atoms,
     the pair energy and the virial."""
-    get = lmp.numpy.extract_atom
+    nlocal = lmp.extract_global("nlocal")
+    get = lambda name: lmp.numpy.extract_atom(name)[:nlocal]  # owned atoms, not ghosts
     order = np.argsort(get("id"))
     s = {name: np.array(get(name)[order], dtype=float)
          for name in ("x", "v", "omega", "f", "torque", "rmass")}
@@ -75,6 +77,8 @@ def replay(model: Model, lmp, steps: int, a1: float, a2: float, dt: float, segme
             lmp.command("run 1 post no" if step == 0 else "run 1 pre no post no")
             s = state(lmp)
             d = s["x"][0] - s["x"][1]
+            d -= BOX * np.round(d / BOX)  # minimum image: the pair may straddle the boundary
+            s["x"][1] = s["x"][0] - d
             if np.linalg.norm(d) >= a1 + a2:
                 ref = Contact()
                 assert np.allclose(s["f"][0], 0.0, atol=0.0)
@@ -242,16 +246,22 @@ def test_rigid_rotation_keeps_the_springs(axis):
     assert np.all(before > 0)
     f_before = state(lmp)["f"][0]
     f_t_before = f_before - np.array([f_before[0], 0, 0])  # n is along x
-    lmp.commands_list(["unfix move", f"fix turn all move rotate {a - 0.25 * dstar} 0 0 {axis} 2e-3"])
-    quarter = int(round(2e-3 / 4 / dt))
-    lmp.command(f"run {quarter} post no")
+    # sorting by position renumbers the spheres as they pass each other
+    lmp.commands_list(["atom_modify sort 1 2e-4", "unfix move",
+                       f"fix turn all move rotate {a - 0.25 * dstar} 0 0 {axis} 2e-3"])
+    # three quarters of a turn: sphere 2 passes to the other side of sphere 1, the
+    # sorting renumbers them, the neighbor list holds the pair as (2,1) and the
+    # history is handed over (transfer_history)
+    lmp.command(f"run {int(round(0.75 * 2e-3 / dt))} post no")
+    if axis == "0 0 1":
+        assert list(lmp.numpy.extract_atom("id")[:2]) == [2, 1]
     after = springs()
     np.testing.assert_allclose(after, before, rtol=1e-10)
-    if axis == "0 0 1":  # a quarter turn about z takes the pair's frame with it
+    if axis == "0 0 1":  # the turn about z takes the pair's frame with it
         s = state(lmp)
         n = (s["x"][0] - s["x"][1]) / np.linalg.norm(s["x"][0] - s["x"][1])
         f_t = s["f"][0] - np.dot(s["f"][0], n) * n
-        turned = np.array([-f_t_before[1], f_t_before[0], f_t_before[2]])
+        turned = np.array([f_t_before[1], -f_t_before[0], f_t_before[2]])
         # projecting and rescaling turns the spring with the pair to first order in
         # the turn per step (6e-3 rad here); an unturned spring would be off by 100%
         np.testing.assert_allclose(f_t, turned, atol=1e-2 * np.linalg.norm(f_t_before))
@@ -344,3 +354,23 @@ def test_guard_only_warns_when_nothing_is_integrated(tmp_path):
     deck = GUARD.format(coeff="normal 20 100 100 0.05 0", dt=1.5e-4, x2=0.005).replace("run 10", "run 0")
     proc = run_lmp(deck, tmp_path)
     assert "WARNING: Pair luding: timestep 0.00015 would make the integration unstable" in proc.stdout
+
+
+def test_history_survives_boundary_crossing():
+    """A sheared pair drifts through the periodic boundary: the contact passes
+    from two owned atoms to an owned atom and a ghost image and back, and its
+    history must follow (the hand-over to (j,i) is checked by the rigid turn)."""
+    a1, a2, dt, steps = 5e-4, 6e-4, 2e-6, 200
+    dstar = 100 / 80 * 0.05 * 2 * (a1 * a2 / (a1 + a2))
+    lmp = two_spheres(TABLE2, a1, a2, a1 + a2, dt)
+    lmp.command("displace_atoms all move 0.0085 0.0095 0")  # next to the x and y boundaries
+    lmp.command("atom_modify sort 1 3e-4")  # reorders the two atoms at every reneighboring
+    segments = [move(f"linear {-0.7 * dstar / (steps * dt)} 0 0", first=True),
+                ["fix drift one move linear 4 4 0", "unfix move", "fix move two move linear 4 4.003 0.001"],
+                ["unfix move", "fix move two move linear 4 3.998 0.002"]]
+    worst, records = replay(TABLE2, lmp, steps, a1, a2, dt, segments)
+    lmp.close()
+    assert worst < 1e-9
+    crossed = [s["x"][0][0] for _, _, s in records]
+    assert min(crossed) < -0.0095 and max(crossed) > 0.0095  # went through x = +-0.01
+    assert len(records) == 3 * steps  # in contact throughout
