@@ -239,18 +239,25 @@ void PairLuding::init_style()
 
   neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_HISTORY);
 
+  const std::string args = " all NEIGH_HISTORY " + std::to_string(size_history);
   if (fix_history == nullptr) {
-    const std::string cmd = history_id + " all NEIGH_HISTORY " + std::to_string(size_history);
-    fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(history_id + "_DUMMY", cmd, 1));
-    fix_history->pair = this;
+    fix_history = dynamic_cast<FixNeighHistory *>(
+        modify->replace_fix(history_id + "_DUMMY", history_id + args, 1));
     fix_dummy = nullptr;
   } else {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->get_fix_by_id(history_id));
     if (!fix_history) error->all(FLERR, "Pair luding: could not find its history fix {}", history_id);
-    if (fix_history->get_dnum() != size_history)
-      error->all(FLERR, "Pair luding: the blocks changed between runs ('{}' now); issue pair_style "
-                 "luding again to start with fresh contact history", modes_text(modes));
+    if (fix_history->get_dnum() != size_history) {
+      // another history layout: the old springs mean nothing in it
+      if (comm->me == 0)
+        error->warning(FLERR, "Pair luding: the blocks changed between runs (now '{}'): all "
+                       "contacts start again without history", modes_text(modes));
+      const std::string old_id = history_id;
+      history_id += "_";
+      fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(old_id, history_id + args, 1));
+    }
   }
+  fix_history->pair = this;
 
   set_max_radii();
 }

@@ -221,3 +221,15 @@ def test_atom_style_without_rotation_is_refused():
             pair_coeff * * normal 20 100 100 0.05 2e-4
             run 0""")
     lmp.close()
+
+
+def test_changing_blocks_between_runs_resets_the_history(tmp_path):
+    """A new set of blocks needs a new history layout: the pair says so and goes on."""
+    deck = PACKING.format(newton="on", pair="luding", coeff=FULL, every=100) + """
+run 100
+pair_coeff * * normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1
+run 100
+"""
+    proc = run_lmp(deck, tmp_path)
+    assert "WARNING: Pair luding: the blocks changed between runs (now 'normal tangential')" in proc.stdout
+    assert proc.stdout.count("Loop time") == 2
