@@ -38,6 +38,8 @@ namespace Luding {
     Friction slide, roll, twist;
     // derived: delta*_max = plastic_depth * 2 a12 (infinite when k1 == k2)
     double plastic_depth = 0.0;
+    // smallest contact-detection cutoff the user asked for (0: the radii decide)
+    double cutoff = 0.0;
   };
 
   // what a contact evaluation returns besides forces (for single() and tallies)

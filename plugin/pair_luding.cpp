@@ -164,6 +164,10 @@ void PairLuding::coeff(int narg, char **arg)
       iarg = parse_block("f0", iarg, narg, arg, v, 1);
       c.f0 = v[0];
       if (c.f0 < 0.0) error->all(FLERR, "pair_coeff luding: pulloff f0 must be >= 0, got {}", c.f0);
+    } else if (key == "cutoff") {
+      iarg = parse_block("distance", iarg, narg, arg, v, 1);
+      c.cutoff = v[0];
+      if (c.cutoff <= 0.0) error->all(FLERR, "pair_coeff luding: cutoff must be > 0, got {}", c.cutoff);
     } else if (key == "tangential" || key == "rolling" || key == "twisting") {
       const int mode = (key == "tangential") ? SLIDE : (key == "rolling") ? ROLL : TWIST;
       iarg = parse_block("k gamma mu_s mu_d", iarg, narg, arg, v, 4);
@@ -179,7 +183,7 @@ void PairLuding::coeff(int narg, char **arg)
       }
     } else {
       error->all(FLERR, "pair_coeff luding: unknown block '{}' (expected normal, pulloff, "
-                 "tangential, rolling or twisting)", key);
+                 "tangential, rolling, twisting or cutoff)", key);
     }
   }
 
@@ -307,6 +311,7 @@ void PairLuding::mix(int i, int j)
   c.slide = geo_friction(a.slide, b.slide);
   c.roll = geo_friction(a.roll, b.roll);
   c.twist = geo_friction(a.twist, b.twist);
+  c.cutoff = 0.5 * (a.cutoff + b.cutoff);    // cutoffs are sums of radii: mix like diameters
   set_derived(c);
   coeff_of(i, j) = coeff_of(j, i) = c;
   pair_modes[i * n + j] = pair_modes[j * n + i] = pair_modes[i * n + i];
@@ -315,7 +320,7 @@ void PairLuding::mix(int i, int j)
 double PairLuding::init_one(int i, int j)
 {
   if (setflag[i][j] == 0) mix(i, j);
-  double cut = maxrad[i] + maxrad[j];
+  double cut = MAX(maxrad[i] + maxrad[j], coeff_of(i, j).cutoff);
   if (cut == 0.0) {
     // no particle of these types (yet): any positive cutoff keeps the bins sane
     for (int k = 1; k <= atom->ntypes; k++) cut = MAX(cut, 2.0 * maxrad[k]);

@@ -190,6 +190,8 @@ BAD = [
     ({"coeff": "normal 20 100 100 0.05 2e-4 twisting 20 -1 0.1 0.1"}, "twisting viscosity must be >= 0, got -1"),
     ({"coeff": "normal 20 100 100 0.05 2e-4 tangential 20 5e-5 -1 -1"}, "tangential coefficients must be >= 0"),
     ({"coeff": "normal 20 100 100 0.05 2e-4 tangential 20 5e-5 0.5 1"}, "tangential dynamic coefficient 1 exceeds the static one 0.5"),
+    ({"coeff": "normal 20 100 100 0.05 2e-4 cutoff -1"}, "cutoff must be > 0, got -1"),
+    ({"coeff": "normal 20 100 100 0.05 2e-4 cutoff"}, "block 'cutoff' needs 1 numbers"),
     ({"style_args": "0.1"}, "Illegal pair_style luding command: unexpected argument 0.1"),
     ({"vel": "no"}, "use comm_modify vel yes"),
     ({"dt": "1e-3"}, "timestep 0.001 makes the integration unstable: normal mode of types 1 1"),
@@ -233,3 +235,13 @@ run 100
     proc = run_lmp(deck, tmp_path)
     assert "WARNING: Pair luding: the blocks changed between runs (now 'normal tangential')" in proc.stdout
     assert proc.stdout.count("Loop time") == 2
+
+
+def test_user_cutoff_sets_the_neighbor_cutoff(tmp_path):
+    """pair_coeff ... cutoff C makes room for particles that will grow (fix grow
+    without numax): the neighbor list reaches C + skin."""
+    deck = TWO.format(vel="yes", style_args="", coeff="normal 20 100 100 0.05 2e-4 cutoff 0.003",
+                      dt="2e-6")
+    proc = run_lmp(deck, tmp_path)
+    assert "master list distance cutoff = 0.0031" in proc.stdout
+
