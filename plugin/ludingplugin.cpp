@@ -6,6 +6,7 @@
 #include "lammpsplugin.h"
 #include "version.h"
 
+#include "fix_dt_contact.h"
 #include "fix_grow.h"
 #include "pair_luding.h"
 #ifdef LUDING_OPENMP
@@ -28,6 +29,10 @@ Pair *luding_omp_creator(LAMMPS *lmp)
 Fix *grow_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixGrow(lmp, argc, argv);
+}
+Fix *dt_contact_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixDtContact(lmp, argc, argv);
 }
 }    // namespace
 
@@ -57,5 +62,10 @@ extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void *l
   plugin.name = "grow";
   plugin.info = "Exponential growth of particle radii at fixed density";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &grow_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "dt/contact";
+  plugin.info = "Time step following the contact duration of pair luding";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &dt_contact_creator;
   (*register_plugin)(&plugin, lmp);
 }

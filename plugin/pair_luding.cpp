@@ -351,49 +351,65 @@ void PairLuding::reset_dt()
    stable for omega0 dt < 2 (sqrt(1 + zeta^2) - zeta), zeta = gamma / (2 m omega0).
 ------------------------------------------------------------------------- */
 
-void PairLuding::check_timestep()
+std::vector<PairLuding::Oscillator> PairLuding::oscillators()
 {
-  if (!allocated || modes < 0) return;
+  std::vector<Oscillator> result;
+  if (!allocated || modes < 0) return result;
   const int n = atom->ntypes + 1;
-  std::vector<double> local(n, std::numeric_limits<double>::max()), mmin(n);
+  constexpr double NONE = std::numeric_limits<double>::max();
+  std::vector<double> local(n, NONE), mmin(n);
   for (int i = 0; i < atom->nlocal; i++)
     local[atom->type[i]] = MIN(local[atom->type[i]], atom->rmass[i]);
   MPI_Allreduce(local.data(), mmin.data(), n, MPI_DOUBLE, MPI_MIN, world);
 
-  const double dt = update->dt;
-  double worst_ratio = 0.0;    // dt over its stability limit
-  double shortest_period = std::numeric_limits<double>::max();
-  std::string worst, overdamped;
   for (int i = 1; i < n; i++)
     for (int j = i; j < n; j++) {
-      if (mmin[i] == std::numeric_limits<double>::max() || mmin[j] == std::numeric_limits<double>::max())
-        continue;
+      if (mmin[i] == NONE || mmin[j] == NONE) continue;
       const Coeffs &c = coeff_of(i, j);
       const double inv_m12 = 1.0 / mmin[i] + 1.0 / mmin[j];
-      struct Oscillator { int mode; double k, gamma, inv_mass; };
-      const Oscillator modes_here[] = {
+      const struct { int mode; double k, gamma, inv_mass; } springs[] = {
           {0, c.k2, c.gamma_n, inv_m12},
           {SLIDE, c.slide.k, c.slide.gamma, (1.0 + A2_OVER_I_TIMES_M) * inv_m12},
           {ROLL, c.roll.k, c.roll.gamma, A2_OVER_I_TIMES_M * inv_m12},
           {TWIST, c.twist.k, c.twist.gamma, A2_OVER_I_TIMES_M * inv_m12}};
-      for (const auto &o : modes_here) {
-        if (o.mode && !(modes & o.mode)) continue;
-        const double omega0 = std::sqrt(o.k * o.inv_mass);
-        const double zeta = 0.5 * o.gamma * o.inv_mass / omega0;
-        const double dt_stable = 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta) / omega0;
-        const double period = MY_2PI / omega0;
-        if (dt / dt_stable > worst_ratio) {
-          worst_ratio = dt / dt_stable;
-          worst = fmt::format("{} mode of types {} {} (period {:.4g}, damping ratio {:.3g}, "
-                              "stable below dt = {:.4g})", mode_name(o.mode), i, j, period, zeta,
-                              dt_stable);
-        }
-        shortest_period = MIN(shortest_period, period);
-        if (zeta > 1.0 && overdamped.empty())
-          overdamped = fmt::format("{} mode of types {} {} is overdamped (damping ratio {:.3g})",
-                                   mode_name(o.mode), i, j, zeta);
+      for (const auto &s : springs) {
+        if (s.mode && !(modes & s.mode)) continue;
+        const double omega0 = std::sqrt(s.k * s.inv_mass);
+        result.push_back({s.mode, i, j, omega0, 0.5 * s.gamma * s.inv_mass / omega0});
       }
     }
+  return result;
+}
+
+double PairLuding::contact_time()
+{
+  double shortest = std::numeric_limits<double>::infinity();
+  for (const auto &o : oscillators())
+    if (o.mode == 0 && o.zeta < 1.0)
+      shortest = MIN(shortest, MathConst::MY_PI / (o.omega0 * std::sqrt(1.0 - o.zeta * o.zeta)));
+  return shortest;
+}
+
+void PairLuding::check_timestep()
+{
+  const double dt = update->dt;
+  double worst_ratio = 0.0;    // dt over its stability limit
+  double shortest_period = std::numeric_limits<double>::max();
+  std::string worst, overdamped;
+  for (const auto &o : oscillators()) {
+    const double dt_stable = 2.0 * (std::sqrt(1.0 + o.zeta * o.zeta) - o.zeta) / o.omega0;
+    const double period = MY_2PI / o.omega0;
+    if (dt / dt_stable > worst_ratio) {
+      worst_ratio = dt / dt_stable;
+      worst = fmt::format("{} mode of types {} {} (period {:.4g}, damping ratio {:.3g}, "
+                          "stable below dt = {:.4g})", mode_name(o.mode), o.itype, o.jtype, period,
+                          o.zeta, dt_stable);
+    }
+    shortest_period = MIN(shortest_period, period);
+    if (o.zeta > 1.0 && overdamped.empty())
+      overdamped = fmt::format("{} mode of types {} {} is overdamped (damping ratio {:.3g})",
+                               mode_name(o.mode), o.itype, o.jtype, o.zeta);
+  }
   if (worst.empty()) return;
   // only a run that integrates is stopped (run 0 and minimize merely evaluate)
   const bool integrates = (update->whichflag == 1) && (update->nsteps > 0);

@@ -40,8 +40,11 @@ class PairLuding : public Pair {
   double memory_usage() override;
 
   // re-check the time step against the current particle masses; fixes that
-  // change sizes or masses call this
+  // change sizes or masses call this (collective)
   void check_timestep();
+  // shortest duration of a normal contact (Eq. 3 of the seed with k2 and the
+  // smallest masses present), for time steps that follow the particle sizes
+  double contact_time();
 
  protected:
   int modes;    // Luding::Mode bits shared by all type pairs, -1 until known
@@ -75,6 +78,14 @@ class PairLuding : public Pair {
   int size_history;    // doubles of history per contact
 
   struct SerialSink;
+
+  // one contact mode of one type pair as a damped oscillator, for the smallest
+  // masses present (collective)
+  struct Oscillator {
+    int mode, itype, jtype;
+    double omega0, zeta;    // undamped frequency and damping ratio
+  };
+  std::vector<Oscillator> oscillators();
 
   // loop over the neighbors of ilist[iifrom..iito): forces into f and torque,
   // energy, virial and overlap reports into sink (serial or per thread)

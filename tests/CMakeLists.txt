@@ -4,7 +4,7 @@ set(DECKS ${CMAKE_CURRENT_SOURCE_DIR}/decks)
 set(PLUGIN_DIR $<TARGET_FILE_DIR:ludingplugin>)
 set(MPI_ROOT_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
                  OMPI_MCA_rmaps_base_oversubscribe=1 OMP_NUM_THREADS=1)
-set(STYLES_LISTED "pair style plugin luding.*pair style plugin luding/omp.*fix style plugin grow")
+set(STYLES_LISTED "pair style plugin luding.*pair style plugin luding/omp.*fix style plugin grow.*fix style plugin dt/contact")
 
 add_test(NAME plugin_from_path
          COMMAND ${LAMMPS_BINARY} -log none -in ${DECKS}/in.plugin_list)
