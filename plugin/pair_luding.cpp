@@ -32,6 +32,8 @@ namespace {
 constexpr double A2_OVER_I_TIMES_M = 2.5;
 // a time step above this fraction of the shortest contact period earns a warning
 constexpr double PERIOD_FRACTION_WARN = 1.0 / 20.0;
+// ... and so does one above this fraction of a mode's stability limit
+constexpr double STABLE_FRACTION_WARN = 0.9;
 
 const char *mode_name(int mode)
 {
@@ -55,7 +57,7 @@ std::string modes_text(int modes)
 /* ---------------------------------------------------------------------- */
 
 PairLuding::PairLuding(LAMMPS *lmp) :
-    Pair(lmp), modes(-1), maxrad(nullptr), fix_dummy(nullptr), fix_history(nullptr),
+    Pair(lmp), modes(-1), guard_stops(true), maxrad(nullptr), fix_dummy(nullptr), fix_history(nullptr),
     overlap_count(0), overlap_worst(0.0)
 {
   single_enable = 1;
@@ -103,7 +105,18 @@ void PairLuding::allocate()
 
 void PairLuding::settings(int narg, char **arg)
 {
-  if (narg > 0) error->all(FLERR, "Illegal pair_style luding command: unexpected argument {}", arg[0]);
+  int iarg = 0;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (key != "guard")
+      error->all(FLERR, "Illegal pair_style luding command: unexpected argument {}", key);
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style luding guard", error);
+    const std::string value = arg[iarg + 1];
+    if (value == "error") guard_stops = true;
+    else if (value == "warn") guard_stops = false;
+    else error->all(FLERR, "Illegal pair_style luding command: guard {} (expected error or warn)", value);
+    iarg += 2;
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -390,41 +403,73 @@ double PairLuding::contact_time()
   return shortest;
 }
 
+namespace {
+// Largest stable time step of one mode.  The friction springs take their force
+// from the spring before this step's increment (step 3 of the model), a lag
+// that acts as a negative viscosity -k dt: their damping ratio is
+// zeta - omega0 dt / 2, and with none left the spring gains energy at any dt.
+double stable_step(double omega0, double zeta, bool lagged)
+{
+  auto stable = [&](double dt) {
+    const double z = lagged ? zeta - 0.5 * omega0 * dt : zeta;
+    return z >= 0.0 && omega0 * dt < 2.0 * (std::sqrt(1.0 + z * z) - z);
+  };
+  double lo = 0.0, hi = 2.0 / omega0;    // stable below lo, unstable at hi
+  for (int iter = 0; iter < 60; iter++) {
+    const double mid = 0.5 * (lo + hi);
+    (stable(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+}    // namespace
+
 void PairLuding::check_timestep()
 {
   const double dt = update->dt;
   double worst_ratio = 0.0;    // dt over its stability limit
   double shortest_period = std::numeric_limits<double>::max();
-  std::string worst, overdamped;
+  std::string worst, overdamped, lag_note;
   for (const auto &o : oscillators()) {
-    const double dt_stable = 2.0 * (std::sqrt(1.0 + o.zeta * o.zeta) - o.zeta) / o.omega0;
+    const bool lagged = (o.mode != 0);
+    const double dt_stable = stable_step(o.omega0, o.zeta, lagged);
     const double period = MY_2PI / o.omega0;
-    if (dt / dt_stable > worst_ratio) {
-      worst_ratio = dt / dt_stable;
-      worst = fmt::format("{} mode of types {} {} (period {:.4g}, damping ratio {:.3g}, "
+    const double ratio = (dt_stable > 0.0) ? dt / dt_stable : std::numeric_limits<double>::infinity();
+    if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      worst = fmt::format("{} mode of types {} {} (period {:.4g}, damping ratio {:.3g}{}, "
                           "stable below dt = {:.4g})", mode_name(o.mode), o.itype, o.jtype, period,
-                          o.zeta, dt_stable);
+                          o.zeta, lagged ? fmt::format(", {:.3g} after the spring lag",
+                                                       o.zeta - 0.5 * o.omega0 * dt) : "",
+                          dt_stable);
     }
     shortest_period = MIN(shortest_period, period);
     if (o.zeta > 1.0 && overdamped.empty())
       overdamped = fmt::format("{} mode of types {} {} is overdamped (damping ratio {:.3g})",
                                mode_name(o.mode), o.itype, o.jtype, o.zeta);
+    if (lagged && lag_note.empty() && o.zeta > 0.0)
+      lag_note = fmt::format("Pair luding: the spring update leaves the {} mode of types {} {} "
+                             "{:.0f}% of its viscosity at this timestep\n", mode_name(o.mode),
+                             o.itype, o.jtype, 100.0 * MAX(0.0, 1.0 - 0.5 * o.omega0 * dt / o.zeta));
   }
   if (worst.empty()) return;
   // only a run that integrates is stopped (run 0 and minimize merely evaluate)
   const bool integrates = (update->whichflag == 1) && (update->nsteps > 0);
-  if (worst_ratio >= 1.0 && integrates)
+  if (worst_ratio >= 1.0 && integrates && guard_stops)
     error->all(FLERR, "Pair luding: timestep {} makes the integration unstable: {}", dt, worst);
 
   std::string message;
   if (worst_ratio >= 1.0)
     message = fmt::format("Pair luding: timestep {} would make the integration unstable: {}", dt, worst);
-  else if (dt > PERIOD_FRACTION_WARN * shortest_period || worst_ratio > 0.5)
+  else if (dt > PERIOD_FRACTION_WARN * shortest_period || worst_ratio > STABLE_FRACTION_WARN)
     message = fmt::format("Pair luding: timestep {} is large: {}; use dt below {:.4g} "
                           "(1/20 of the period)", dt, worst, PERIOD_FRACTION_WARN * shortest_period);
   if (!overdamped.empty()) message += (message.empty() ? "Pair luding: " : "; ") + overdamped;
-  if (!message.empty() && message != last_guard_message && comm->me == 0) error->warning(FLERR, message);
-  last_guard_message = message;
+  // say each finding once, not at every re-check
+  if (message + lag_note != last_guard_message && comm->me == 0) {
+    if (!message.empty()) error->warning(FLERR, message);
+    if (!lag_note.empty()) utils::logmesg(lmp, lag_note);
+  }
+  last_guard_message = message + lag_note;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -538,6 +583,8 @@ void PairLuding::transfer_history(double *source, double *target, int, int)
 
 void PairLuding::write_restart(FILE *fp)
 {
+  const int guard = guard_stops ? 1 : 0;
+  fwrite(&guard, sizeof(int), 1, fp);
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
@@ -553,6 +600,10 @@ void PairLuding::read_restart(FILE *fp)
   allocate();
   const int me = comm->me;
   const int n = atom->ntypes + 1;
+  int guard = 1;
+  if (me == 0) utils::sfread(FLERR, &guard, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&guard, 1, MPI_INT, 0, world);
+  guard_stops = (guard != 0);
   for (int i = 1; i < n; i++)
     for (int j = i; j < n; j++) {
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);

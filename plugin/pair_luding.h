@@ -48,6 +48,7 @@ class PairLuding : public Pair {
 
  protected:
   int modes;    // Luding::Mode bits shared by all type pairs, -1 until known
+  bool guard_stops;    // an unstable time step is an error (else a warning)
   std::vector<Luding::Coeffs> coeffs;    // (ntypes+1)^2, indexed by type pair
   std::vector<int> pair_modes;           // modes of each type pair given or mixed
   double *maxrad;                        // largest radius a type can reach

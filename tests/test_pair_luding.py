@@ -293,10 +293,10 @@ run 10
     # normal: omega0 = sqrt(k2 (2/m)) = 13817, stable below 2/omega0 = 1.447e-4
     ("normal 20 100 100 0.05 0", 1.5e-4, "ERROR: .*unstable: normal mode of types 1 1 .*stable below dt = 0.0001447"),
     ("normal 20 100 100 0.05 0", 3e-5, "WARNING: Pair luding: timestep 3e-05 is large: normal mode"),
-    # sliding sees 3.5 (2/m), rolling and torsion 2.5 (2/m)
-    ("normal 20 100 0 0.05 0 tangential 1000 0 1 1", 2.5e-5, "ERROR: .*unstable: tangential mode .*stable below dt = 2.446e-05"),
-    ("normal 20 100 0 0.05 0 rolling 1000 0 1 1", 2.9e-5, "ERROR: .*unstable: rolling mode .*stable below dt = 2.894e-05"),
-    ("normal 20 100 0 0.05 0 twisting 1000 0 1 1", 2.9e-5, "ERROR: .*unstable: twisting mode .*stable below dt = 2.894e-05"),
+    # undamped friction springs gain energy at any step (the spring update lags by one step)
+    ("normal 20 100 0 0.05 0 tangential 1000 0 1 1", 1e-7, r"ERROR: .*unstable: tangential mode .*after the spring lag.*stable below dt = 0\)"),
+    ("normal 20 100 0 0.05 0 rolling 1000 0 1 1", 1e-7, r"ERROR: .*unstable: rolling mode .*stable below dt = 0\)"),
+    ("normal 20 100 0 0.05 0 twisting 1000 0 1 1", 1e-7, r"ERROR: .*unstable: twisting mode .*stable below dt = 0\)"),
     # strong damping: zeta = 6.9, stable below 2 (sqrt(1 + zeta^2) - zeta) / omega0
     ("normal 20 100 100 0.05 0.1", 1.1e-5, "ERROR: .*unstable: normal mode .*damping ratio 6.91"),
     ("normal 20 100 100 0.05 0.1", 2e-6, "WARNING: Pair luding: normal mode of types 1 1 is overdamped"),
@@ -374,3 +374,17 @@ def test_history_survives_boundary_crossing():
     crossed = [s["x"][0][0] for _, _, s in records]
     assert min(crossed) < -0.0095 and max(crossed) > 0.0095  # went through x = +-0.01
     assert len(records) == 3 * steps  # in contact throughout
+
+
+@pytest.mark.parametrize("block, inv_mass_factor", [("tangential", 3.5), ("rolling", 2.5), ("twisting", 2.5)])
+def test_guard_limit_of_damped_friction_springs(tmp_path, block, inv_mass_factor):
+    """The limit the guard reports for a damped friction spring is the exact one of
+    the linear step map (Verlet with the lagged spring), from test_stability."""
+    from test_stability import INV_M12, limit
+    k, inv_mass = 1000.0, inv_mass_factor * INV_M12
+    gamma = math.sqrt(k * inv_mass) / inv_mass  # damping ratio 0.5
+    exact = limit(k, gamma, inv_mass, lagged=True)
+    coeff = f"normal 20 100 0 0.05 0 {block} {k} {gamma} 1 1"
+    proc = run_lmp(GUARD.format(coeff=coeff, dt=1.2 * exact, x2=0.005), tmp_path, check=False)
+    reported = float(re.search(r"stable below dt = ([0-9.e+-]+)\)", proc.stdout).group(1))
+    assert reported == pytest.approx(exact, rel=1e-3)
