@@ -1,0 +1,198 @@
+#!/usr/bin/env python3
+"""Cost of the contact kernel: ns per particle-step of pair_style luding (each
+subset of its modes, its OpenMP variant) and of LAMMPS' granular styles on one
+dense, contact-rich state, measured side by side in one run.
+
+    python bench/bench_contact.py [--steps 2000] [--repeats 3] [--out FILE]
+
+The state: 1728 spheres on a jittered 12^3 lattice, 6% wider than its spacing
+(nu = 0.62), relaxed under background damping until about 5.5 contacts per
+particle remain.  Every variant then reads the same data file and runs the same
+steps; the runs are alternated and repeated, and the table gives the median and
+the spread (min-max) of the loop time per particle-step and its ratio to the
+full Luding model.  This is a benchmark, not a test: nothing asserts on time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+from lammps_helpers import _child_env  # noqa: E402  (also applies build/env.sh)
+
+TABLE2 = {
+    "normal": "normal 20 100 100 0.05 2e-4",
+    "tangential": "tangential 20 5e-5 1 1",
+    "rolling": "rolling 20 5e-5 0.1 0.1",
+    "twisting": "twisting 20 5e-5 0.1 0.1",
+}
+LUDING_FULL = " ".join(TABLE2.values())
+
+# name -> (pair_style, pair_coeff, extra command-line arguments, MPI ranks)
+VARIANTS = {
+    "luding full": ("luding", LUDING_FULL, [], 1),
+    "luding normal": ("luding", TABLE2["normal"], [], 1),
+    "luding normal+sliding": ("luding", f"{TABLE2['normal']} {TABLE2['tangential']}", [], 1),
+    "luding normal+sliding+rolling": (
+        "luding", f"{TABLE2['normal']} {TABLE2['tangential']} {TABLE2['rolling']}", [], 1),
+    "luding/omp full, 1 thread": ("luding", LUDING_FULL, ["-sf", "omp", "-pk", "omp", "1"], 1),
+    "luding/omp full, 2 threads": ("luding", LUDING_FULL, ["-sf", "omp", "-pk", "omp", "2"], 1),
+    "luding full, 2 MPI ranks": ("luding", LUDING_FULL, [], 2),
+    "granular hooke+linear_history+sds+sds": (
+        "granular",
+        "hooke 100 2e-4 tangential linear_history 20 0.25 1 rolling sds 20 5e-5 0.1 "
+        "twisting sds 20 5e-5 0.1 damping velocity", [], 1),
+    "granular hooke+linear_history+sds+sds, 2 MPI ranks": (
+        "granular",
+        "hooke 100 2e-4 tangential linear_history 20 0.25 1 rolling sds 20 5e-5 0.1 "
+        "twisting sds 20 5e-5 0.1 damping velocity", [], 2),
+    # legacy style: kn kt gamma_n gamma_t (per unit mass) mu dampflag; sliding only
+    "gran/hooke/history (sliding only)": ("gran/hooke/history", "", ["__legacy__"], 1),
+}
+LEGACY = "pair_style gran/hooke/history 100 20 200 50 1 1\npair_coeff * *"
+
+PREPARE = """
+units        lj
+atom_style   sphere
+atom_modify  map array
+comm_modify  vel yes
+boundary     p p p
+lattice      sc 1e9           # lj units: spacing (1/1e9)^(1/3) = 1e-3
+region       box block 0 12 0 12 0 12
+create_box   1 box
+create_atoms 1 box
+displace_atoms all random 5e-5 5e-5 5e-5 7919
+set          type 1 diameter 1.06e-3
+set          type 1 density 2000
+velocity     all create 1e-9 4928459 dist gaussian
+neighbor     1e-4 bin
+neigh_modify delay 0 every 1 check yes
+pair_style   luding
+pair_coeff   * * {coeff}
+fix          integrate all nve/sphere
+fix          damp all viscous 2e-5
+timestep     2e-6
+run          3000
+compute      contacts all contact/atom
+compute      ncontact all reduce sum c_contacts
+variable     contacts_per_particle equal c_ncontact/atoms
+thermo_style custom step press v_contacts_per_particle
+thermo_modify norm no
+run          0
+write_data   {data} pair ij
+"""
+
+RUN = """
+units        lj
+atom_style   sphere
+atom_modify  map array
+comm_modify  vel yes
+boundary     p p p
+read_data    {data}
+neighbor     1e-4 bin
+neigh_modify delay 0 every 1 check yes
+{pair}
+fix          integrate all nve/sphere
+fix          damp all viscous 2e-5
+timestep     2e-6
+thermo       {steps}
+run          {steps}
+"""
+
+
+def lmp(script: str, workdir: Path, ranks: int = 1, extra: list[str] | None = None) -> str:
+    deck = workdir / "in.bench"
+    deck.write_text(script)
+    cmd = ["lmp", "-in", str(deck), "-log", "none", "-nocite"] + (extra or [])
+    if ranks > 1:
+        cmd = ["mpirun", "-np", str(ranks)] + cmd
+    env = _child_env()
+    env.setdefault("OMP_NUM_THREADS", "1")
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, env=env)
+    if proc.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
+    return proc.stdout
+
+
+def prepare(workdir: Path) -> tuple[Path, str]:
+    data = workdir / "dense.data"
+    out = lmp(PREPARE.format(coeff=LUDING_FULL, data=data), workdir)
+    last = [line.split() for line in out.splitlines() if re.match(r"\s+3000\s", line)][-1]
+    return data, f"pressure {float(last[1]):.4g}, {float(last[2]):.2f} contacts per particle"
+
+
+def pair_commands(name: str) -> tuple[str, list[str], int]:
+    style, coeff, extra, ranks = VARIANTS[name]
+    if extra == ["__legacy__"]:
+        return LEGACY, [], ranks
+    return f"pair_style {style}\npair_coeff * * {coeff}", extra, ranks
+
+
+def time_variant(name: str, data: Path, steps: int, workdir: Path, natoms: int) -> float:
+    pair, extra, ranks = pair_commands(name)
+    out = lmp(RUN.format(data=data, pair=pair, steps=steps), workdir, ranks, extra)
+    loop = float(re.search(r"Loop time of ([0-9.eE+-]+) on", out).group(1))
+    return loop / (natoms * steps) * 1e9
+
+
+def machine() -> str:
+    cpu = "unknown CPU"
+    try:
+        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo")
+                   if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+                            capture_output=True, text=True).stdout.strip()
+    return f"{platform.node()}: {cpu}, {os.cpu_count()} cores; commit {commit or 'unknown'}"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--steps", type=int, default=2000)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--only", nargs="*", help="variant names to run (default: all)")
+    parser.add_argument("--out", type=Path, help="also write the table (Markdown) here")
+    args = parser.parse_args()
+    names = args.only or list(VARIANTS)
+    if "luding full" not in names:
+        names.insert(0, "luding full")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        workdir = Path(tmp)
+        data, state = prepare(workdir)
+        natoms = 1728
+        samples: dict[str, list[float]] = {n: [] for n in names}
+        for _ in range(args.repeats):  # alternate: every variant once per round
+            for name in names:
+                samples[name].append(time_variant(name, data, args.steps, workdir, natoms))
+
+    reference = statistics.median(samples["luding full"])
+    lines = [f"Machine: {machine()}",
+             f"State: 1728 spheres, nu = 0.62, {state}; {args.steps} steps, "
+             f"{args.repeats} alternated repeats; loop time per particle-step",
+             "", "| variant | ns per particle-step (median) | spread (min-max) | ratio to luding full |",
+             "|---|---|---|---|"]
+    for name in names:
+        s = samples[name]
+        med = statistics.median(s)
+        lines.append(f"| {name} | {med:.1f} | {min(s):.1f}-{max(s):.1f} | {med / reference:.2f} |")
+    table = "\n".join(lines)
+    print(table)
+    if args.out:
+        args.out.write_text(f"Command: python bench/bench_contact.py --steps {args.steps} "
+                            f"--repeats {args.repeats}\n\n{table}\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
