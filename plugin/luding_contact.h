@@ -12,6 +12,14 @@
 #include <cmath>
 #include <type_traits>
 
+// the kernel is large for an inliner's taste, but inlined into its loop it
+// keeps the pair's data in registers (12% fewer instructions, callgrind)
+#if defined(__GNUC__)
+#define LUDING_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define LUDING_ALWAYS_INLINE inline
+#endif
+
 namespace LAMMPS_NS {
 namespace Luding {
 
@@ -107,8 +115,8 @@ namespace Luding {
     const double delta_star = c.plastic_depth * 2.0 * a12;
     if (delta > delta_max) delta_max = (delta < delta_star) ? delta : delta_star;
     k2 = (delta_max < delta_star) ? c.k1 + (c.k2 - c.k1) * delta_max / delta_star : c.k2;
-    const double delta0 = (1.0 - c.k1 / k2) * delta_max;
-    double f_hys = k2 * (delta - delta0);
+    // k2 (delta - delta0) with delta0 = (1 - k1/k2) delta_max, without dividing
+    double f_hys = k2 * delta - (k2 - c.k1) * delta_max;
     if (f_hys < -c.kc * delta) {
       // on the adhesive branch: move delta_max so that reloading leaves it on a k2 line
       f_hys = -c.kc * delta;
@@ -131,7 +139,7 @@ namespace Luding {
   enum Output { FORCES = 0, ENERGY = 1, REPORT = 2 };
 
   template <int MODES, int OUTPUT>
-  inline void contact(const Coeffs &c, const Pair &p, double *history, double dt, double *f,
+  LUDING_ALWAYS_INLINE void contact(const Coeffs &c, const Pair &p, double *history, double dt, double *f,
                       double *ti, double *tj, Report &out)
   {
     const double r = std::sqrt(p.rsq);
@@ -162,7 +170,7 @@ namespace Luding {
     const double f_normal = fn + c.kc * delta + c.f0;
     const double f_coulomb = (f_normal > 0.0) ? f_normal : 0.0;
     const double ai = p.radi - 0.5 * delta, aj = p.radj - 0.5 * delta;
-    const double aij = 2.0 * ai * aj / (ai + aj);
+    const double aij = 2.0 * ai * aj * rinv;    // a'_i + a'_j = r
     double t[3];
 
     if constexpr ((MODES & SLIDE) != 0) {
