@@ -193,6 +193,8 @@ EOF
 
 main() {
   mkdir -p "$BUILD_DIR"
+  # let ccache reuse objects across clones of the project (paths relative to it)
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$ROOT} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-true}
   ensure_system_tools
   unpack_lammps
   ensure_venv
