@@ -74,10 +74,14 @@ def test_defect_rolling_spring_not_turned_with_the_contact():
     # calcRollTorque (lines 286-348) never projects the stored torque on the new tangent
     # plane: after a rigid 90-degree turn of the pair the rolling torque points along n,
     # a twisting torque although torsion is off
-    r = tp.probe_frame_rotation()
+    r = tp.probe_frame_rotation(free_steps=100)
     before = math.sqrt(sum(c * c for c in r["tq_before"]))
     assert before > 0
     assert abs(r["tq_along_n"]) == pytest.approx(before, rel=1e-9)
+    # released, the pair spins up about n at torque/inertia: an energy source (the cause of the
+    # spin-up of the torsion-off scene, docs/liggghts.md); the paper's spring stays tangential
+    assert r["spin_about_n_after_free"] == pytest.approx(r["spin_expected"], rel=1e-6)
+    assert abs(r["spin_about_n_after_free"]) > 1e-3
 
 
 def test_defect_rolling_damping_is_not_a_viscosity():

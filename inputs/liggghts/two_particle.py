@@ -74,6 +74,7 @@ class Probe:
     fricvisc: float = GT / GN
     rotate_deg: float = 0.0                # after `steps`: turn the pair about z in 1-step runs
     rotate_chunks: int = 0
+    free_steps: int = 0                    # after the turn: integrate this many steps
     extra: list = field(default_factory=list)
 
 
@@ -105,7 +106,8 @@ def _deck(p: Probe) -> tuple[str, str]:
     if p.integrate:
         lines.append("fix integr all nve/sphere")
     cols = []
-    for q in ("fx", "fy", "fz", "tqx", "tqy", "tqz", "vx", "vy", "vz", "x", "y", "z"):
+    for q in ("fx", "fy", "fz", "tqx", "tqy", "tqz", "vx", "vy", "vz", "x", "y", "z", "omegax", "omegay",
+              "omegaz"):
         lines.append(f"variable {q}1 equal {q}[1]")
         cols.append(f"v_{q}1")
     lines.append(f"variable vx2 equal vx[2]")
@@ -124,6 +126,9 @@ def _deck(p: Probe) -> tuple[str, str]:
         lines.append("run 1")
         lines.append("next k")
         lines.append("jump SELF rot")
+    if p.free_steps:
+        lines.append("fix integr2 all nve/sphere")
+        lines.append(f"run {p.free_steps}")
     return data, "\n".join(lines) + "\n"
 
 
@@ -226,19 +231,26 @@ def probe_roll_and_twist_slip(torsion="on", steps=800, w=10.0):
             "tq_total": math.hypot(r["tqx1"], r["tqy1"])}
 
 
-def probe_frame_rotation(steps=20, w=0.01, deg=90.0, chunks=45):
+def probe_frame_rotation(steps=20, w=0.01, deg=90.0, chunks=45, free_steps=0):
     """Load the rolling spring (torsion off), stop the spins, then turn the pair rigidly by
     `deg` about z in `chunks` one-step runs: the stored rolling torque keeps its direction."""
     p = Probe(w1=(0, w, 0), w2=(0, -w, 0), steps=steps, torsion="off", rotate_deg=deg,
-              rotate_chunks=chunks)
+              rotate_chunks=chunks, free_steps=free_steps)
     rows = run(p)
-    before, after = rows[steps], rows[-1]
+    before, after = rows[steps], rows[steps + chunks]
     n_after = (after["x1"], after["y1"], 0.0)
     nn = math.hypot(*n_after[:2])
     tq = (after["tqx1"], after["tqy1"], after["tqz1"])
     tq_along_n = (tq[0] * n_after[0] + tq[1] * n_after[1]) / nn
-    return {"tq_before": (before["tqx1"], before["tqy1"], before["tqz1"]), "tq_after": tq,
-            "n_after": tuple(c / nn for c in n_after), "tq_along_n": tq_along_n}
+    out = {"tq_before": (before["tqx1"], before["tqy1"], before["tqz1"]), "tq_after": tq,
+           "n_after": tuple(c / nn for c in n_after), "tq_along_n": tq_along_n}
+    if free_steps:
+        # then released: the twisting torque spins the spheres up about n (nothing resists it)
+        last = rows[-1]
+        out["spin_about_n_after_free"] = (last["omegax1"] * n_after[0] + last["omegay1"] * n_after[1]) / nn
+        out["free_time"] = free_steps * DT
+        out["spin_expected"] = tq_along_n * free_steps * DT / (0.4 * mass() * A ** 2)
+    return out
 
 
 def probe_coulomb_tension(steps=0, vsep=2.0, vt=0.01):
@@ -270,7 +282,7 @@ def main():
     for tor in ("off", "on"):
         s = probe_roll_and_twist_slip(tor)
         print(f"roll+twist slip, torsion {tor}: {s}")
-    fr = probe_frame_rotation()
+    fr = probe_frame_rotation(free_steps=100)
     print("frame rotation:", fr)
     print("coulomb in tension:", probe_coulomb_tension())
 
