@@ -133,9 +133,11 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
       double *history = &allhistory[nh * jj];
 
       if (rsq >= radsum * radsum) {
-        // contact ended (or never began): it keeps no memory
-        touch[jj] = 0;
-        for (int k = 0; k < nh; k++) history[k] = 0.0;
+        // a contact that ends keeps no memory (pairs that never touched hold zeros)
+        if (touch[jj]) {
+          touch[jj] = 0;
+          for (int k = 0; k < nh; k++) history[k] = 0.0;
+        }
         continue;
       }
       touch[jj] = 1;
