@@ -304,11 +304,8 @@ void PairLuding::set_max_radii()
 
 void PairLuding::mix(int i, int j)
 {
+  // init_style() has made sure that all type pairs given use the same blocks
   const int n = atom->ntypes + 1;
-  if (pair_modes[i * n + i] != pair_modes[j * n + j])
-    error->all(FLERR, "Pair luding: cannot mix types {} ('{}') and {} ('{}'): they use different "
-               "blocks; set pair_coeff {} {} explicitly", i, modes_text(pair_modes[i * n + i]), j,
-               modes_text(pair_modes[j * n + j]), i, j);
   const Coeffs &a = coeff_of(i, i), &b = coeff_of(j, j);
   auto geo = [](double x, double y) { return std::sqrt(x * y); };
   auto geo_friction = [&](const Friction &x, const Friction &y) {

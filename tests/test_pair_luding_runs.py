@@ -245,3 +245,48 @@ def test_user_cutoff_sets_the_neighbor_cutoff(tmp_path):
     proc = run_lmp(deck, tmp_path)
     assert "master list distance cutoff = 0.0031" in proc.stdout
 
+
+
+TWO_TYPES = """
+units lj
+atom_style sphere
+comm_modify vel yes
+region box block 0 0.01 0 0.01 0 0.01
+create_box 2 box
+create_atoms 1 single 0.004 0.005 0.005
+create_atoms 2 single 0.005 0.005 0.005
+set atom * diameter 0.00101
+set atom * density 2000
+neighbor 1e-4 bin
+pair_style luding
+{coeffs}
+compute pl all pair/local p1 p2 p3 p7
+compute red all reduce max c_pl[1] c_pl[2] c_pl[3] inputs local
+thermo_style custom step c_red[1] c_red[2] c_red[3]
+fix 1 all nve/sphere
+timestep 2e-6
+run 0
+"""
+
+
+def test_unlike_types_mix_geometrically(lmp):
+    """Types 1 and 2 given alone: the 1-2 contact uses geometric means
+    (first loading f = k1 delta with k1 = sqrt(10 * 40))."""
+    lmp.commands_string(TWO_TYPES.format(coeffs="pair_coeff 1 1 normal 10 100 0 0.05 0\n"
+                                                "pair_coeff 2 2 normal 40 100 0 0.05 0"))
+    delta, delta_max, f_n = (lmp.extract_compute("red", 0, 1)[k] for k in range(3))
+    assert delta == pytest.approx(1e-5, rel=1e-9)
+    assert delta_max == pytest.approx(1e-5, rel=1e-9)  # single() shows the history as it stands
+    assert f_n == pytest.approx(20.0 * 1e-5, rel=1e-9)
+
+
+@pytest.mark.parametrize("coeffs, message", [
+    ("pair_coeff 1 1 normal 10 100 0 0.05 0\npair_coeff 2 2 normal 40 100 0 0.05 0 tangential 20 0 1 1",
+     "type pair 2 2 uses blocks 'normal tangential' but others use 'normal'"),
+    ("pair_coeff 1 1 normal 10 100 0 0.05 0", "All pair coeffs are not set"),
+])
+def test_unlike_types_errors(coeffs, message):
+    lmp = new_lammps()
+    with pytest.raises(Exception, match=message):
+        lmp.commands_string(TWO_TYPES.format(coeffs=coeffs))
+    lmp.close()
