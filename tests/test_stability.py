@@ -76,19 +76,19 @@ def blows_up(mode: str, gamma: float, dt: float) -> bool:
         fix nve all nve/sphere
         compute rot all erotate/sphere
         compute tr all ke
-        variable e equal c_tr+c_rot+pe
         variable delta equal {2 * A}-(x[2]-x[1])
+        # energy above the minimum: pe holds the springs, not the pull-off's work
+        variable e equal c_tr+c_rot+pe-{PULLOFF}*v_delta+{PULLOFF**2 / (2 * 100.0)}
         thermo_style custom step pe v_e v_delta
         thermo_modify norm no lost ignore
         timestep {dt}
         run 0""")
-    # energy above the static pre-stress f0^2 / 2k of the normal spring
-    static = PULLOFF**2 / (2 * 100.0)
-    excess0 = lmp.extract_variable("e") - static
+    excess0 = lmp.extract_variable("e")
     lmp.command("run 400")
-    excess, delta = lmp.extract_variable("e") - static, lmp.extract_variable("delta")
+    excess, delta = lmp.extract_variable("e"), lmp.extract_variable("delta")
+    lost = lmp.get_natoms() < 2  # flung out of the box
     lmp.close()
-    return not (math.isfinite(excess) and excess < 100 * excess0 and delta > 0)
+    return lost or not (math.isfinite(excess) and excess < 100 * excess0 and delta > 0)
 
 
 def measured_limit(mode: str, gamma: float, guess: float) -> float:
