@@ -86,6 +86,9 @@ def main() -> int:
     axes[0].legend(fontsize=7, loc="upper right")
     commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
                             capture_output=True, text=True).stdout.strip()
+    dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no",
+                            "--", "plugin", "bench", "tests"], capture_output=True, text=True).stdout
+    commit += "+modified" if dirty.strip() else ""
     command = "python bench/stability_map.py " + " ".join(sys.argv[1:])
     fig.suptitle(f"Two-sphere stability of pair luding; {command.strip()} @ {commit}", fontsize=8)
     fig.tight_layout()
