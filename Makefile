@@ -6,7 +6,7 @@ BUILD_DIR ?= $(CURDIR)/build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 export BUILD_DIR JOBS
 
-.PHONY: setup run test clean
+.PHONY: setup run test reproduce clean
 
 setup:
 	@bash cmake/setup.sh
@@ -16,6 +16,10 @@ run: setup
 
 test: setup
 	@bash tests/run_all.sh
+
+# the paper's runs: make reproduce ARGS="fig2mu --jobs 2" (see inputs/reproduce.py --help)
+reproduce: setup
+	@source $(BUILD_DIR)/env.sh && python inputs/reproduce.py $(ARGS)
 
 clean:
 	rm -rf $(BUILD_DIR)/plugin

@@ -1,18 +1,63 @@
 #!/usr/bin/env bash
-# The main job (make run): the default compression case if the decks are there,
-# else the smoke deck.  Prints where everything went.
+# The main job (make run): the default case of inputs/reproduce.py -- the seed's Fig. 3
+# parameters (mu = 0.01, mu_r = 0.1) at fast growth (g_r = 0.2), N = 1728, dt/contact 113,
+# on 2 MPI ranks (fewer when the machine has fewer cores) -- with a progress line while
+# LAMMPS runs, then the two-branch Bauer fit, Fig. 3 and the comparison with the paper.
+# Output under runs/main/ (OUT=DIR to change); a finished case is not run again
+# (delete runs/main to rerun it).  QUICK=1: the 216-sphere short deck instead (seconds).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD_DIR=${BUILD_DIR:-$ROOT/build}
 source "$BUILD_DIR/env.sh"
 out=${OUT:-$ROOT/runs/main}
 mkdir -p "$out"
-if [ -f "$ROOT/inputs/run_compress.sh" ]; then
-  bash "$ROOT/inputs/run_compress.sh" "$out"
+out=$(cd "$out" && pwd)
+export LUDING_RUNS=$out LUDING_RESULTS=$out/results
+cd "$ROOT"
+
+if [ "${QUICK:-0}" = 1 ]; then
+  id=mu1_mur0.1_gr2_N6_s4711
 else
-  echo "[run] smoke deck: 343 spheres, full Table-2 contact model, 1000 steps"
-  (cd "$out" && lmp -in "$ROOT/tests/decks/in.smoke" -log "$out/log.lammps" -screen none)
-  grep -A5 "^ *Step" "$out/log.lammps" | head -8
+  id=$(python inputs/reproduce.py --list default | awk '{print $1}')
+  ncores=$(nproc 2>/dev/null || echo 1)
+  if [ "$ncores" -lt 2 ]; then id=${id%_np2}; fi
 fi
-echo "[run] output in $out:"
-ls -1 "$out" | sed "s|^|  $out/|"
+echo "[run] default case $id (see inputs/reproduce.py --list default)"
+t0=$(date +%s)
+python inputs/reproduce.py "$id" --progress "${PROGRESS:-5}"
+echo "[run] simulation and fit: $(( $(date +%s) - t0 )) s wall (a finished case is only reported again)"
+
+res=$out/results/$id
+fig=$out/figures
+luding-analysis figures "$res" --out "$fig" --bootstrap 50 > "$fig.log" 2>&1 || {
+  echo "[run] figures failed, see $fig.log" >&2; cat "$fig.log" >&2; }
+python - "$res" <<'EOF'
+import json, sys
+from pathlib import Path
+from luding_analysis.paper import FIXED_PRESSURES, PAPER_BAUER
+from luding_analysis.bauer import bauer
+res = Path(sys.argv[1])
+f = json.loads((res / "fit" / "fit.json").read_text())
+info = json.loads((res / "run.json").read_text())
+tw = f["two_windows"]
+print(f"\n[run] two-branch Bauer fit (windows [20, 200] and [500, 2000]) of {info['id']}")
+print(f"      {info['steps']} steps in {info['wall_s']:.0f} s on {info['np']} rank(s), {info['machine']['cpu']}")
+print("      paper: g_r = 0.02 (slow), mu = 0.01, mu_r = 0.1; this case grows 10x faster, which the paper")
+print("      says changes e by a few percent at low pressure only")
+print(f"      {'':8}{'paper low':>12}{'run low':>20}{'paper high':>14}{'run high':>20}")
+for n in ("e0", "hs", "ns"):
+    lo, hi = tw["low"], tw["high"]
+    print(f"      {n:8}{PAPER_BAUER[n][0]:>12.4g}{lo['params'][n]:>12.4g} ± {lo['stderr'][n]:<6.2g}"
+          f"{PAPER_BAUER[n][1]:>14.4g}{hi['params'][n]:>12.4g} ± {hi['stderr'][n]:<6.2g}")
+print(f"\n      {'p':>8}{'e paper':>10}{'e run':>10}{'diff':>9}   (e run: read off the data; paper: its fitted branches)")
+for p in FIXED_PRESSURES:
+    b = 0 if p <= 316.2 else 1
+    ep = bauer(p, PAPER_BAUER["e0"][b], PAPER_BAUER["hs"][b], PAPER_BAUER["ns"][b])
+    er = f["e_data"].get(f"{p:g}")
+    d = "" if er is None else f"{100 * (er / ep - 1):+8.1f}%"
+    print(f"      {p:>8g}{ep:>10.4f}{'' if er is None else f'{er:.4f}':>10}{d:>9}")
+EOF
+echo
+echo "[run] wrote:"
+find "$out/$id" "$res" "$fig" -maxdepth 2 -type f \( ! -name 'restart.*' \) | sort | sed 's|^|  |'
+ls "$out/$id"/restart.* 2>/dev/null | sed 's|^|  |' || true

@@ -7,6 +7,10 @@
 #             provenance.json, dump.<label>.lammpstrj, restart.numax
 #   --quick   the short deck: N = 6 (216 spheres), g_r = 2 (under a minute)
 #   --np N    run on N MPI ranks (mpirun -np N)
+#   --resume  continue the run in OUT from its newest restart file
+#             (restart.unload.<step>, restart.numax, restart.load.<step>): the
+#             log is cut at that step and appended to; give the same -var knobs
+#             as at the start (inputs/reproduce.py does)
 #   -var ...  any knob of the deck (see its head), e.g. -var mu 0.01 -var unload 0.6
 #
 # The deck writes provenance.json itself (parameters, LAMMPS version, git
@@ -22,15 +26,17 @@ for a in "$@"; do exact+=" $(printf '%q' "$a")"; done
 
 out=""
 np=1
+resume=0
 vars=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) vars+=(-var N 6 -var gr 2); shift ;;
     --np) np=$2; shift 2 ;;
+    --resume) resume=1; shift ;;
     -var)
       [ $# -ge 3 ] || { echo "run_compress.sh: -var needs NAME VALUE" >&2; exit 2; }
       vars+=(-var "$2" "$3"); shift 3 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     -*) echo "run_compress.sh: unknown option $1" >&2; exit 2 ;;
     *) [ -z "$out" ] || { echo "run_compress.sh: one output folder only" >&2; exit 2; }
        out=$1; shift ;;
@@ -43,10 +49,34 @@ out=$(cd "$out" && pwd)
 # JSON-safe: the deck puts the command between double quotes
 cmd=${exact//\\/\/}
 cmd=${cmd//\"/\'}
+logargs=(-log "$out/log.lammps")
+if [ "$resume" = 1 ]; then
+  newest() { ls "$out"/restart."$1".* 2>/dev/null | sed 's/.*\.//' | grep -E '^[0-9]+$' | sort -n | tail -1; }
+  if s=$(newest unload) && [ -n "$s" ]; then file=$out/restart.unload.$s; stage=unload
+  elif [ -f "$out/restart.numax" ] && [ -f "$out/restart.numax.step" ]; then
+    file=$out/restart.numax; stage=unload; s=$(cat "$out/restart.numax.step")
+  elif s=$(newest load) && [ -n "$s" ]; then file=$out/restart.load.$s; stage=load
+  else echo "run_compress.sh: --resume: no restart file in $out" >&2; exit 1; fi
+  echo "[run_compress] resuming from $file (step $s, stage $stage)"
+  # drop thermo lines past the restart step: they are simulated again
+  if [ -f "$out/log.lammps" ]; then
+    awk -v S="$s" '$1 ~ /^[0-9]+$/ && NF >= 10 && $1 + 0 > S + 0 {exit} {print}' \
+      "$out/log.lammps" > "$out/log.lammps.cut" && mv "$out/log.lammps.cut" "$out/log.lammps"
+  fi
+  vars+=(-var resume "$file" -var rstage "$stage")
+  logargs=(-log none)
+fi
 launch=(lmp)
-[ "$np" -gt 1 ] && launch=(mpirun -np "$np" lmp)
+# LUDING_MPIRUN: the MPI launcher (default mpirun; srun on a Slurm cluster)
+launcher=${LUDING_MPIRUN:-mpirun}
+if [ "$np" -gt 1 ]; then
+  if [ "$(basename "$launcher")" = srun ]; then launch=("$launcher" -n "$np" lmp); else launch=("$launcher" -np "$np" lmp); fi
+fi
 cd "$ROOT"
 echo "[run_compress] ${launch[*]} -in inputs/in.compress ... -> $out"
-"${launch[@]}" -in inputs/in.compress -log "$out/log.lammps" -screen none -nocite \
+# the run reads its own copy of the deck: LAMMPS reads its input while it runs,
+# so an edit of inputs/in.compress must not reach a running (or resumed) run
+if [ "$resume" = 0 ] || [ ! -f "$out/in.compress" ]; then cp inputs/in.compress "$out/in.compress"; fi
+"${launch[@]}" -in "$out/in.compress" "${logargs[@]}" -screen none -nocite \
   -var out "$out" -var cmd "$cmd" "${vars[@]}"
-grep -E "^compress: done" "$out/log.lammps" || true
+grep -E "^compress: (done|stopped)" "$out/log.lammps" || true

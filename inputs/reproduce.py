@@ -1,0 +1,774 @@
+#!/usr/bin/env python3
+"""Reproduce the seed paper's runs: run any subset, skip what is current, resume what was killed,
+reduce each run into results/<run>/, check a committed result, write a Slurm job array.
+
+    inputs/reproduce.py --list [TARGET ...]          runs and their state
+    inputs/reproduce.py TARGET ... [--jobs J]         run (skip current, resume killed), then reduce
+    inputs/reproduce.py --check RUN [--steps S]       rerun a short prefix of RUN, compare with results/RUN
+    inputs/reproduce.py --slurm FILE TARGET ...       write an sbatch --array script (one run per task)
+    inputs/reproduce.py --task I --tasks FILE         run task I of a task list (what the array script calls)
+    inputs/reproduce.py --reduce RUN ...              reduce runs/RUN into results/RUN again
+    inputs/reproduce.py --table                       results/table.md from every committed result
+
+TARGET is a run id (see --list all) or a study: default, fig1, fig2mu, fig2mur, fig3, size, check, all.
+A run is current when results/<run>/run.json holds the same key (the run's knobs and the deck's
+version); it is resumable when runs/<run>/ holds restart files and its log does not say done.
+Also: `make reproduce ARGS="fig2mu --jobs 2"`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import math
+import os
+import platform
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DECK = ROOT / "inputs" / "in.compress"
+WRAPPER = ROOT / "inputs" / "run_compress.sh"
+RUNS = Path(os.environ.get("LUDING_RUNS", ROOT / "runs"))
+RESULTS = Path(os.environ.get("LUDING_RESULTS", ROOT / "results"))
+
+# knobs of inputs/in.compress and their deck defaults
+DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 0.0, "gru": 0.0,
+            "dt": 2e-6, "dtF": 0.0, "seed": 4711}
+NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
+TDIS = 0.1                                               # disordering time of the deck
+
+
+def fmt(v: float) -> str:
+    return f"{v:g}"
+
+
+@dataclass(frozen=True)
+class Spec:
+    """One run: the deck's knobs, the MPI ranks, and the note that says what it is for."""
+
+    knobs: tuple
+    np: int = 1
+    note: str = ""
+
+    @property
+    def k(self) -> dict:
+        return dict(self.knobs)
+
+    @property
+    def id(self) -> str:
+        k = self.k
+        s = f"mu{fmt(k['mu'])}_mur{fmt(k['mur'])}_gr{fmt(k['gr'])}_N{k['N']}_s{k['seed']}"
+        if k["dtF"]:
+            s += f"_dtF{fmt(k['dtF'])}"
+        if k["unload"]:
+            s += f"_un{fmt(k['unload'])}" + (f"at{fmt(k['gru'])}" if k["gru"] else "")
+        if k["numax"] != DEFAULTS["numax"]:
+            s += f"_numax{fmt(k['numax'])}"
+        if k["dt"] != DEFAULTS["dt"]:
+            s += f"_dt{fmt(k['dt'])}"
+        if self.np > 1:
+            s += f"_np{self.np}"
+        return s
+
+    def vars(self) -> list[str]:
+        out = []
+        for name, v in self.knobs:
+            if v != DEFAULTS[name]:
+                out += ["-var", name, fmt(v)]
+        return out
+
+    def key(self) -> dict:
+        """What makes a result current: the knobs that change the physics and the deck version."""
+        return {"knobs": {n: v for n, v in self.knobs}, "np": self.np, "deck_version": deck_version()}
+
+    def expected_steps(self) -> float:
+        return total_work(self.k, 1e9)[1]
+
+
+def spec(np: int = 1, note: str = "", **kw) -> Spec:
+    k = dict(DEFAULTS)
+    for name, v in kw.items():
+        if name not in k:
+            raise KeyError(name)
+        k[name] = type(DEFAULTS[name])(v)
+    return Spec(tuple(sorted(k.items())), np, note)
+
+
+def deck_version() -> int:
+    m = re.search(r"^variable deckv\s+equal\s+(\d+)", DECK.read_text(), re.M)
+    return int(m.group(1)) if m else 0
+
+
+# ------------------------------------------------------------------ the studies
+
+SEEDS3 = (4711, 4712, 4713)
+
+
+def studies() -> dict[str, list[Spec]]:
+    s: dict[str, list[Spec]] = {}
+    s["default"] = [spec(np=2, mu=0.01, mur=0.1, gr=0.2, dtF=113,
+                         note="make run: Fig. 3 parameters at fast growth, dt/contact 113, 2 ranks")]
+    s["fig3"] = [spec(mu=0.01, mur=0.1, gr=0.2, note="Fig. 3 parameters, fast growth, the paper's dt"),
+                 spec(mu=0.01, mur=0.1, gr=0.02, dtF=113, note="Fig. 3: slow growth (the paper's fit)")]
+    s["fig1"] = [spec(mu=mu, mur=mur, gr=gr, unload=0.5, gru=0.2, dtF=113,
+                      note="Fig. 1: loading to 0.75, unloading at g_r = -0.2")
+                 for mu, mur in ((0.01, 0.1), (1, 0.01)) for gr in (0.2, 0.02)]
+    top, bottom = [], []
+    for mu in (0.01, 0.1, 0.3, 1, 3, 10):
+        for seed in (SEEDS3 if mu >= 1 else SEEDS3[:1]):
+            top.append(spec(mu=mu, mur=0.1, gr=0.2, dtF=113, seed=seed, note="Fig. 2 top"))
+    for mur in (0.01, 0.05, 0.1, 0.2, 0.5, 1):
+        for seed in (SEEDS3 if mur >= 0.5 or mur == 0.1 else SEEDS3[:1]):
+            bottom.append(spec(mu=1, mur=mur, gr=0.2, dtF=113, seed=seed, note="Fig. 2 bottom"))
+    s["fig2mu"], s["fig2mur"] = top, bottom
+    s["size"] = [spec(N=24, np=2, mu=0.01, mur=0.1, gr=0.2, dtF=113, note="size check: 8 x 1728 on 2 ranks"),
+                 spec(np=2, mu=0.01, mur=0.1, gr=0.2, dtF=113, note="size check: 1728 on 2 ranks")]
+    s["check"] = [spec(mu=0.01, mur=0.1, gr=0.2, dtF=113, note="dt/contact 113 against the paper's fixed dt")]
+    seen, every = set(), []
+    for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "check"):
+        for r in s[name]:
+            if r.id not in seen:
+                seen.add(r.id)
+                every.append(r)
+    s["all"] = every
+    return s
+
+
+def resolve_targets(targets: list[str]) -> list[Spec]:
+    st = studies()
+    by_id = {r.id: r for r in st["all"]}
+    out: list[Spec] = []
+    for t in targets:
+        if t in st:
+            out += st[t]
+        elif t in by_id:
+            out.append(by_id[t])
+        else:
+            m = parse_id(t)
+            if m is None:
+                raise SystemExit(f"reproduce: unknown run or study {t!r} (studies: {', '.join(st)})")
+            out.append(m)
+    uniq: dict[str, Spec] = {}
+    for r in out:
+        uniq.setdefault(r.id, r)
+    return list(uniq.values())
+
+
+def parse_id(rid: str) -> Spec | None:
+    """A run id not in any study (e.g. another seed) made into a Spec."""
+    m = re.fullmatch(r"mu([\d.e+-]+)_mur([\d.e+-]+)_gr([\d.e+-]+)_N(\d+)_s(\d+)(.*)", rid)
+    if not m:
+        return None
+    kw = dict(mu=float(m[1]), mur=float(m[2]), gr=float(m[3]), N=int(m[4]), seed=int(m[5]))
+    np_ = 1
+    for part in filter(None, m[6].split("_")):
+        if mm := re.fullmatch(r"dtF([\d.e+-]+)", part):
+            kw["dtF"] = float(mm[1])
+        elif mm := re.fullmatch(r"un([\d.e+-]+?)(?:at([\d.e+-]+))?", part):
+            kw["unload"] = float(mm[1])
+            if mm[2]:
+                kw["gru"] = float(mm[2])
+        elif mm := re.fullmatch(r"numax([\d.e+-]+)", part):
+            kw["numax"] = float(mm[1])
+        elif mm := re.fullmatch(r"dt([\d.e+-]+)", part):
+            kw["dt"] = float(mm[1])
+        elif mm := re.fullmatch(r"np(\d+)", part):
+            np_ = int(mm[1])
+        else:
+            return None
+    s = spec(np=np_, **kw)
+    return s if s.id == rid else None
+
+
+# ------------------------------------------------------------------ progress and cost model
+
+def total_work(k: dict, t_now: float) -> tuple[float, float]:
+    """(steps done by simulated time t_now, steps of the whole run), from the deck's schedule:
+    disordering at dt, growth to numax (dt fixed, or dt/contact: dt grows as a^1.5), unloading."""
+    dt0, F = k["dt"], k["dtF"]
+    gr, gru = k["gr"], (k["gru"] or k["gr"])
+    t1 = TDIS
+    t2 = t1 + math.log(k["numax"] / NU0) / (3 * gr)
+    t3 = t2 + (math.log(k["numax"] / k["unload"]) / (3 * gru) if k["unload"] else 0.0)
+    tc0 = 2.27e-4  # contact duration at a0 (Eq. 3)
+
+    def steps(t: float) -> float:
+        w = min(t, t1) / dt0
+        if t > t1:
+            s = min(t, t2) - t1
+            if F:
+                d = tc0 / F  # dt(t) = d exp(1.5 gr (t - t1))
+                w += (1 - math.exp(-1.5 * gr * s)) / (1.5 * gr * d)
+            else:
+                w += s / dt0
+        if t > t2:
+            s = min(t, t3) - t2
+            if F:
+                d = tc0 / F * math.exp(1.5 * gr * (t2 - t1))
+                w += (math.exp(1.5 * gru * s) - 1) / (1.5 * gru * d)
+            else:
+                w += s / dt0
+        return w
+
+    return steps(t_now), steps(t3)
+
+
+THERMO = re.compile(r"^\s*(\d+)\s+([-+.\deE]+)\s+([-+.\deE]+)\s+([-+.\deE]+)\s+([-+.\deEnaif]+)(\s+\S+){8}\s*$")
+
+
+def last_thermo(log: Path) -> tuple[int, float, float, float] | None:
+    """(step, time, nu, p) of the log's last thermo line."""
+    try:
+        with open(log, "rb") as f:
+            f.seek(0, 2)
+            f.seek(max(0, f.tell() - 20000))
+            tail = f.read().decode(errors="replace").splitlines()
+    except OSError:
+        return None
+    for line in reversed(tail[:-1] if tail and not tail[-1].endswith("\n") else tail):
+        m = THERMO.match(line)
+        if m:
+            try:
+                return int(m[1]), float(m[2]), float(m[3]), float(m[5])
+            except ValueError:
+                continue
+    return None
+
+
+def hms(s: float) -> str:
+    if not math.isfinite(s) or s < 0:
+        return "--:--"
+    s = int(round(s))
+    return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}" if s >= 3600 else f"{s // 60}:{s % 60:02d}"
+
+
+class Progress(threading.Thread):
+    """Prints `[run] nu p elapsed ETA` while LAMMPS runs (a line every `every` seconds;
+    one rewritten line on a terminal)."""
+
+    def __init__(self, r: Spec, log: Path, every: float = 10.0, stream=sys.stdout):
+        super().__init__(daemon=True)
+        self.r, self.log, self.every, self.stream = r, log, every, stream
+        self.stop = threading.Event()
+        self.t0 = time.time()
+        self.w0: float | None = None
+        self.tty = stream.isatty()
+
+    def line(self) -> str | None:
+        th = last_thermo(self.log)
+        if th is None:
+            return None
+        step, t, nu, p = th
+        done, total = total_work(self.r.k, t)
+        if self.w0 is None:
+            self.w0 = done
+        el = time.time() - self.t0
+        rate = (done - self.w0) / el if el > 0 else 0
+        eta = (total - done) / rate if rate > 0 else float("nan")
+        return (f"[{self.r.id}] nu = {nu:.4f}  p = {p:.4g}  step {step}  t = {t:.3f}  "
+                f"elapsed {hms(el)}  ETA {hms(eta)}  ({100 * min(done / total, 1):.0f} %)")
+
+    def run(self) -> None:
+        while not self.stop.wait(self.every):
+            self.emit()
+
+    def emit(self, final: bool = False) -> None:
+        s = self.line()
+        if s is None:
+            return
+        if self.tty:
+            self.stream.write("\r" + s[:200].ljust(120) + ("\n" if final else ""))
+        else:
+            self.stream.write(s + "\n")
+        self.stream.flush()
+
+
+# ------------------------------------------------------------------ state of a run
+
+def run_dir(r: Spec) -> Path:
+    return RUNS / r.id
+
+
+def result_dir(r: Spec) -> Path:
+    return RESULTS / r.id
+
+
+def is_done(d: Path) -> bool:
+    log = d / "log.lammps"
+    return log.is_file() and "compress: done at nu" in log.read_text(errors="replace")
+
+
+def restart_files(d: Path) -> list[Path]:
+    return sorted(d.glob("restart.load.*")) + sorted(d.glob("restart.unload.*")) + \
+        ([d / "restart.numax"] if (d / "restart.numax").is_file() else [])
+
+
+def is_current(r: Spec) -> bool:
+    f = result_dir(r) / "run.json"
+    if not f.is_file():
+        return False
+    try:
+        return json.loads(f.read_text()).get("key") == json.loads(json.dumps(r.key()))
+    except (OSError, ValueError):
+        return False
+
+
+def state(r: Spec) -> str:
+    if is_current(r):
+        return "current"
+    if (result_dir(r) / "run.json").is_file():
+        return "stale"
+    d = run_dir(r)
+    if running_pid(d):
+        th = last_thermo(d / "log.lammps")
+        return "running" + (f" (nu = {th[2]:.4f})" if th else "")
+    if is_done(d):
+        return "done, not reduced"
+    if restart_files(d):
+        th = last_thermo(d / "log.lammps")
+        return f"resumable (restart files; log at nu = {th[2]:.4f})" if th else "resumable"
+    if d.exists():
+        return "started, no restart file"
+    return "not run"
+
+
+def running_pid(d: Path) -> int | None:
+    """The wrapper's pid when another process is running this run now."""
+    try:
+        pid = int((d / "running.pid").read_text().split()[0])
+        os.kill(pid, 0)
+        return pid
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def prune_restarts(d: Path, keep: int = 2) -> None:
+    for stage in ("load", "unload"):
+        files = sorted(d.glob(f"restart.{stage}.*"), key=lambda p: int(p.suffix[1:]) if p.suffix[1:].isdigit() else -1)
+        for f in files[:-keep]:
+            f.unlink(missing_ok=True)
+    if (d / "restart.numax").is_file():
+        for f in d.glob("restart.load.*"):
+            f.unlink(missing_ok=True)
+
+
+# ------------------------------------------------------------------ running
+
+def lammps_command(r: Spec, out: Path, resume: bool, rsteps: int | None = None, extra: list[str] = ()) -> list[str]:
+    cmd = ["bash", str(WRAPPER), str(out)] + (["--np", str(r.np)] if r.np > 1 else [])
+    cmd += r.vars()
+    if rsteps is not None:
+        cmd += ["-var", "rsteps", str(rsteps)]
+    cmd += list(extra)
+    if resume:
+        cmd.append("--resume")
+    return cmd
+
+
+def default_rsteps(r: Spec) -> int:
+    # about a minute or two of wall time between restart files on one core (LUDING_RSTEPS overrides)
+    if os.environ.get("LUDING_RSTEPS"):
+        return int(os.environ["LUDING_RSTEPS"])
+    return max(20000, int(200000 * (12 / r.k["N"]) ** 3 * r.np))
+
+
+def execute(r: Spec, progress_every: float = 10.0, quiet: bool = False) -> bool:
+    """Run (or resume) r into runs/<id>; True when the deck finished."""
+    d = run_dir(r)
+    owner = running_pid(d)
+    if owner:
+        print(f"[reproduce] {r.id}: running already (pid {owner}), skipped", flush=True)
+        return False
+    resume = bool(restart_files(d)) and not is_done(d)
+    if not resume and d.exists() and not is_done(d):
+        shutil.rmtree(d)     # started, but nothing to resume from: start again
+    if is_done(d):
+        return True
+    d.mkdir(parents=True, exist_ok=True)
+    cmd = lammps_command(r, d, resume, default_rsteps(r))
+    seg = {"start": time.strftime("%Y-%m-%dT%H:%M:%S"), "resume": resume, "command": shlex.join(cmd),
+           "host": platform.node(), "cores": os.cpu_count(), "np": r.np}
+    th0 = last_thermo(d / "log.lammps") if resume else None
+    print(f"[reproduce] {'resume' if resume else 'start '} {r.id}" + (f" at step {th0[0]}" if th0 else ""), flush=True)
+    t0 = time.time()
+    prog = None if quiet else Progress(r, d / "log.lammps", progress_every)
+    with open(d / "wrapper.out", "a") as wout:
+        proc = subprocess.Popen(cmd, cwd=ROOT, stdout=wout, stderr=subprocess.STDOUT)
+        (d / "running.pid").write_text(f"{proc.pid}\n")
+        if prog:
+            prog.start()
+        try:
+            while proc.poll() is None:
+                time.sleep(2)
+                prune_restarts(d)
+        except KeyboardInterrupt:
+            proc.terminate()
+            proc.wait()
+            raise
+        finally:
+            if prog:
+                prog.stop.set()
+                prog.emit(final=True)
+    (d / "running.pid").unlink(missing_ok=True)
+    prune_restarts(d)
+    th1 = last_thermo(d / "log.lammps")
+    seg.update(wall_s=round(time.time() - t0, 1), rc=proc.returncode,
+               steps_from=th0[0] if th0 else 0, steps_to=th1[0] if th1 else None)
+    segs = d / "segments.json"
+    allsegs = json.loads(segs.read_text()) if segs.is_file() else []
+    allsegs.append(seg)
+    segs.write_text(json.dumps(allsegs, indent=1) + "\n")
+    ok = proc.returncode == 0 and is_done(d)
+    if not ok:
+        print(f"[reproduce] {r.id}: LAMMPS stopped (rc {proc.returncode}); see {d}/wrapper.out and log.lammps;"
+              f" run again to resume", flush=True)
+    return ok
+
+
+def lammps_steps(log: Path) -> int:
+    """Steps LAMMPS integrated (sum over 'Loop time of ... for N steps' of all segments)."""
+    n = 0
+    for m in re.finditer(r"Loop time of [\d.e+-]+ on \d+ procs for (\d+) steps", log.read_text(errors="replace")):
+        n += int(m.group(1))
+    return n
+
+
+def reduce(r: Spec, fit: bool = True) -> Path:
+    """runs/<id> -> results/<id>: curves (CSV), fit, provenance, log (thermo), run.json."""
+    from luding_analysis.curves import ep_curve, phases
+    from luding_analysis.logs import read_log
+
+    d, out = run_dir(r), result_dir(r)
+    out.mkdir(parents=True, exist_ok=True)
+    log = read_log(d / "log.lammps")
+    rows = phases(log)
+    cols = ["Step", "Time", "nu", "e", "p", "pdk", "C", "Ek_Ep", "Ncontact", "Nslide", "phase"]
+    with open(out / "p_nu.csv", "w") as f:
+        f.write(",".join(cols) + "\n")
+        for i in range(len(rows["phase"])):
+            f.write(",".join(f"{rows[c][i]:.10g}" for c in cols) + "\n")
+    for branch in ("loading", "unloading"):
+        c = ep_curve(log, branch)
+        if branch == "unloading" and not len(c):
+            continue
+        with open(out / f"e_p_{branch}.csv", "w") as f:
+            f.write("Step,nu,p,e\n")
+            for i in range(len(c)):
+                f.write(f"{c.step[i]:.0f},{c.nu[i]:.10g},{c.p[i]:.10g},{c.e[i]:.10g}\n")
+    # the thermo log itself (the analysis reads it), without the LAMMPS banner noise
+    shutil.copy(d / "log.lammps", out / "log.lammps")
+    shutil.copy(d / "provenance.json", out / "provenance.json")
+    segs = json.loads((d / "segments.json").read_text()) if (d / "segments.json").is_file() else []
+    info = {"id": r.id, "note": r.note, "key": r.key(), "np": r.np,
+            "steps": lammps_steps(d / "log.lammps"),
+            "wall_s": round(sum(s.get("wall_s", 0) for s in segs), 1), "segments": segs,
+            "machine": {"host": platform.node(), "cpu": cpu_model(), "cores": os.cpu_count()},
+            "reduced": time.strftime("%Y-%m-%dT%H:%M:%S")}
+    if fit:
+        fitdir = out / "fit"
+        p = subprocess.run([sys.executable, "-m", "luding_analysis.cli", "fit", str(out), "--out", str(fitdir)],
+                           capture_output=True, text=True)
+        if p.returncode != 0:
+            p = subprocess.run(["luding-analysis", "fit", str(out), "--out", str(fitdir)], capture_output=True, text=True)
+        (out / "fit.txt").write_text(p.stdout + p.stderr)
+        info["fit_rc"] = p.returncode
+    (out / "run.json").write_text(json.dumps(info, indent=1) + "\n")
+    return out
+
+
+def cpu_model() -> str:
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def run_all(rs: list[Spec], jobs: int, force: bool = False, progress_every: float = 10.0) -> int:
+    todo = []
+    for r in rs:
+        if is_current(r) and not force:
+            print(f"[reproduce] {r.id}: current, skipped ({result_dir(r)})")
+            continue
+        if is_done(run_dir(r)) and not force:
+            print(f"[reproduce] {r.id}: run done, reducing")
+            reduce(r)
+            continue
+        todo.append(r)
+    if not todo:
+        return 0
+    cores = os.cpu_count() or 1
+    failed = 0
+    lock = threading.Lock()
+    running = {"cores": 0}
+    cv = threading.Condition(lock)
+
+    def worker(r: Spec) -> None:
+        nonlocal failed
+        try:
+            ok = execute(r, progress_every, quiet=False)
+            if ok:
+                print(f"[reproduce] {r.id}: done, reduced into {reduce(r)}", flush=True)
+            else:
+                failed += 1
+        finally:
+            with cv:
+                running["cores"] -= r.np
+                cv.notify_all()
+
+    threads = []
+    limit = max(1, min(jobs, cores))
+    for r in todo:
+        with cv:
+            while running["cores"] > 0 and running["cores"] + r.np > limit:
+                cv.wait()
+            running["cores"] += r.np
+        t = threading.Thread(target=worker, args=(r,))
+        t.start()
+        threads.append(t)
+    for t in threads:
+        t.join()
+    return 1 if failed else 0
+
+
+# ------------------------------------------------------------------ --check
+
+def read_csv(path: Path) -> dict[str, list[float]]:
+    lines = path.read_text().splitlines()
+    names = lines[0].split(",")
+    cols: dict[str, list[float]] = {n: [] for n in names}
+    for line in lines[1:]:
+        for n, v in zip(names, line.split(",")):
+            cols[n].append(float(v))
+    return cols
+
+
+def check(r: Spec, numax: float, tol: float, workdir: Path | None = None) -> int:
+    """Rerun r up to nu = numax (same knobs and seed) and compare nu(step), and p(nu) where the
+    packing is loaded, with the committed results/<id>/p_nu.csv."""
+    import numpy as np
+
+    ref = result_dir(r) / "p_nu.csv"
+    if not ref.is_file():
+        print(f"reproduce --check: no committed result {ref}", file=sys.stderr)
+        return 1
+    c = read_csv(ref)
+    work = workdir or (RUNS / "check" / r.id)
+    if work.exists():
+        shutil.rmtree(work)
+    work.mkdir(parents=True)
+    # stopnu, not numax: numax sets the pair cutoff (and so the neighbour order); with the
+    # same knobs the prefix is the same trajectory, bit for bit on the same build and ranks
+    cmd = lammps_command(r, work, False, 0, ["-var", "stopnu", fmt(numax)])
+    print(f"[check] {r.id}: rerun to nu = {numax}: {shlex.join(cmd)}", flush=True)
+    t0 = time.time()
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    if p.returncode != 0:
+        print(p.stdout[-2000:] + p.stderr[-2000:], file=sys.stderr)
+        return 1
+    from luding_analysis.curves import phases
+    from luding_analysis.logs import read_log
+    rows = phases(read_log(work / "log.lammps"))
+    ok = True
+    step_ref, nu_ref = np.array(c["Step"]), np.array(c["nu"])
+    p_ref, ph_ref = np.array(c["p"]), np.array(c["phase"])
+    step, nu, pn, ph = rows["Step"], rows["nu"], rows["p"], rows["phase"]
+    # 1. growth is the closed form of the same schedule: nu at common steps agrees to print precision
+    common, ia, ib = np.intersect1d(step_ref, step, return_indices=True)
+    grow = (ph_ref[ia] == 1) & (nu[ib] < numax)
+    dnu = np.max(np.abs(nu_ref[ia][grow] / nu[ib][grow] - 1)) if grow.any() else float("nan")
+    print(f"[check] nu at {int(grow.sum())} common steps: max relative difference {dnu:.2g}")
+    same = np.isclose(p_ref[ia], pn[ib], rtol=1e-8, atol=1e-12)
+    first = int(np.argmin(same)) if not same.all() else len(same)
+    print(f"[check] p identical (to 1e-8) on the first {first} of {len(same)} common lines"
+          + ("" if first == len(same) else f" (first difference at step {int(common[first])}, nu = {nu[ib][first]:.4f})"))
+    if not (grow.sum() > 10 and dnu < 1e-6):
+        ok = False
+    # 2. p(nu) on loading, where the rerun is loaded: windowed means (chaotic details differ
+    #    with summation order, so compare windows, as the deck tests do)
+    load_ref = ph_ref == 1
+    load = ph == 1
+    lo = max(0.3, float(nu[load].min()) if load.any() else 1.0)
+    edges = np.linspace(lo, numax, 6)
+    worst = 0.0
+    for a, b in zip(edges[:-1], edges[1:]):
+        mr = load_ref & (nu_ref >= a) & (nu_ref < b)
+        mc = load & (nu >= a) & (nu < b)
+        if mr.sum() < 3 or mc.sum() < 3:
+            continue
+        pr, pc = p_ref[mr].mean(), pn[mc].mean()
+        if abs(pr) < 1e-3 and abs(pc) < 1e-3:
+            continue  # gas: no load to compare
+        rel = abs(pc / pr - 1) if pr else float("inf")
+        worst = max(worst, rel if pr > 1 else 0.0)
+        print(f"[check] nu in [{a:.3f}, {b:.3f}): p committed {pr:.4g}, rerun {pc:.4g}, rel diff {rel:.2g}")
+    print(f"[check] worst relative p difference (windows with p > 1): {worst:.2g} (tolerance {tol:g});"
+          f" wall {time.time() - t0:.0f} s")
+    if worst > tol:
+        ok = False
+    print(f"[check] {r.id}: {'OK' if ok else 'DIFFERS'}")
+    return 0 if ok else 1
+
+
+# ------------------------------------------------------------------ Slurm
+
+SLURM = """#!/bin/bash
+# Job array written by inputs/reproduce.py: one run per task, restart-aware
+# (a task that is killed, e.g. at its time limit, continues from its newest
+# restart file when resubmitted with the same array index).
+#SBATCH --job-name=luding
+#SBATCH --array=0-{last}
+#SBATCH --ntasks={ntasks}
+#SBATCH --cpus-per-task=1
+#SBATCH --time={time}
+#SBATCH --output={logs}/%x_%A_%a.out
+{extra}
+set -euo pipefail
+cd {root}
+[ -f build/env.sh ] && source build/env.sh
+export LUDING_MPIRUN="${{LUDING_MPIRUN:-{launcher}}}"
+TASK=${{SLURM_ARRAY_TASK_ID:-${{1:?task index}}}}
+exec ${{PYTHON:-python3}} inputs/reproduce.py --task "$TASK" --tasks {tasks} {dry}
+"""
+
+
+def write_slurm(rs: list[Spec], path: Path, time_limit: str, launcher: str, extra: list[str], dry: bool) -> Path:
+    path = path.resolve()
+    tasks = path.with_suffix(".tasks")
+    tasks.write_text("".join(f"{r.id}\n" for r in rs))
+    logs = path.parent / "slurm-logs"
+    logs.mkdir(parents=True, exist_ok=True)
+    path.write_text(SLURM.format(last=len(rs) - 1, ntasks=max(r.np for r in rs), time=time_limit,
+                                 logs=logs, extra="\n".join(f"#SBATCH {e}" for e in extra),
+                                 root=ROOT, launcher=launcher, tasks=tasks, dry="--dry-run" if dry else ""))
+    path.chmod(0o755)
+    return path
+
+
+def task(index: int, tasks: Path, dry: bool) -> int:
+    ids = [x for x in tasks.read_text().split() if x]
+    if not 0 <= index < len(ids):
+        print(f"reproduce --task: index {index} outside 0..{len(ids) - 1}", file=sys.stderr)
+        return 2
+    r = resolve_targets([ids[index]])[0]
+    if dry:
+        d = run_dir(r)
+        resume = bool(restart_files(d)) and not is_done(d)
+        print(f"[task {index}] {r.id}: {state(r)}; would run: "
+              f"{shlex.join(lammps_command(r, d, resume, default_rsteps(r)))}")
+        return 0
+    return run_all([r], jobs=r.np, progress_every=60.0)
+
+
+# ------------------------------------------------------------------ table of all results
+
+def table(out: Path | None = None) -> Path:
+    """results/table.md: one row per committed result (read from run.json and fit/fit.json)."""
+    from luding_analysis.paper import FIXED_PRESSURES
+    rows = []
+    for rj in sorted(RESULTS.glob("*/run.json")):
+        info = json.loads(rj.read_text())
+        k = info["key"]["knobs"]
+        fj = rj.parent / "fit" / "fit.json"
+        fit = json.loads(fj.read_text()) if fj.is_file() else {}
+        runs = fit.get("runs", [fit]) if isinstance(fit, dict) else fit
+        f0 = runs[0] if runs else {}
+        ed = f0.get("e_data", {})
+        tw = f0.get("two_windows") or {}
+        par = []
+        for br in ("low", "high"):
+            b = tw.get(br) or {}
+            pp = b.get("params") or {}
+            if isinstance(pp, dict):
+                par.append("/".join(f"{pp.get(n, float('nan')):.3g}" for n in ("e0", "hs", "ns")))
+            elif isinstance(pp, list):
+                par.append("/".join(f"{v:.3g}" for v in pp))
+        rows.append([info["id"], fmt(k["mu"]), fmt(k["mur"]), fmt(k["gr"]), str(k["N"] ** 3), str(k["seed"]),
+                     fmt(k["dtF"]) if k["dtF"] else "fixed", str(info.get("np", 1)), str(info.get("steps", "")),
+                     f"{info.get('wall_s', 0) / 60:.1f}"]
+                    + [("" if ed.get(f"{p:g}") is None else f"{ed[f'{p:g}']:.4f}") for p in FIXED_PRESSURES]
+                    + [" ; ".join(par)])
+    head = (["run", "mu", "mu_r", "g_r", "n", "seed", "dt", "ranks", "steps", "wall [min]"]
+            + [f"e({p:g})" for p in FIXED_PRESSURES] + ["e0/hs/ns low ; high"])
+    text = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    text += ["| " + " | ".join(r) + " |" for r in rows]
+    out = out or RESULTS / "table.md"
+    out.write_text("# All committed results (written by `inputs/reproduce.py --table`)\n\n"
+                   "e(p): model-free, read off the quasi-static loading data (E_k/E_p < 0.1).\n\n"
+                   + "\n".join(text) + "\n")
+    return out
+
+
+# ------------------------------------------------------------------ main
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="reproduce", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 epilog="\n".join(__doc__.split("\n")[2:]))
+    ap.add_argument("targets", nargs="*", help="run ids or studies")
+    ap.add_argument("--jobs", type=int, default=int(os.environ.get("JOBS", os.cpu_count() or 1)),
+                    help="cores to use at once (a run on n ranks takes n)")
+    ap.add_argument("--list", action="store_true", help="list the runs of the targets (default all) and their state")
+    ap.add_argument("--check", metavar="RUN", help="rerun a prefix of RUN and compare with results/RUN")
+    ap.add_argument("--check-numax", type=float, default=0.55, help="nu up to which --check reruns (default 0.55)")
+    ap.add_argument("--check-tol", type=float, default=0.25, help="largest relative difference of windowed p")
+    ap.add_argument("--slurm", metavar="FILE", help="write an sbatch --array script for the targets")
+    ap.add_argument("--time", default="24:00:00", help="Slurm time limit per task")
+    ap.add_argument("--launcher", default="srun", help="MPI launcher inside the Slurm script (srun or mpirun)")
+    ap.add_argument("--sbatch", action="append", default=[], help="extra #SBATCH line, e.g. --sbatch=--partition=cpu")
+    ap.add_argument("--task", type=int, help="run task INDEX of --tasks FILE")
+    ap.add_argument("--tasks", type=Path)
+    ap.add_argument("--dry-run", action="store_true", help="say what would run, run nothing")
+    ap.add_argument("--reduce", action="store_true", help="reduce the targets' finished runs again")
+    ap.add_argument("--table", action="store_true", help="write results/table.md from all committed results")
+    ap.add_argument("--force", action="store_true", help="run even if current")
+    ap.add_argument("--progress", type=float, default=10.0, help="seconds between progress lines")
+    a = ap.parse_args(argv)
+
+    if a.task is not None:
+        if not a.tasks:
+            ap.error("--task needs --tasks FILE")
+        return task(a.task, a.tasks, a.dry_run)
+    if a.table:
+        print(table())
+        return 0
+    if a.check:
+        return check(resolve_targets([a.check])[0], a.check_numax, a.check_tol)
+    rs = resolve_targets(a.targets or (["all"] if a.list else []))
+    if a.list:
+        for r in rs:
+            print(f"{r.id:<48} {state(r):<36} {r.note}")
+        return 0
+    if not rs:
+        ap.error("give a run or a study (see --list)")
+    if a.slurm:
+        p = write_slurm(rs, Path(a.slurm), a.time, a.launcher, a.sbatch, a.dry_run)
+        print(f"wrote {p} ({len(rs)} tasks) and {p.with_suffix('.tasks')}; submit with: sbatch {p}")
+        return 0
+    if a.reduce:
+        for r in rs:
+            print(reduce(r))
+        return 0
+    if a.dry_run:
+        for r in rs:
+            d = run_dir(r)
+            resume = bool(restart_files(d)) and not is_done(d)
+            print(f"{r.id}: {state(r)}" + ("" if is_current(r) else
+                  f"; would run: {shlex.join(lammps_command(r, d, resume, default_rsteps(r)))}"))
+        return 0
+    return run_all(rs, a.jobs, a.force, a.progress)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
