@@ -346,6 +346,12 @@ def running_pid(d: Path) -> int | None:
     try:
         pid = int((d / "running.pid").read_text().split()[0])
         os.kill(pid, 0)
+        stat = Path(f"/proc/{pid}/stat")
+        if stat.exists():   # a zombie, or the pid taken by another program, is not the run
+            if stat.read_text().rsplit(")", 1)[1].split()[0] in "ZX":
+                return None
+            if "run_compress" not in Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace"):
+                return None
         return pid
     except (OSError, ValueError, IndexError):
         return None

@@ -1,0 +1,177 @@
+"""inputs/reproduce.py and make run's pipeline (cmake/run_main.sh) on the short deck (216 spheres,
+g_r = 2): reduced outputs end to end, skip when current, resume after a kill, --check, the Slurm
+job array (dry run and one task executed by bash), and the table of every committed result."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from lammps_helpers import ROOT, _child_env
+
+sys.path.insert(0, str(ROOT / "inputs"))
+import reproduce as R  # noqa: E402
+
+QUICK = "mu1_mur0.1_gr2_N6_s4711"   # the short deck as a run id
+PY = sys.executable
+
+
+def env_for(tmp, **extra):
+    env = _child_env()
+    env.update(LUDING_RUNS=str(tmp / "runs"), LUDING_RESULTS=str(tmp / "results"), **extra)
+    return env
+
+
+def repro(tmp, *args, timeout=300, **extra):
+    return subprocess.run([PY, str(ROOT / "inputs" / "reproduce.py"), *args], cwd=ROOT, capture_output=True,
+                          text=True, timeout=timeout, env=env_for(tmp, **extra))
+
+
+@pytest.fixture(scope="module")
+def main_job(tmp_path_factory):
+    """make run's script with QUICK=1: run, reduce, fit, figure, comparison."""
+    out = tmp_path_factory.mktemp("main")
+    env = _child_env()
+    env.update(OUT=str(out), QUICK="1", PROGRESS="2")
+    p = subprocess.run(["bash", str(ROOT / "cmake" / "run_main.sh")], cwd=ROOT, capture_output=True, text=True,
+                       timeout=300, env=env)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    return out, p.stdout
+
+
+def test_main_job_writes_reduced_outputs_fit_and_figure(main_job):
+    out, stdout = main_job
+    res = out / "results" / QUICK
+    for name in ("p_nu.csv", "e_p_loading.csv", "fit/fit.json", "fit/paper_comparison.md", "provenance.json",
+                 "run.json", "log.lammps"):
+        assert (res / name).is_file(), name
+    assert list((out / "figures").glob("fig3*.png")), sorted(p.name for p in (out / "figures").iterdir())
+    pnu = np.genfromtxt(res / "p_nu.csv", delimiter=",", names=True)
+    assert pnu["nu"].max() == pytest.approx(0.75, rel=1e-8)  # the line at numax has grow = 0
+    ep = np.genfromtxt(res / "e_p_loading.csv", delimiter=",", names=True)
+    assert len(ep) > 50 and np.all(ep["p"] > 0)
+    info = json.loads((res / "run.json").read_text())
+    assert info["steps"] > 200000 and info["key"]["deck_version"] == R.deck_version()
+    fit = json.loads((res / "fit" / "fit.json").read_text())
+    assert set(fit["two_windows"]["low"]["params"]) == {"e0", "hs", "ns"}
+    # printed: progress lines, the fit beside the paper's, e at fixed pressures, what was written
+    assert "ETA" in stdout and "elapsed" in stdout
+    assert "paper low" in stdout and "e0" in stdout and "1500" in stdout
+    assert str(res / "fit" / "fit.json") in stdout
+
+
+def test_main_job_again_skips_the_simulation(main_job):
+    out, _ = main_job
+    env = _child_env()
+    env.update(OUT=str(out), QUICK="1")
+    p = subprocess.run(["bash", str(ROOT / "cmake" / "run_main.sh")], cwd=ROOT, capture_output=True, text=True,
+                       timeout=120, env=env)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert "current, skipped" in p.stdout and "ETA" not in p.stdout
+
+
+def test_check_reproduces_the_committed_curve_and_catches_a_changed_one(main_job, tmp_path):
+    out, _ = main_job
+    results = tmp_path / "results"
+    (results / QUICK).mkdir(parents=True)
+    ref = out / "results" / QUICK / "p_nu.csv"
+    (results / QUICK / "p_nu.csv").write_text(ref.read_text())
+    p = repro(tmp_path, "--check", QUICK, "--check-numax", "0.45")
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "OK" in p.stdout and "p identical" in p.stdout
+
+    # a committed curve with 40 % more pressure above nu = 0.35 is not reproduced
+    lines = ref.read_text().splitlines()
+    names = lines[0].split(",")
+    inu, ip = names.index("nu"), names.index("p")
+    bad = [lines[0]]
+    for line in lines[1:]:
+        v = line.split(",")
+        if float(v[inu]) > 0.35:
+            v[ip] = repr(float(v[ip]) * 1.4)
+        bad.append(",".join(v))
+    (results / QUICK / "p_nu.csv").write_text("\n".join(bad) + "\n")
+    p = repro(tmp_path, "--check", QUICK, "--check-numax", "0.45")
+    assert p.returncode == 1 and "DIFFERS" in p.stdout
+
+
+def test_a_killed_run_resumes_from_its_last_restart_file(tmp_path):
+    d = tmp_path / "runs" / QUICK
+    proc = subprocess.Popen([PY, str(ROOT / "inputs" / "reproduce.py"), QUICK, "--progress", "1"], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            env=env_for(tmp_path, LUDING_RSTEPS="30000"), start_new_session=True)
+    t0 = time.time()
+    while time.time() - t0 < 120 and not list(d.glob("restart.load.1[5-9]0000")):
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)   # the driver, the wrapper and LAMMPS
+    proc.wait()
+    assert list(d.glob("restart.load.*")), "no restart file before the kill"
+    assert not R.is_done(d)
+    p = repro(tmp_path, QUICK, "--progress", "1", LUDING_RSTEPS="30000")
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert "resume" in p.stdout
+    res = tmp_path / "results" / QUICK
+    pnu = np.genfromtxt(res / "p_nu.csv", delimiter=",", names=True)
+    assert np.all(np.diff(pnu["Step"]) > 0), "the joined log repeats or loses steps"
+    load = pnu["phase"] == 1
+    assert pnu["nu"].max() == pytest.approx(0.75, rel=1e-8)
+    assert np.all(np.diff(pnu["nu"][load]) > 0)
+    # at most two restart files per stage are kept
+    assert len(list(d.glob("restart.load.*"))) <= 2
+    segs = json.loads((res / "run.json").read_text())["segments"]
+    assert [s["resume"] for s in segs][-1] is True
+
+
+def test_slurm_job_array_dry_run_and_one_task_executed_by_bash(tmp_path):
+    script = tmp_path / "sweep.sbatch"
+    p = repro(tmp_path, "--slurm", str(script), "fig2mu", "--dry-run", "--time", "12:00:00")
+    assert p.returncode == 0, p.stderr
+    text = script.read_text()
+    n = len(R.studies()["fig2mu"])
+    assert f"#SBATCH --array=0-{n - 1}" in text and "#SBATCH --time=12:00:00" in text
+    assert len(script.with_suffix(".tasks").read_text().split()) == n
+    p = subprocess.run(["bash", str(script), "3"], cwd=ROOT, capture_output=True, text=True, timeout=60,
+                       env=env_for(tmp_path))
+    assert p.returncode == 0, p.stderr
+    assert "would run" in p.stdout and R.studies()["fig2mu"][3].id in p.stdout
+
+    # a real script for the short deck, its task 0 run by bash as a cluster node would
+    script = tmp_path / "quick.sbatch"
+    p = repro(tmp_path, "--slurm", str(script), QUICK)
+    assert p.returncode == 0, p.stderr
+    p = subprocess.run(["bash", str(script), "0"], cwd=ROOT, capture_output=True, text=True, timeout=300,
+                       env=env_for(tmp_path))
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert (tmp_path / "results" / QUICK / "run.json").is_file()
+
+
+def test_every_study_id_parses_back_and_the_cost_model():
+    for r in R.studies()["all"]:
+        s = R.parse_id(r.id)
+        assert s is not None and s.key() == r.key(), r.id
+    fixed = R.spec(mu=1, gr=0.2)
+    fast = R.spec(mu=1, gr=0.2, dtF=113)
+    # the growth stage with dt/contact 113 needs 1.77x fewer steps (docs/fix_dt_contact.md)
+    tdis_steps = R.TDIS / 2e-6
+    ratio = (fixed.expected_steps() - tdis_steps) / (fast.expected_steps() - tdis_steps)
+    assert ratio == pytest.approx(1.77, rel=0.02)
+    assert fixed.expected_steps() == pytest.approx(2.18e6, rel=0.02)
+
+
+def test_the_table_reads_every_committed_result(tmp_path, monkeypatch):
+    committed = sorted((ROOT / "results").glob("*/run.json"))
+    out = R.table(tmp_path / "table.md")
+    rows = [line for line in out.read_text().splitlines() if line.startswith("| mu")]
+    assert len(rows) == len(committed)
+    for rj in committed:
+        info = json.loads(rj.read_text())
+        assert (rj.parent / "p_nu.csv").is_file() and (rj.parent / "e_p_loading.csv").is_file(), rj.parent
+        assert (rj.parent / "fit" / "fit.json").is_file() or info.get("fit_rc"), rj.parent
+        assert R.parse_id(info["id"]) is not None
