@@ -34,8 +34,9 @@ luding-analysis figures "$res" --out "$fig" --bootstrap 50 > "$fig.log" 2>&1 || 
 python - "$res" <<'EOF'
 import json, sys
 from pathlib import Path
+sys.path.insert(0, "inputs")
+from reproduce import e_fixed, paper_curve
 from luding_analysis.paper import FIXED_PRESSURES, PAPER_BAUER
-from luding_analysis.bauer import bauer
 res = Path(sys.argv[1])
 f = json.loads((res / "fit" / "fit.json").read_text())
 info = json.loads((res / "run.json").read_text())
@@ -49,13 +50,17 @@ for n in ("e0", "hs", "ns"):
     lo, hi = tw["low"], tw["high"]
     print(f"      {n:8}{PAPER_BAUER[n][0]:>12.4g}{lo['params'][n]:>12.4g} ± {lo['stderr'][n]:<6.2g}"
           f"{PAPER_BAUER[n][1]:>14.4g}{hi['params'][n]:>12.4g} ± {hi['stderr'][n]:<6.2g}")
-print(f"\n      {'p':>8}{'e paper':>10}{'e run':>10}{'diff':>9}   (e run: read off the data; paper: its fitted branches)")
-for p in FIXED_PRESSURES:
-    b = 0 if p <= 316.2 else 1
-    ep = bauer(p, PAPER_BAUER["e0"][b], PAPER_BAUER["hs"][b], PAPER_BAUER["ns"][b])
-    er = f["e_data"].get(f"{p:g}")
-    d = "" if er is None else f"{100 * (er / ep - 1):+8.1f}%"
-    print(f"      {p:>8g}{ep:>10.4f}{'' if er is None else f'{er:.4f}':>10}{d:>9}")
+print(f"\n      {'p':>8}{'e paper':>10}{'e run':>10}{'diff':>9}{'e run fit':>11}")
+fitted = tw["low"]["e_at"], tw["high"]["e_at"]
+for p, ep, (er, wide) in zip(FIXED_PRESSURES, paper_curve(), e_fixed(res)):
+    ok = er == er
+    d = f"{100 * (er / ep - 1):+8.1f}%" if ok else ""
+    ef = fitted[0 if p <= 316.2 else 1].get(f"{p:g}")
+    print(f"      {p:>8g}{ep:>10.4f}{(f'{er:.4f}' + ('~' if wide else '')) if ok else 'n/a':>10}{d:>9}"
+          f"{'' if ef is None else f'{ef:.4f}':>11}")
+print("      e paper: the paper's two fitted branches (low up to p = 316, high above); e run: read off the")
+print("      quasi-static data (E_k/E_p < 0.1; ~: window widened to ±15 % in ln p; n/a: no quasi-static")
+print("      points there); e run fit: this run's branch fit at that p")
 EOF
 echo
 echo "[run] wrote:"

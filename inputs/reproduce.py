@@ -9,6 +9,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
     inputs/reproduce.py --task I --tasks FILE         run task I of a task list (what the array script calls)
     inputs/reproduce.py --reduce RUN ...              reduce runs/RUN into results/RUN again
     inputs/reproduce.py --table                       results/table.md from every committed result
+    inputs/reproduce.py --figures                     results/figures/ (Figs. 1-3) from the committed results
 
 TARGET is a run id (see --list all) or a study: default, fig1, fig2mu, fig2mur, fig3, size, check, all.
 A run is current when results/<run>/run.json holds the same key (the run's knobs and the deck's
@@ -42,7 +43,7 @@ RESULTS = Path(os.environ.get("LUDING_RESULTS", ROOT / "results"))
 
 # knobs of inputs/in.compress and their deck defaults
 DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 0.0, "gru": 0.0,
-            "dt": 2e-6, "dtF": 0.0, "seed": 4711}
+            "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5}
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
 TDIS = 0.1                                               # disordering time of the deck
 
@@ -75,6 +76,10 @@ class Spec:
             s += f"_numax{fmt(k['numax'])}"
         if k["dt"] != DEFAULTS["dt"]:
             s += f"_dt{fmt(k['dt'])}"
+        if k["gb"] != DEFAULTS["gb"]:
+            s += f"_gb{fmt(k['gb'])}"
+        if k["gbr"] != DEFAULTS["gbr"]:
+            s += f"_gbr{fmt(k['gbr'])}"
         if self.np > 1:
             s += f"_np{self.np}"
         return s
@@ -133,8 +138,10 @@ def studies() -> dict[str, list[Spec]]:
     s["size"] = [spec(N=24, np=2, mu=0.01, mur=0.1, gr=0.2, dtF=113, note="size check: 8 x 1728 on 2 ranks"),
                  spec(np=2, mu=0.01, mur=0.1, gr=0.2, dtF=113, note="size check: 1728 on 2 ranks")]
     s["check"] = [spec(mu=0.01, mur=0.1, gr=0.2, dtF=113, note="dt/contact 113 against the paper's fixed dt")]
+    s["details"] = [spec(mu=0.01, mur=0.1, gr=0.2, dtF=113, gbr=0, note="one detail: no rotational background damping"),
+                    spec(mu=1, mur=0.1, gr=0.2, dtF=113, gbr=0, note="one detail: no rotational background damping")]
     seen, every = set(), []
-    for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "check"):
+    for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "check", "details"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
@@ -181,6 +188,10 @@ def parse_id(rid: str) -> Spec | None:
             kw["numax"] = float(mm[1])
         elif mm := re.fullmatch(r"dt([\d.e+-]+)", part):
             kw["dt"] = float(mm[1])
+        elif mm := re.fullmatch(r"gbr([\d.e+-]+)", part):
+            kw["gbr"] = float(mm[1])
+        elif mm := re.fullmatch(r"gb([\d.e+-]+)", part):
+            kw["gb"] = float(mm[1])
         elif mm := re.fullmatch(r"np(\d+)", part):
             np_ = int(mm[1])
         else:
@@ -260,7 +271,8 @@ class Progress(threading.Thread):
         self.r, self.log, self.every, self.stream = r, log, every, stream
         self.stop = threading.Event()
         self.t0 = time.time()
-        self.w0: float | None = None
+        th = last_thermo(log)   # a resumed run starts where its log ends
+        self.w0: float = total_work(r.k, th[1])[0] if th else 0.0
         self.tty = stream.isatty()
 
     def line(self) -> str | None:
@@ -269,8 +281,6 @@ class Progress(threading.Thread):
             return None
         step, t, nu, p = th
         done, total = total_work(self.r.k, t)
-        if self.w0 is None:
-            self.w0 = done
         el = time.time() - self.t0
         rate = (done - self.w0) / el if el > 0 else 0
         eta = (total - done) / rate if rate > 0 else float("nan")
@@ -317,9 +327,12 @@ def is_current(r: Spec) -> bool:
     if not f.is_file():
         return False
     try:
-        return json.loads(f.read_text()).get("key") == json.loads(json.dumps(r.key()))
-    except (OSError, ValueError):
+        key = json.loads(f.read_text())["key"]
+    except (OSError, ValueError, KeyError):
         return False
+    # knobs added to the deck later have their defaults in results written before
+    knobs = {**DEFAULTS, **key.get("knobs", {})}
+    return (knobs == r.k and key.get("np") == r.np and key.get("deck_version") == deck_version())
 
 
 def state(r: Spec) -> str:
@@ -448,6 +461,14 @@ def lammps_steps(log: Path) -> int:
     return n
 
 
+def lammps_wall(log: Path) -> float:
+    """Wall time LAMMPS reports ('Total wall time', summed over resumed segments)."""
+    t = 0.0
+    for m in re.finditer(r"Total wall time: (\d+):(\d+):(\d+)", log.read_text(errors="replace")):
+        t += int(m[1]) * 3600 + int(m[2]) * 60 + int(m[3])
+    return t
+
+
 def reduce(r: Spec, fit: bool = True) -> Path:
     """runs/<id> -> results/<id>: curves (CSV), fit, provenance, log (thermo), run.json."""
     from luding_analysis.curves import ep_curve, phases
@@ -476,7 +497,8 @@ def reduce(r: Spec, fit: bool = True) -> Path:
     segs = json.loads((d / "segments.json").read_text()) if (d / "segments.json").is_file() else []
     info = {"id": r.id, "note": r.note, "key": r.key(), "np": r.np,
             "steps": lammps_steps(d / "log.lammps"),
-            "wall_s": round(sum(s.get("wall_s", 0) for s in segs), 1), "segments": segs,
+            "wall_s": round(sum(s.get("wall_s", 0) for s in segs), 1) if segs else lammps_wall(d / "log.lammps"),
+            "segments": segs,
             "machine": {"host": platform.node(), "cpu": cpu_model(), "cores": os.cpu_count()},
             "reduced": time.strftime("%Y-%m-%dT%H:%M:%S")}
     if fit:
@@ -487,8 +509,44 @@ def reduce(r: Spec, fit: bool = True) -> Path:
             p = subprocess.run(["luding-analysis", "fit", str(out), "--out", str(fitdir)], capture_output=True, text=True)
         (out / "fit.txt").write_text(p.stdout + p.stderr)
         info["fit_rc"] = p.returncode
+        # g(r), coordination and rattlers at the dumps (the dumps stay in runs/)
+        if list(d.glob("dump.load_*.lammpstrj")):
+            p = subprocess.run([sys.executable, "-m", "luding_analysis.cli", "structure", str(d),
+                                "--out", str(out / "structure")], capture_output=True, text=True)
+            (out / "structure.txt").write_text(p.stdout + p.stderr)
+            for f in (out / "structure").glob("*.pdf"):
+                f.unlink()
+            info["structure_rc"] = p.returncode
     (out / "run.json").write_text(json.dumps(info, indent=1) + "\n")
     return out
+
+
+FIGURES = {  # folder under results/figures: the study whose results it shows (first seed only)
+    "fig1": "fig1", "fig2_mu": "fig2mu", "fig2_mur": "fig2mur", "fig3": "fig3", "size": "size"}
+
+
+def figures() -> list[Path]:
+    """results/figures/<fig>/: the seed's figures from the committed results that exist."""
+    made = []
+    st = studies()
+    for folder, study in FIGURES.items():
+        rs = [r for r in st[study] if (result_dir(r) / "run.json").is_file()]
+        if study in ("fig2mu", "fig2mur"):
+            rs = [r for r in rs if r.k["seed"] == SEEDS3[0]]
+        if study == "fig3":
+            rs += [r for r in st["default"] if (result_dir(r) / "run.json").is_file()]
+        if not rs:
+            continue
+        out = RESULTS / "figures" / folder
+        out.mkdir(parents=True, exist_ok=True)
+        cmd = [sys.executable, "-m", "luding_analysis.cli", "figures", *map(str, map(result_dir, rs)),
+               "--out", str(out), "--no-gr", "--bootstrap", "100"]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        (out / "figures.txt").write_text(p.stdout + p.stderr)
+        for f in out.glob("*.pdf"):
+            f.unlink()
+        made.append(out)
+    return made
 
 
 def cpu_model() -> str:
@@ -690,7 +748,7 @@ def table(out: Path | None = None) -> Path:
         fit = json.loads(fj.read_text()) if fj.is_file() else {}
         runs = fit.get("runs", [fit]) if isinstance(fit, dict) else fit
         f0 = runs[0] if runs else {}
-        ed = f0.get("e_data", {})
+        ef = e_fixed(rj.parent)
         tw = f0.get("two_windows") or {}
         par = []
         for br in ("low", "high"):
@@ -703,16 +761,72 @@ def table(out: Path | None = None) -> Path:
         rows.append([info["id"], fmt(k["mu"]), fmt(k["mur"]), fmt(k["gr"]), str(k["N"] ** 3), str(k["seed"]),
                      fmt(k["dtF"]) if k["dtF"] else "fixed", str(info.get("np", 1)), str(info.get("steps", "")),
                      f"{info.get('wall_s', 0) / 60:.1f}"]
-                    + [("" if ed.get(f"{p:g}") is None else f"{ed[f'{p:g}']:.4f}") for p in FIXED_PRESSURES]
+                    + [("" if not math.isfinite(v) else f"{'~' if w else ''}{v:.4f}") for v, w in ef]
                     + [" ; ".join(par)])
     head = (["run", "mu", "mu_r", "g_r", "n", "seed", "dt", "ranks", "steps", "wall [min]"]
             + [f"e({p:g})" for p in FIXED_PRESSURES] + ["e0/hs/ns low ; high"])
     text = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     text += ["| " + " | ".join(r) + " |" for r in rows]
+    # against the paper's fitted curve (its two branches, switching at the geometric mean of the gap),
+    # per run and per seed ensemble (runs equal but for the seed)
+    paper = paper_curve()
+    cmp_head = ["run", "seeds"] + [f"e({p:g}) [%]" for p in FIXED_PRESSURES]
+    cmp = ["| " + " | ".join(cmp_head) + " |", "|" + "---|" * len(cmp_head),
+           "| paper (fitted) | | " + " | ".join(f"{e:.4f}" for e in paper) + " |"]
+    groups: dict[str, list[list[float]]] = {}
+    for rj in sorted(RESULTS.glob("*/run.json")):
+        info = json.loads(rj.read_text())
+        e = [v for v, _ in e_fixed(rj.parent)]
+        groups.setdefault(re.sub(r"_s\d+", "_s*", info["id"]), []).append(e)
+    import statistics
+    for gid, es in groups.items():
+        cells = []
+        for i, ep in enumerate(paper):
+            vals = [x[i] for x in es if math.isfinite(x[i])]
+            if not vals:
+                cells.append("")
+            elif len(vals) == 1:
+                cells.append(f"{vals[0]:.4f} ({100 * (vals[0] / ep - 1):+.1f})")
+            else:
+                m, sd = statistics.mean(vals), statistics.stdev(vals)
+                cells.append(f"{m:.4f}±{sd:.4f} ({100 * (m / ep - 1):+.1f}±{100 * sd / ep:.1f})")
+        cmp.append(f"| {gid} | {len(es)} | " + " | ".join(cells) + " |")
     out = out or RESULTS / "table.md"
     out.write_text("# All committed results (written by `inputs/reproduce.py --table`)\n\n"
-                   "e(p): model-free, read off the quasi-static loading data (E_k/E_p < 0.1).\n\n"
-                   + "\n".join(text) + "\n")
+                   "e(p): model-free, read off the quasi-static loading data (E_k/E_p < 0.1), local straight "
+                   "line in ln p within ±5 % (~: within ±15 %, where the thermo output is sparse); empty where "
+                   "the run has no such points. Wall time: all segments.\n\n"
+                   + "\n".join(text) + "\n\n"
+                   "## e(p) against the paper's fitted curve\n\n"
+                   "The paper's two Bauer branches (g_r = 0.02, mu = 0.01, mu_r = 0.1; low below p = 316, high "
+                   "above); in brackets the difference in %. Seed ensembles: mean ± standard deviation over seeds.\n\n"
+                   + "\n".join(cmp) + "\n")
+    return out
+
+
+def e_fixed(res: Path) -> list[tuple[float, bool]]:
+    """e at the fixed pressures read off results/<run>/e_p_loading.csv (quasi-static loading points):
+    the analysis' local line in ln p within ±5 %; where that window holds fewer than 3 points
+    (sparse thermo output), within ±15 % (flagged True)."""
+    import numpy as np
+    from luding_analysis.curves import e_at
+    from luding_analysis.paper import FIXED_PRESSURES
+    c = read_csv(res / "e_p_loading.csv")
+    p, e = np.array(c["p"]), np.array(c["e"])
+    if not len(p):
+        return [(float("nan"), False)] * len(FIXED_PRESSURES)
+    narrow = e_at(p, e, FIXED_PRESSURES)
+    wide = e_at(p, e, FIXED_PRESSURES, half_width=0.15)
+    return [(float(a), False) if math.isfinite(a) else (float(b), math.isfinite(b)) for a, b in zip(narrow, wide)]
+
+
+def paper_curve() -> list[float]:
+    from luding_analysis.paper import FIXED_PRESSURES, PAPER_BAUER
+    cross = math.sqrt(200 * 500)
+    out = []
+    for p in FIXED_PRESSURES:
+        b = 0 if p <= cross else 1
+        out.append(PAPER_BAUER["e0"][b] * math.exp(-(p / PAPER_BAUER["hs"][b]) ** PAPER_BAUER["ns"][b]))
     return out
 
 
@@ -738,6 +852,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dry-run", action="store_true", help="say what would run, run nothing")
     ap.add_argument("--reduce", action="store_true", help="reduce the targets' finished runs again")
     ap.add_argument("--table", action="store_true", help="write results/table.md from all committed results")
+    ap.add_argument("--figures", action="store_true", help="results/figures/ from all committed results")
     ap.add_argument("--force", action="store_true", help="run even if current")
     ap.add_argument("--progress", type=float, default=10.0, help="seconds between progress lines")
     a = ap.parse_args(argv)
@@ -748,6 +863,10 @@ def main(argv: list[str] | None = None) -> int:
         return task(a.task, a.tasks, a.dry_run)
     if a.table:
         print(table())
+        return 0
+    if a.figures:
+        for p in figures():
+            print(p)
         return 0
     if a.check:
         return check(resolve_targets([a.check])[0], a.check_numax, a.check_tol)

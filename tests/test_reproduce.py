@@ -168,7 +168,8 @@ def test_every_study_id_parses_back_and_the_cost_model():
 def test_the_table_reads_every_committed_result(tmp_path, monkeypatch):
     committed = sorted((ROOT / "results").glob("*/run.json"))
     out = R.table(tmp_path / "table.md")
-    rows = [line for line in out.read_text().splitlines() if line.startswith("| mu")]
+    first = out.read_text().split("## ")[0]
+    rows = [line for line in first.splitlines() if line.startswith("| mu")]
     assert len(rows) == len(committed)
     for rj in committed:
         info = json.loads(rj.read_text())
