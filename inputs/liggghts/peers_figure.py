@@ -29,12 +29,32 @@ from luding_analysis.paper import FIXED_PRESSURES
 from luding_analysis.runs import FitSettings, fit_run, load_run
 
 
+def estimate_ep(run) -> None:
+    """Replace Ep and Ek_Ep of every thermo run by the virial estimate N_c F^2/(2 k2), F = W/(N_c d)."""
+    prm = run.prov.params
+    n, L, k2 = float(prm.get("n_particles", 1728)), float(prm.get("L", 0.025)), float(prm.get("k2", 100))
+    V = L ** 3
+    for r in run.log.runs:
+        c = r.columns
+        if not all(k in c for k in ("p", "nu", "Ek", "Ncontact")):
+            continue
+        a = (3 * c["nu"] * V / (4 * math.pi * n)) ** (1 / 3)
+        W = 3 * V * c["p"]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c["Ep"] = W ** 2 / (2 * k2 * np.maximum(c["Ncontact"], 1e-300) * (2 * a) ** 2)
+            c["Ek_Ep"] = c["Ek"] / (c["Ep"] + 1e-300)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", help="LABEL=RUN_DIR")
     ap.add_argument("--out", default="results/peers")
     ap.add_argument("--ekep-max", type=float, default=0.1)
     ap.add_argument("--bootstrap", type=int, default=100)
+    ap.add_argument("--qs", choices=["own", "estimate"], default="own",
+                    help="E_k/E_p of each log (own) or, for every code alike, E_p estimated from the "
+                         "virial as in docs/liggghts.md (estimate)")
+    ap.add_argument("--tag", default="", help="suffix of the table and figure names")
     a = ap.parse_args(argv)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -48,6 +68,8 @@ def main(argv=None) -> int:
     for item in a.runs:
         label, path = item.split("=", 1)
         run = load_run(path)
+        if a.qs == "estimate":
+            estimate_ep(run)
         ph = phases(run.log)
         load = ph["phase"] == 1
         full = ep_curve(run.log, quasistatic=False)
@@ -99,15 +121,16 @@ def main(argv=None) -> int:
     commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
     meta = {"Title": "e(p) and p(nu): our plugin and peers", "Source": f"inputs/liggghts/peers_figure.py @ {commit}",
             "Description": json.dumps({k: {"command": v["command"], "version": v["lammps_version"]} for k, v in prov.items()})}
-    fig.savefig(out / "peers.png", dpi=130, metadata=meta)
-    fig.savefig(out / "peers.pdf")
+    t = a.tag
+    fig.savefig(out / f"peers{t}.png", dpi=130, metadata=meta)
+    fig.savefig(out / f"peers{t}.pdf")
     keys = ["code", "branch", "window", "n", "e0", "e0_err", "h_s", "h_s_err", "n_s", "n_s_err", "rms"] + [f"e({p:g})" for p in FIXED_PRESSURES]
-    with open(out / "bauer.csv", "w", newline="") as fh:
+    with open(out / f"bauer{t}.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, keys, extrasaction="ignore")
         w.writeheader()
         for r in rows:
             w.writerow({k: (f"{v:.5g}" if isinstance(v, float) else v) for k, v in r.items()})
-    with open(out / "bauer.md", "w") as fh:
+    with open(out / f"bauer{t}.md", "w") as fh:
         fh.write("| code | window | n | e0 | h_s | n_s | rms |\n|---|---|---|---|---|---|---|\n")
         for r in rows:
             if r["branch"] in ("low", "high") and "e0" in r:
@@ -120,8 +143,9 @@ def main(argv=None) -> int:
             if r["branch"] in ("data", "fit"):
                 fh.write(f"| {r['code']} | {r['branch']} | " + " | ".join("" if r[f'e({p:g})'] is None else f"{r[f'e({p:g})']:.4f}"
                                                       for p in FIXED_PRESSURES) + " |\n")
-    json.dump({"figure_commit": commit, "runs": prov}, open(out / "peers.json", "w"), indent=2, default=str)
-    print((out / "bauer.md").read_text())
+    json.dump({"figure_commit": commit, "qs": a.qs, "ekep_max": a.ekep_max, "runs": prov},
+              open(out / f"peers{t}.json", "w"), indent=2, default=str)
+    print((out / f"bauer{t}.md").read_text())
     return 0
 
 
