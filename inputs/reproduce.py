@@ -11,7 +11,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
     inputs/reproduce.py --table                       results/table.md from every committed result
     inputs/reproduce.py --figures                     results/figures/ (Figs. 1-3) from the committed results
 
-TARGET is a run id (see --list all) or a study: default, fig1, fig2mu, fig2mur, fig3, size, check, all.
+TARGET is a run id (see --list all) or a study: default, fig1, fig2mu, fig2mur, fig3, size, details, all.
 A run is current when results/<run>/run.json holds the same key (the run's knobs and the deck's
 version); it is resumable when runs/<run>/ holds restart files and its log does not say done.
 Also: `make reproduce ARGS="fig2mu --jobs 2"`.
@@ -120,28 +120,31 @@ SEEDS3 = (4711, 4712, 4713)
 
 def studies() -> dict[str, list[Spec]]:
     s: dict[str, list[Spec]] = {}
-    s["default"] = [spec(np=2, mu=0.01, mur=0.1, gr=0.2, dtF=113,
-                         note="make run: Fig. 3 parameters at fast growth, dt/contact 113, 2 ranks")]
+    s["default"] = [spec(np=2, mu=0.01, mur=0.1, gr=0.2,
+                         note="make run: Fig. 3 parameters at fast growth, 2 ranks")]
     s["fig3"] = [spec(mu=0.01, mur=0.1, gr=0.2, note="Fig. 3 parameters, fast growth, the paper's dt"),
-                 spec(mu=0.01, mur=0.1, gr=0.02, dtF=113, note="Fig. 3: slow growth (the paper's fit)")]
-    s["fig1"] = [spec(mu=mu, mur=mur, gr=gr, unload=0.5, gru=0.2, dtF=113,
+                 spec(mu=0.01, mur=0.1, gr=0.02, unload=0.5, gru=0.2,
+                      note="Fig. 3: slow growth (the paper's fit); also Fig. 1 (unloading)")]
+    s["fig1"] = [spec(mu=mu, mur=mur, gr=gr, unload=0.5, gru=0.2,
                       note="Fig. 1: loading to 0.75, unloading at g_r = -0.2")
                  for mu, mur in ((0.01, 0.1), (1, 0.01)) for gr in (0.2, 0.02)]
     top, bottom = [], []
     for mu in (0.01, 0.1, 0.3, 1, 3, 10):
         for seed in (SEEDS3 if mu >= 1 else SEEDS3[:1]):
-            top.append(spec(mu=mu, mur=0.1, gr=0.2, dtF=113, seed=seed, note="Fig. 2 top"))
+            top.append(spec(mu=mu, mur=0.1, gr=0.2, seed=seed, note="Fig. 2 top"))
     for mur in (0.01, 0.05, 0.1, 0.2, 0.5, 1):
         for seed in (SEEDS3 if mur >= 0.5 or mur == 0.1 else SEEDS3[:1]):
-            bottom.append(spec(mu=1, mur=mur, gr=0.2, dtF=113, seed=seed, note="Fig. 2 bottom"))
+            bottom.append(spec(mu=1, mur=mur, gr=0.2, seed=seed, note="Fig. 2 bottom"))
     s["fig2mu"], s["fig2mur"] = top, bottom
-    s["size"] = [spec(N=24, np=2, mu=0.01, mur=0.1, gr=0.2, dtF=113, note="size check: 8 x 1728 on 2 ranks"),
-                 spec(np=2, mu=0.01, mur=0.1, gr=0.2, dtF=113, note="size check: 1728 on 2 ranks")]
-    s["check"] = [spec(mu=0.01, mur=0.1, gr=0.2, dtF=113, note="dt/contact 113 against the paper's fixed dt")]
-    s["details"] = [spec(mu=0.01, mur=0.1, gr=0.2, dtF=113, gbr=0, note="one detail: no rotational background damping"),
-                    spec(mu=1, mur=0.1, gr=0.2, dtF=113, gbr=0, note="one detail: no rotational background damping")]
+    # dt/contact (dtF) is not used: with Table 2 the sliding, rolling and torsion springs are stable
+    # only for dt < gamma/k = 2.5e-6 (the pair's guard stops a dtF = 113 run at nu = 0.09, where
+    # t_c/113 passes 2.5e-6), and the paper's dt = 2e-6 already keeps only 20 % of their viscosity
+    s["size"] = [spec(N=24, np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 8 x 1728 on 2 ranks"),
+                 spec(np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 1728 on 2 ranks")]
+    s["details"] = [spec(mu=0.01, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
+                    spec(mu=1, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping")]
     seen, every = set(), []
-    for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "check", "details"):
+    for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
@@ -407,6 +410,8 @@ def execute(r: Spec, progress_every: float = 10.0, quiet: bool = False) -> bool:
     if owner:
         print(f"[reproduce] {r.id}: running already (pid {owner}), skipped", flush=True)
         return False
+    if not d.exists():
+        seed_unloading(r)
     resume = bool(restart_files(d)) and not is_done(d)
     if not resume and d.exists() and not is_done(d):
         shutil.rmtree(d)     # started, but nothing to resume from: start again
@@ -453,6 +458,34 @@ def execute(r: Spec, progress_every: float = 10.0, quiet: bool = False) -> bool:
     return ok
 
 
+def seed_unloading(r: Spec) -> bool:
+    """A run with unloading whose loading run (the same knobs without unloading) is done starts
+    from that run's restart.numax: the loading branch is the same trajectory, only unloading is new."""
+    k = r.k
+    if not k["unload"]:
+        return False
+    parent = Spec(tuple(sorted({**k, "unload": 0.0, "gru": 0.0}.items())), r.np, "")
+    pd, d = run_dir(parent), run_dir(r)
+    if not (is_done(pd) and (pd / "restart.numax").is_file() and (pd / "restart.numax.step").is_file()):
+        return False
+    d.mkdir(parents=True)
+    for name in ("log.lammps", "restart.numax", "restart.numax.step", "segments.json"):
+        if (pd / name).is_file():
+            shutil.copy(pd / name, d / name)
+    for f in pd.glob("dump.*.lammpstrj"):
+        shutil.copy(f, d / f.name)
+    prov = json.loads((pd / "provenance.json").read_text())
+    prov["params"].update(unload=k["unload"], g_r_unload=k["gru"] or k["gr"])
+    prov["seeded_from"] = {"run": parent.id, "restart": "restart.numax",
+                           "note": "loading copied from that run; unloading resumed from its restart.numax"}
+    (d / "provenance.json").write_text(json.dumps(prov, indent=2) + "\n")
+    # the log ends with the loading run's last words: unloading continues it
+    log = (d / "log.lammps").read_text()
+    (d / "log.lammps").write_text(log.replace("compress: done at nu", "compress: loading done at nu"))
+    print(f"[reproduce] {r.id}: loading taken from {parent.id}, unloading resumes from its restart.numax", flush=True)
+    return True
+
+
 def lammps_steps(log: Path) -> int:
     """Steps LAMMPS integrated (sum over 'Loop time of ... for N steps' of all segments)."""
     n = 0
@@ -494,6 +527,8 @@ def reduce(r: Spec, fit: bool = True) -> Path:
     # the thermo log itself (the analysis reads it), without the LAMMPS banner noise
     shutil.copy(d / "log.lammps", out / "log.lammps")
     shutil.copy(d / "provenance.json", out / "provenance.json")
+    if (d / "in.compress").is_file():   # the exact deck the run read
+        shutil.copy(d / "in.compress", out / "in.compress")
     segs = json.loads((d / "segments.json").read_text()) if (d / "segments.json").is_file() else []
     info = {"id": r.id, "note": r.note, "key": r.key(), "np": r.np,
             "steps": lammps_steps(d / "log.lammps"),
@@ -521,31 +556,113 @@ def reduce(r: Spec, fit: bool = True) -> Path:
     return out
 
 
-FIGURES = {  # folder under results/figures: the study whose results it shows (first seed only)
-    "fig1": "fig1", "fig2_mu": "fig2mu", "fig2_mur": "fig2mur", "fig3": "fig3", "size": "size"}
-
-
 def figures() -> list[Path]:
-    """results/figures/<fig>/: the seed's figures from the committed results that exist."""
-    made = []
+    """results/figures/fig{1,2,3}.png from the committed results that exist (p >= 1 on e(p) axes,
+    as in the paper; the quasi-static points only, E_k/E_p < 0.1)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from luding_analysis.paper import PAPER_BAUER
+
     st = studies()
-    for folder, study in FIGURES.items():
-        rs = [r for r in st[study] if (result_dir(r) / "run.json").is_file()]
-        if study in ("fig2mu", "fig2mur"):
-            rs = [r for r in rs if r.k["seed"] == SEEDS3[0]]
-        if study == "fig3":
-            rs += [r for r in st["default"] if (result_dir(r) / "run.json").is_file()]
+    have = lambda r: (result_dir(r) / "run.json").is_file()  # noqa: E731
+    out = RESULTS / "figures"
+    out.mkdir(parents=True, exist_ok=True)
+    made = []
+
+    def ep(r):
+        c = read_csv(result_dir(r) / "e_p_loading.csv")
+        p, e = np.array(c["p"]), np.array(c["e"])
+        return p[p >= 1], e[p >= 1]
+
+    def label(r, keys=("mu", "mur", "gr")):
+        k = r.k
+        names = {"mu": "μ", "mur": "μ_r", "gr": "g_r", "N": "N"}
+        return ", ".join(f"{names[n]} = {fmt(k[n])}" for n in keys) + ("" if not k["dtF"] else " (dt/contact)")
+
+    def paper(ax, pp):
+        for i, ls in ((0, "--"), (1, ":")):
+            a = [PAPER_BAUER[n][i] for n in ("e0", "hs", "ns")]
+            ax.plot(pp, a[0] * np.exp(-(pp / a[1]) ** a[2]), ls, color="k", lw=1,
+                    label=f"paper {'low' if i == 0 else 'high'} branch (g_r = 0.02)")
+
+    # Fig. 1: p d/k against nu, loading and unloading
+    rs = [r for r in st["fig1"] if have(r)]
+    if rs:
+        fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+        for ax, (mu, mur) in zip(axes, ((0.01, 0.1), (1, 0.01))):
+            for r in rs:
+                if (r.k["mu"], r.k["mur"]) != (mu, mur):
+                    continue
+                c = read_csv(result_dir(r) / "p_nu.csv")
+                nu, pdk, ph = map(np.array, (c["nu"], c["pdk"], c["phase"]))
+                col = "C3" if r.k["gr"] < 0.1 else "C2"
+                ax.plot(nu[ph == 1], pdk[ph == 1], "-", color=col, label=f"g_r = {fmt(r.k['gr'])}")
+                ax.plot(nu[ph == -1], pdk[ph == -1], "--", color=col, label="g_r = -0.2 (unloading)")
+            ax.set_title(f"μ = {fmt(mu)}, μ_r = {fmt(mur)}")
+            ax.set_xlabel("ν")
+            ax.set_xlim(0.3, 0.76)
+            ax.legend(fontsize=8, frameon=False)
+            ax.grid(alpha=0.3)
+        axes[0].set_ylabel("p d / k")
+        fig.tight_layout()
+        fig.savefig(out / "fig1_pdk_nu.png", dpi=130)
+        plt.close(fig)
+        made.append(out / "fig1_pdk_nu.png")
+
+    # Fig. 2: e(p) sweeps, all seeds (same colour)
+    for study, key, title in (("fig2mu", "mu", "μ_r = 0.1, g_r = 0.2"), ("fig2mur", "mur", "μ = 1, g_r = 0.2")):
+        rs = [r for r in st[study] if have(r)]
         if not rs:
             continue
-        out = RESULTS / "figures" / folder
-        out.mkdir(parents=True, exist_ok=True)
-        cmd = [sys.executable, "-m", "luding_analysis.cli", "figures", *map(str, map(result_dir, rs)),
-               "--out", str(out), "--no-gr", "--bootstrap", "100"]
-        p = subprocess.run(cmd, capture_output=True, text=True)
-        (out / "figures.txt").write_text(p.stdout + p.stderr)
-        for f in out.glob("*.pdf"):
-            f.unlink()
-        made.append(out)
+        vals = sorted({r.k[key] for r in rs})
+        fig, ax = plt.subplots(figsize=(6, 4.5))
+        for i, v in enumerate(vals):
+            for j, r in enumerate(x for x in rs if x.k[key] == v):
+                p, e = ep(r)
+                ax.plot(p, e, ".", ms=2, color=f"C{i}", label=(f"{'μ' if key == 'mu' else 'μ_r'} = {fmt(v)}"
+                        + (f" ({sum(1 for x in rs if x.k[key] == v)} seeds)" if sum(1 for x in rs if x.k[key] == v) > 1 else ""))
+                        if j == 0 else None)
+        ax.set_xscale("log")
+        ax.set_xlabel("p [paper units]")
+        ax.set_ylabel("e")
+        ax.set_title(f"Fig. 2: {title}, E_k/E_p < 0.1")
+        ax.legend(fontsize=8, frameon=False, markerscale=4)
+        ax.grid(alpha=0.3, which="both")
+        fig.tight_layout()
+        name = out / f"fig2_{'top_mu' if key == 'mu' else 'bottom_mur'}.png"
+        fig.savefig(name, dpi=130)
+        plt.close(fig)
+        made.append(name)
+
+    # Fig. 3: e(p) of the Fig.-3 parameters with the two-branch fits and the paper's
+    rs = [r for r in st["fig3"] + st["default"] + st["details"] + st["size"] if have(r) and r.k["mu"] == 0.01]
+    if rs:
+        fig, ax = plt.subplots(figsize=(6.5, 4.8))
+        pp = np.geomspace(1, 2500, 200)
+        for i, r in enumerate(rs):
+            p, e = ep(r)
+            ax.plot(p, e, ".", ms=2, color=f"C{i}", label=r.id)
+            fj = result_dir(r) / "fit" / "fit.json"
+            if fj.is_file():
+                tw = json.loads(fj.read_text())["two_windows"]
+                for b in ("low", "high"):
+                    x = tw[b]["params"]
+                    lo, hi = tw[b]["window"]
+                    q = np.geomspace(lo, hi, 50)
+                    ax.plot(q, x["e0"] * np.exp(-(q / x["hs"]) ** x["ns"]), "-", color=f"C{i}", lw=1.5)
+        paper(ax, pp)
+        ax.set_xscale("log")
+        ax.set_xlabel("p [paper units]")
+        ax.set_ylabel("e")
+        ax.set_title("Fig. 3: μ = 0.01, μ_r = 0.1 (lines: two-branch Bauer fits)")
+        ax.legend(fontsize=6.5, frameon=False, markerscale=4)
+        ax.grid(alpha=0.3, which="both")
+        fig.tight_layout()
+        fig.savefig(out / "fig3_bauer.png", dpi=130)
+        plt.close(fig)
+        made.append(out / "fig3_bauer.png")
     return made
 
 

@@ -176,3 +176,24 @@ def test_the_table_reads_every_committed_result(tmp_path, monkeypatch):
         assert (rj.parent / "p_nu.csv").is_file() and (rj.parent / "e_p_loading.csv").is_file(), rj.parent
         assert (rj.parent / "fit" / "fit.json").is_file() or info.get("fit_rc"), rj.parent
         assert R.parse_id(info["id"]) is not None
+
+
+def test_an_unloading_run_starts_from_its_loading_runs_restart(main_job):
+    out, _ = main_job
+    rid = QUICK + "_un0.5at2"
+    env = _child_env()
+    env.update(LUDING_RUNS=str(out), LUDING_RESULTS=str(out / "results"))
+    p = subprocess.run([PY, str(ROOT / "inputs" / "reproduce.py"), rid, "--progress", "1"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=200, env=env)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert "loading taken from " + QUICK in p.stdout
+    res = out / "results" / rid
+    pnu = np.genfromtxt(res / "p_nu.csv", delimiter=",", names=True)
+    load = np.genfromtxt(out / "results" / QUICK / "p_nu.csv", delimiter=",", names=True)
+    n = len(load)
+    assert np.array_equal(pnu["Step"][:n], load["Step"]) and np.array_equal(pnu["p"][:n], load["p"])
+    assert np.all(np.diff(pnu["Step"]) > 0)
+    assert pnu["nu"][-1] == pytest.approx(0.5, rel=1e-9) and (pnu["phase"] == -1).sum() > 50
+    prov = json.loads((res / "provenance.json").read_text())
+    assert prov["params"]["unload"] == 0.5 and prov["seeded_from"]["run"] == QUICK
+    assert (res / "e_p_unloading.csv").is_file()
