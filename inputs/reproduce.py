@@ -879,9 +879,9 @@ def table(out: Path | None = None) -> Path:
                      fmt(k["dtF"]) if k["dtF"] else "fixed", str(info.get("np", 1)), str(info.get("steps", "")),
                      f"{info.get('wall_s', 0) / 60:.1f}"]
                     + [("" if not math.isfinite(v) else f"{'~' if w else ''}{v:.4f}") for v, w in ef]
-                    + [" ; ".join(par)])
+                    + [" ; ".join(par), first_stable(rj.parent)])
     head = (["run", "mu", "mu_r", "g_r", "n", "seed", "dt", "ranks", "steps", "wall [min]"]
-            + [f"e({p:g})" for p in FIXED_PRESSURES] + ["e0/hs/ns low ; high"])
+            + [f"e({p:g})" for p in FIXED_PRESSURES] + ["e0/hs/ns low ; high", "nu, p at first stable state"])
     text = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     text += ["| " + " | ".join(r) + " |" for r in rows]
     # against the paper's fitted curve (its two branches, switching at the geometric mean of the gap),
@@ -919,6 +919,16 @@ def table(out: Path | None = None) -> Path:
                    "above); in brackets the difference in %. Seed ensembles: mean ± standard deviation over seeds.\n\n"
                    + "\n".join(cmp) + "\n")
     return out
+
+
+def first_stable(res: Path, pmin: float = 1.0) -> str:
+    """nu and p of the first quasi-static loading state (E_k/E_p < 0.1) with p >= pmin: the loosest
+    stable packing the run reaches."""
+    c = read_csv(res / "e_p_loading.csv")
+    for nu, p in zip(c["nu"], c["p"]):
+        if p >= pmin:
+            return f"{nu:.4f}, {p:.3g}"
+    return ""
 
 
 def e_fixed(res: Path) -> list[tuple[float, bool]]:
