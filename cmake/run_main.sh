@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job (make run): the default case of inputs/reproduce.py -- the seed's Fig. 3
-# parameters (mu = 0.01, mu_r = 0.1) at fast growth (g_r = 0.2), N = 1728, dt/contact 113,
-# on 2 MPI ranks (fewer when the machine has fewer cores) -- with a progress line while
-# LAMMPS runs, then the two-branch Bauer fit, Fig. 3 and the comparison with the paper.
+# parameters (mu = 0.01, mu_r = 0.1) at fast growth (g_r = 0.2), N = 1728, the paper's
+# dt = 2e-6 (2.18 M steps; 7-16 min on one core here), one MPI rank (NP=2: two) -- with
+# a progress line while LAMMPS runs, then the two-branch Bauer fit, Fig. 3 and the
+# comparison with the paper.
 # Output under runs/main/ (OUT=DIR to change); a finished case is not run again
 # (delete runs/main to rerun it).  QUICK=1: the 216-sphere short deck instead (seconds).
 set -euo pipefail
@@ -19,8 +20,8 @@ if [ "${QUICK:-0}" = 1 ]; then
   id=mu1_mur0.1_gr2_N6_s4711
 else
   id=$(python inputs/reproduce.py --list default | awk '{print $1}')
-  ncores=$(nproc 2>/dev/null || echo 1)
-  if [ "$ncores" -lt 2 ]; then id=${id%_np2}; fi
+  # NP=2 make run: the same case on 2 MPI ranks (another run id: summation order differs)
+  if [ "${NP:-1}" -gt 1 ]; then id=${id}_np${NP}; fi
 fi
 echo "[run] default case $id (see inputs/reproduce.py --list default)"
 t0=$(date +%s)
@@ -28,9 +29,9 @@ python inputs/reproduce.py "$id" --progress "${PROGRESS:-5}"
 echo "[run] simulation and fit: $(( $(date +%s) - t0 )) s wall (a finished case is only reported again)"
 
 res=$out/results/$id
-fig=$out/figures
-luding-analysis figures "$res" --out "$fig" --bootstrap 50 > "$fig.log" 2>&1 || {
-  echo "[run] figures failed, see $fig.log" >&2; cat "$fig.log" >&2; }
+fig=$out/results/figures
+rm -rf "$fig"
+python inputs/reproduce.py --figures "$id" > /dev/null || echo "[run] the figure failed" >&2
 python - "$res" <<'EOF'
 import json, sys
 from pathlib import Path

@@ -8,8 +8,10 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
     inputs/reproduce.py --slurm FILE TARGET ...       write an sbatch --array script (one run per task)
     inputs/reproduce.py --task I --tasks FILE         run task I of a task list (what the array script calls)
     inputs/reproduce.py --reduce RUN ...              reduce runs/RUN into results/RUN again
+    inputs/reproduce.py --queue FILE                  run the targets in FILE one after another (editable)
     inputs/reproduce.py --table                       results/table.md from every committed result
-    inputs/reproduce.py --figures                     results/figures/ (Figs. 1-3) from the committed results
+    inputs/reproduce.py --figures [RUN ...]           results/figures/ (Figs. 1-3) from the committed results
+                                                      (and RUN in Fig. 3)
 
 TARGET is a run id (see --list all) or a study: default, fig1, fig2mu, fig2mur, fig3, size, details, all.
 A run is current when results/<run>/run.json holds the same key (the run's knobs and the deck's
@@ -120,8 +122,8 @@ SEEDS3 = (4711, 4712, 4713)
 
 def studies() -> dict[str, list[Spec]]:
     s: dict[str, list[Spec]] = {}
-    s["default"] = [spec(np=2, mu=0.01, mur=0.1, gr=0.2,
-                         note="make run: Fig. 3 parameters at fast growth, 2 ranks")]
+    s["default"] = [spec(mu=0.01, mur=0.1, gr=0.2,
+                         note="make run: Fig. 3 parameters at fast growth (NP=2 make run: on 2 ranks)")]
     s["fig3"] = [spec(mu=0.01, mur=0.1, gr=0.2, note="Fig. 3 parameters, fast growth, the paper's dt"),
                  spec(mu=0.01, mur=0.1, gr=0.02, unload=0.5, gru=0.2,
                       note="Fig. 3: slow growth (the paper's fit); also Fig. 1 (unloading)")]
@@ -509,6 +511,7 @@ def reduce(r: Spec, fit: bool = True) -> Path:
 
     d, out = run_dir(r), result_dir(r)
     out.mkdir(parents=True, exist_ok=True)
+    prune_restarts(d)
     log = read_log(d / "log.lammps")
     rows = phases(log)
     cols = ["Step", "Time", "nu", "e", "p", "pdk", "C", "Ek_Ep", "Ncontact", "Nslide", "phase"]
@@ -556,7 +559,7 @@ def reduce(r: Spec, fit: bool = True) -> Path:
     return out
 
 
-def figures() -> list[Path]:
+def figures(extra: list[Spec] = ()) -> list[Path]:
     """results/figures/fig{1,2,3}.png from the committed results that exist (p >= 1 on e(p) axes,
     as in the paper; the quasi-static points only, E_k/E_p < 0.1)."""
     import matplotlib
@@ -638,6 +641,7 @@ def figures() -> list[Path]:
 
     # Fig. 3: e(p) of the Fig.-3 parameters with the two-branch fits and the paper's
     rs = [r for r in st["fig3"] + st["default"] + st["details"] + st["size"] if have(r) and r.k["mu"] == 0.01]
+    rs = list({r.id: r for r in rs + [r for r in extra if have(r)]}.values())
     if rs:
         fig, ax = plt.subplots(figsize=(6.5, 4.8))
         pp = np.geomspace(1, 2500, 200)
@@ -980,6 +984,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--reduce", action="store_true", help="reduce the targets' finished runs again")
     ap.add_argument("--table", action="store_true", help="write results/table.md from all committed results")
     ap.add_argument("--figures", action="store_true", help="results/figures/ from all committed results")
+    ap.add_argument("--queue", type=Path, metavar="FILE", help="run the targets listed in FILE, re-read after each run")
     ap.add_argument("--force", action="store_true", help="run even if current")
     ap.add_argument("--progress", type=float, default=10.0, help="seconds between progress lines")
     a = ap.parse_args(argv)
@@ -988,11 +993,23 @@ def main(argv: list[str] | None = None) -> int:
         if not a.tasks:
             ap.error("--task needs --tasks FILE")
         return task(a.task, a.tasks, a.dry_run)
+    if a.queue:
+        # a queue that may be edited while it runs: the first target in the file (one per line,
+        # '#' comments) that is neither current nor tried yet runs next
+        tried: set[str] = set()
+        while True:
+            lines = [x.split("#")[0].strip() for x in a.queue.read_text().splitlines()]
+            todo = [r for r in resolve_targets([x for x in lines if x])
+                    if r.id not in tried and not is_current(r) and not running_pid(run_dir(r))]
+            if not todo:
+                return 0
+            tried.add(todo[0].id)
+            run_all([todo[0]], a.jobs, False, a.progress)
     if a.table:
         print(table())
         return 0
     if a.figures:
-        for p in figures():
+        for p in figures(resolve_targets(a.targets)):
             print(p)
         return 0
     if a.check:

@@ -52,7 +52,7 @@ def test_main_job_writes_reduced_outputs_fit_and_figure(main_job):
     for name in ("p_nu.csv", "e_p_loading.csv", "fit/fit.json", "fit/paper_comparison.md", "provenance.json",
                  "run.json", "log.lammps"):
         assert (res / name).is_file(), name
-    assert list((out / "figures").glob("fig3*.png")), sorted(p.name for p in (out / "figures").iterdir())
+    assert (out / "results" / "figures" / "fig3_bauer.png").is_file()
     pnu = np.genfromtxt(res / "p_nu.csv", delimiter=",", names=True)
     assert pnu["nu"].max() == pytest.approx(0.75, rel=1e-8)  # the line at numax has grow = 0
     ep = np.genfromtxt(res / "e_p_loading.csv", delimiter=",", names=True)
