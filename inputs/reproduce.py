@@ -823,6 +823,7 @@ set -euo pipefail
 cd {root}
 [ -f build/env.sh ] && source build/env.sh
 export LUDING_MPIRUN="${{LUDING_MPIRUN:-{launcher}}}"
+export LUDING_RUNS="${{LUDING_RUNS:-{runs}}}" LUDING_RESULTS="${{LUDING_RESULTS:-{results}}}"
 TASK=${{SLURM_ARRAY_TASK_ID:-${{1:?task index}}}}
 exec ${{PYTHON:-python3}} inputs/reproduce.py --task "$TASK" --tasks {tasks} {dry}
 """
@@ -830,13 +831,14 @@ exec ${{PYTHON:-python3}} inputs/reproduce.py --task "$TASK" --tasks {tasks} {dr
 
 def write_slurm(rs: list[Spec], path: Path, time_limit: str, launcher: str, extra: list[str], dry: bool) -> Path:
     path = path.resolve()
+    path.parent.mkdir(parents=True, exist_ok=True)
     tasks = path.with_suffix(".tasks")
     tasks.write_text("".join(f"{r.id}\n" for r in rs))
     logs = path.parent / "slurm-logs"
     logs.mkdir(parents=True, exist_ok=True)
     path.write_text(SLURM.format(last=len(rs) - 1, ntasks=max(r.np for r in rs), time=time_limit,
                                  logs=logs, extra="\n".join(f"#SBATCH {e}" for e in extra),
-                                 root=ROOT, launcher=launcher, tasks=tasks, dry="--dry-run" if dry else ""))
+                                 root=ROOT, launcher=launcher, runs=RUNS, results=RESULTS, tasks=tasks, dry="--dry-run" if dry else ""))
     path.chmod(0o755)
     return path
 
