@@ -69,7 +69,11 @@ PairLuding::PairLuding(LAMMPS *lmp) :
   svector = new double[single_extra];
 
   // placeholder so that the history fix keeps its place in the fix list
-  history_id = "NEIGH_HISTORY_LUDING" + std::to_string(instance_me);
+  // a fixed ID, so that read_restart finds the history whatever pair styles came
+  // before; a second live instance (pair hybrid) gets a numbered one
+  history_id = "NEIGH_HISTORY_LUDING";
+  if (modify->get_fix_by_id(history_id) || modify->get_fix_by_id(history_id + "_DUMMY"))
+    history_id += std::to_string(instance_me);
   fix_dummy = dynamic_cast<FixDummy *>(modify->add_fix(history_id + "_DUMMY all DUMMY"));
 }
 
@@ -269,9 +273,8 @@ void PairLuding::init_style()
       if (comm->me == 0)
         error->warning(FLERR, "Pair luding: the blocks changed between runs (now '{}'): all "
                        "contacts start again without history", modes_text(modes));
-      const std::string old_id = history_id;
-      history_id += "_";
-      fix_history = dynamic_cast<FixNeighHistory *>(modify->replace_fix(old_id, history_id + args, 1));
+      modify->delete_fix(history_id);
+      fix_history = dynamic_cast<FixNeighHistory *>(modify->add_fix(history_id + args, 1));
     }
   }
   fix_history->pair = this;

@@ -110,7 +110,11 @@ def test_restart_continues_the_trajectory(tmp_path):
     """run 500 + run 500 against run 500, write_restart, read_restart, run 500."""
     a, b = tmp_path / "a", tmp_path / "b"
     a.mkdir(), b.mkdir()
+    # a pair style replaced before the run must not matter to the restart
     base = PACKING.format(newton="on", pair="luding", coeff=FULL, every=100)
+    base = base.replace("pair_style   luding\n", "pair_style   luding\npair_coeff   * * normal 20 100 0 0.05 0\n"
+                        "pair_style   none\npair_style   luding\n")
+    assert base.count("pair_style   luding") == 2
     run_lmp(base + """
 run 500
 write_restart state.restart
