@@ -100,3 +100,12 @@ def test_dump_roundtrip_through_mdanalysis(tmp_path: Path) -> None:
     np.testing.assert_allclose(f.radii, rad, rtol=1e-15)
     np.testing.assert_allclose(f.box, [L, L, L])
     assert f.mean_diameter == pytest.approx(2 * rad.mean())
+
+
+def test_gr_up_to_exactly_half_the_box() -> None:
+    """The CLI asks for r_max = half the box when the box is small: that must work."""
+    rng = np.random.default_rng(3)
+    box = np.array([0.0127, 0.0127, 0.0127])  # float32(0.0127) < 0.0127
+    positions = rng.uniform(0, 0.0127, size=(216, 3))
+    pc = pair_correlation(positions, box, 2.5e-3, r_max=0.5 * 0.0127 / 2.5e-3)
+    assert np.isfinite(pc.g).all()

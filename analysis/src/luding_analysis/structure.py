@@ -44,7 +44,9 @@ def pair_correlation(positions: np.ndarray, box: np.ndarray, unit: float, r_max:
     _check_box(box, r_max * unit)
     n = len(positions)
     dims = np.concatenate([box, [90.0, 90.0, 90.0]]).astype(np.float32)
-    _, dist = self_capped_distance(positions.astype(np.float32), max_cutoff=r_max * unit, box=dims)
+    # MDAnalysis checks the cutoff against a float32 box: stay a hair below half of it
+    cutoff = min(r_max * unit, 0.5 * float(np.min(box)) * (1 - 1e-6))
+    _, dist = self_capped_distance(positions.astype(np.float32), max_cutoff=cutoff, box=dims)
     edges = np.linspace(r_min, r_max, n_bins + 1)
     counts, _ = np.histogram(np.asarray(dist, dtype=float) / unit, bins=edges)
     shell = 4.0 / 3.0 * np.pi * (edges[1:] ** 3 - edges[:-1] ** 3) * unit ** 3
