@@ -9,7 +9,6 @@
 #include "comm.h"
 #include "error.h"
 #include "fix.h"
-#include "fix_dummy.h"
 #include "fix_neigh_history.h"
 #include "force.h"
 #include "math_const.h"
@@ -57,7 +56,7 @@ std::string modes_text(int modes)
 /* ---------------------------------------------------------------------- */
 
 PairLuding::PairLuding(LAMMPS *lmp) :
-    Pair(lmp), modes(-1), guard_stops(true), maxrad(nullptr), fix_dummy(nullptr), fix_history(nullptr),
+    Pair(lmp), modes(-1), guard_stops(true), maxrad(nullptr), fix_history(nullptr),
     overlap_count(0), overlap_worst(0.0)
 {
   single_enable = 1;
@@ -74,7 +73,7 @@ PairLuding::PairLuding(LAMMPS *lmp) :
   history_id = "NEIGH_HISTORY_LUDING";
   if (modify->get_fix_by_id(history_id) || modify->get_fix_by_id(history_id + "_DUMMY"))
     history_id += std::to_string(instance_me);
-  fix_dummy = dynamic_cast<FixDummy *>(modify->add_fix(history_id + "_DUMMY all DUMMY"));
+  modify->add_fix(history_id + "_DUMMY all DUMMY");
 }
 
 PairLuding::~PairLuding()
@@ -264,7 +263,6 @@ void PairLuding::init_style()
   if (fix_history == nullptr) {
     fix_history = dynamic_cast<FixNeighHistory *>(
         modify->replace_fix(history_id + "_DUMMY", history_id + args, 1));
-    fix_dummy = nullptr;
   } else {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->get_fix_by_id(history_id));
     if (!fix_history) error->all(FLERR, "Pair luding: could not find its history fix {}", history_id);

@@ -52,7 +52,6 @@ class PairLuding : public Pair {
   std::vector<Luding::Coeffs> coeffs;    // (ntypes+1)^2, indexed by type pair
   std::vector<int> pair_modes;           // modes of each type pair given or mixed
   double *maxrad;                        // largest radius a type can reach
-  class FixDummy *fix_dummy;
   class FixNeighHistory *fix_history;
   std::string history_id;
 
