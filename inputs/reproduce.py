@@ -13,7 +13,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
     inputs/reproduce.py --figures [RUN ...]           results/figures/ (Figs. 1-3) from the committed results
                                                       (and RUN in Fig. 3)
 
-TARGET is a run id (see --list all) or a study: default, fig1, fig2mu, fig2mur, fig3, size, details, all.
+TARGET is a run id (see --list all) or a study: default, fig1, fig2mu, fig2mur, fig3, size, details, speed, all.
 A run is current when results/<run>/run.json holds the same key (the run's knobs and the deck's
 version); it is resumable when runs/<run>/ holds restart files and its log does not say done.
 Also: `make reproduce ARGS="fig2mu --jobs 2"`.
@@ -45,13 +45,13 @@ RESULTS = Path(os.environ.get("LUDING_RESULTS", ROOT / "results"))
 
 # knobs of inputs/in.compress and their deck defaults
 DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 0.0, "gru": 0.0,
-            "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5}
+            "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5, "spring": "after"}
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
 TDIS = 0.1                                               # disordering time of the deck
 
 
-def fmt(v: float) -> str:
-    return f"{v:g}"
+def fmt(v: float | str) -> str:
+    return v if isinstance(v, str) else f"{v:g}"
 
 
 @dataclass(frozen=True)
@@ -82,6 +82,8 @@ class Spec:
             s += f"_gb{fmt(k['gb'])}"
         if k["gbr"] != DEFAULTS["gbr"]:
             s += f"_gbr{fmt(k['gbr'])}"
+        if k["spring"] != DEFAULTS["spring"]:
+            s += f"_spring{k['spring']}"
         if self.np > 1:
             s += f"_np{self.np}"
         return s
@@ -138,15 +140,27 @@ def studies() -> dict[str, list[Spec]]:
         for seed in (SEEDS3 if mur >= 0.5 or mur == 0.1 else SEEDS3[:1]):
             bottom.append(spec(mu=1, mur=mur, gr=0.2, seed=seed, note="Fig. 2 bottom"))
     s["fig2mu"], s["fig2mur"] = top, bottom
-    # dt/contact (dtF) is not used: with Table 2 the sliding, rolling and torsion springs are stable
-    # only for dt < gamma/k = 2.5e-6 (the pair's guard stops a dtF = 113 run at nu = 0.09, where
-    # t_c/113 passes 2.5e-6), and the paper's dt = 2e-6 already keeps only 20 % of their viscosity
+    # dt/contact (dtF) needs spring=before: with the page's order (after) the sliding, rolling and
+    # torsion springs of Table 2 are stable only for dt < gamma/k = 2.5e-6 (the pair's guard stops a
+    # dtF = 113 run at nu = 0.09, where t_c/113 passes 2.5e-6)
+    fast = dict(mu=0.01, mur=0.1, gr=0.2)
+    s["speed"] = ([spec(**fast, seed=seed, note="speed/accuracy: reference (paper's dt), seed scatter")
+                   for seed in SEEDS3]
+                  + [spec(**fast, spring="before", dt=dt, note="speed/accuracy: fixed dt, spring update before")
+                     for dt in (2e-6, 4e-6, 8e-6)]
+                  + [spec(**fast, spring="before", dtF=F, note="speed/accuracy: dt = t_c/F (dt/contact)")
+                     for F in (113, 50, 25)]
+                  + [spec(mu=0.01, mur=0.1, gr=gr, note="speed/accuracy: faster growth") for gr in (0.5, 1.0)]
+                  + [spec(mu=0.01, mur=0.1, gr=0.5, spring="before", dtF=50,
+                          note="speed/accuracy: faster growth and dt = t_c/50")])
     s["size"] = [spec(N=24, np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 8 x 1728 on 2 ranks"),
                  spec(np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 1728 on 2 ranks")]
     s["details"] = [spec(mu=0.01, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
-                    spec(mu=1, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping")]
+                    spec(mu=1, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
+                    spec(mu=0.01, mur=0.1, gr=0.2, spring="before",
+                         note="one detail: friction springs advance before the force (no lag)")]
     seen, every = set(), []
-    for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details"):
+    for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
@@ -197,6 +211,8 @@ def parse_id(rid: str) -> Spec | None:
             kw["gbr"] = float(mm[1])
         elif mm := re.fullmatch(r"gb([\d.e+-]+)", part):
             kw["gb"] = float(mm[1])
+        elif mm := re.fullmatch(r"spring(after|before)", part):
+            kw["spring"] = mm[1]
         elif mm := re.fullmatch(r"np(\d+)", part):
             np_ = int(mm[1])
         else:

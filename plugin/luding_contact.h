@@ -81,13 +81,24 @@ namespace Luding {
     for (int d = 0; d < 3; d++) xi[d] *= scale;
   }
 
+  // how a contact is advanced over one step: the time step, and whether the
+  // friction springs take this step's increment before the force (as LAMMPS'
+  // granular) or after it (step 3 of the model; a lag that acts as a viscosity
+  // -k dt, see the time-step guard)
+  struct Step {
+    double dt;
+    bool spring_first;
+  };
+
   // the one stick/slip routine of the model, for a spring of DIM components:
   // force f from spring xi and relative velocity v under the Coulomb force
-  // f_coulomb; advances xi over dt.  Returns true when the mode slips.
+  // f_coulomb; advances xi over the step.  Returns true when the mode slips.
   template <int DIM>
   inline bool stick_slip(const Friction &c, double f_coulomb, const double *v, double *xi,
-                         double *f, double dt)
+                         double *f, const Step &step)
   {
+    if (step.spring_first)
+      for (int d = 0; d < DIM; d++) xi[d] += v[d] * step.dt;
     double f2 = 0.0;
     for (int d = 0; d < DIM; d++) {
       f[d] = -c.k * xi[d] - c.gamma * v[d];
@@ -95,7 +106,8 @@ namespace Luding {
     }
     const double limit = c.mu_s * f_coulomb;
     if (f2 <= limit * limit) {
-      for (int d = 0; d < DIM; d++) xi[d] += v[d] * dt;
+      if (!step.spring_first)
+        for (int d = 0; d < DIM; d++) xi[d] += v[d] * step.dt;
       return false;
     }
     // slip: cap the force at the dynamic limit, keep the spring consistent with it
@@ -139,7 +151,7 @@ namespace Luding {
   enum Output { FORCES = 0, ENERGY = 1, REPORT = 2 };
 
   template <int MODES, int OUTPUT>
-  LUDING_ALWAYS_INLINE void contact(const Coeffs &c, const Pair &p, double *history, double dt, double *f,
+  LUDING_ALWAYS_INLINE void contact(const Coeffs &c, const Pair &p, double *history, const Step &step, double *f,
                       double *ti, double *tj, Report &out)
   {
     const double r = std::sqrt(p.rsq);
@@ -182,7 +194,7 @@ namespace Luding {
       cross3(n, w, nxw);
       for (int d = 0; d < 3; d++) vt[d] = vrel[d] - vrel_n * n[d] + nxw[d];
       rotate_into_plane(xi, n);
-      if (stick_slip<3>(c.slide, f_coulomb, vt, xi, ft, dt)) out.sliding |= SLIDE;
+      if (stick_slip<3>(c.slide, f_coulomb, vt, xi, ft, step)) out.sliding |= SLIDE;
       cross3(n, ft, t);
       for (int d = 0; d < 3; d++) {
         f[d] += ft[d];
@@ -200,7 +212,7 @@ namespace Luding {
       cross3(n, dw, nxw);
       for (int d = 0; d < 3; d++) vr[d] = -aij * nxw[d];
       rotate_into_plane(xi, n);
-      if (stick_slip<3>(c.roll, f_coulomb, vr, xi, fr, dt)) out.sliding |= ROLL;
+      if (stick_slip<3>(c.roll, f_coulomb, vr, xi, fr, step)) out.sliding |= ROLL;
       cross3(n, fr, t);
       for (int d = 0; d < 3; d++) {
         ti[d] += aij * t[d];
@@ -215,7 +227,7 @@ namespace Luding {
       double *xi = history + twist_slot(MODES);
       const double vo = aij * (dot3(n, p.wi) - dot3(n, p.wj));
       double fo;
-      if (stick_slip<1>(c.twist, f_coulomb, &vo, xi, &fo, dt)) out.sliding |= TWIST;
+      if (stick_slip<1>(c.twist, f_coulomb, &vo, xi, &fo, step)) out.sliding |= TWIST;
       for (int d = 0; d < 3; d++) {
         ti[d] += aij * fo * n[d];
         tj[d] -= aij * fo * n[d];

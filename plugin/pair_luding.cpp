@@ -56,7 +56,7 @@ std::string modes_text(int modes)
 /* ---------------------------------------------------------------------- */
 
 PairLuding::PairLuding(LAMMPS *lmp) :
-    Pair(lmp), modes(-1), guard_stops(true), maxrad(nullptr), fix_history(nullptr),
+    Pair(lmp), modes(-1), guard_stops(true), spring_first(false), maxrad(nullptr), fix_history(nullptr),
     overlap_count(0), overlap_worst(0.0)
 {
   single_enable = 1;
@@ -108,16 +108,26 @@ void PairLuding::allocate()
 
 void PairLuding::settings(int narg, char **arg)
 {
+  guard_stops = true;
+  spring_first = false;
   int iarg = 0;
   while (iarg < narg) {
     const std::string key = arg[iarg];
-    if (key != "guard")
+    if (key != "guard" && key != "spring_update")
       error->all(FLERR, "Illegal pair_style luding command: unexpected argument {}", key);
-    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style luding guard", error);
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style luding " + key, error);
     const std::string value = arg[iarg + 1];
-    if (value == "error") guard_stops = true;
-    else if (value == "warn") guard_stops = false;
-    else error->all(FLERR, "Illegal pair_style luding command: guard {} (expected error or warn)", value);
+    if (key == "guard") {
+      if (value == "error") guard_stops = true;
+      else if (value == "warn") guard_stops = false;
+      else error->all(FLERR, "Illegal pair_style luding command: guard {} (expected error or warn)", value);
+    } else {
+      if (value == "after") spring_first = false;
+      else if (value == "before") spring_first = true;
+      else
+        error->all(FLERR, "Illegal pair_style luding command: spring_update {} (expected after or before)",
+                   value);
+    }
     iarg += 2;
   }
 }
@@ -402,10 +412,11 @@ double PairLuding::contact_time()
 }
 
 namespace {
-// Largest stable time step of one mode.  The friction springs take their force
-// from the spring before this step's increment (step 3 of the model), a lag
-// that acts as a negative viscosity -k dt: their damping ratio is
-// zeta - omega0 dt / 2, and with none left the spring gains energy at any dt.
+// Largest stable time step of one mode.  With spring_update after, the friction
+// springs take their force from the spring before this step's increment (step 3
+// of the model), a lag that acts as a negative viscosity -k dt: their damping
+// ratio is zeta - omega0 dt / 2, and with none left the spring gains energy at
+// any dt.  With spring_update before they behave as the normal spring.
 double stable_step(double omega0, double zeta, bool lagged)
 {
   auto stable = [&](double dt) {
@@ -428,7 +439,7 @@ void PairLuding::check_timestep()
   double shortest_period = std::numeric_limits<double>::max();
   std::string worst, overdamped, lag_note;
   for (const auto &o : oscillators()) {
-    const bool lagged = (o.mode != 0);
+    const bool lagged = (o.mode != 0) && !spring_first;
     const double dt_stable = stable_step(o.omega0, o.zeta, lagged);
     const double period = MY_2PI / o.omega0;
     const double ratio = (dt_stable > 0.0) ? dt / dt_stable : std::numeric_limits<double>::infinity();
@@ -554,8 +565,8 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
   double fc[3], ti[3], tj[3];
   Report r;
   const Coeffs &c = coeff_of(itype, jtype);
-  const double dt = update->dt;
-  with_modes(modes, [&](auto m) { contact<decltype(m)::value, REPORT>(c, p, history, dt, fc, ti, tj, r); });
+  const Step step{update->dt, spring_first};
+  with_modes(modes, [&](auto m) { contact<decltype(m)::value, REPORT>(c, p, history, step, fc, ti, tj, r); });
   fforce = r.fn / std::sqrt(rsq);
   const double values[] = {r.delta, r.delta_max, r.fn, r.ft, r.fr, r.fo,
                            double((r.sliding & SLIDE) != 0), double((r.sliding & ROLL) != 0),
@@ -581,8 +592,10 @@ void PairLuding::transfer_history(double *source, double *target, int, int)
 
 void PairLuding::write_restart(FILE *fp)
 {
-  const int guard = guard_stops ? 1 : 0;
-  fwrite(&guard, sizeof(int), 1, fp);
+  // one int of settings: bit 0 guard error, bit 1 spring_update before
+  // (restart files written before the spring_update keyword existed hold 0 or 1)
+  const int settings_bits = (guard_stops ? 1 : 0) | (spring_first ? 2 : 0);
+  fwrite(&settings_bits, sizeof(int), 1, fp);
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
@@ -598,10 +611,11 @@ void PairLuding::read_restart(FILE *fp)
   allocate();
   const int me = comm->me;
   const int n = atom->ntypes + 1;
-  int guard = 1;
-  if (me == 0) utils::sfread(FLERR, &guard, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&guard, 1, MPI_INT, 0, world);
-  guard_stops = (guard != 0);
+  int settings_bits = 1;
+  if (me == 0) utils::sfread(FLERR, &settings_bits, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&settings_bits, 1, MPI_INT, 0, world);
+  guard_stops = (settings_bits & 1) != 0;
+  spring_first = (settings_bits & 2) != 0;
   for (int i = 1; i < n; i++)
     for (int j = i; j < n; j++) {
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);

@@ -49,6 +49,7 @@ class PairLuding : public Pair {
  protected:
   int modes;    // Luding::Mode bits shared by all type pairs, -1 until known
   bool guard_stops;    // an unstable time step is an error (else a warning)
+  bool spring_first;   // friction springs advance before the force (else after)
   std::vector<Luding::Coeffs> coeffs;    // (ntypes+1)^2, indexed by type pair
   std::vector<int> pair_modes;           // modes of each type pair given or mixed
   double *maxrad;                        // largest radius a type can reach
@@ -104,7 +105,7 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
-  const double dt = update->dt;
+  const Luding::Step step{update->dt, spring_first};
   // the set-up force evaluation must not advance the history
   const bool advance = !update->setupflag;
   constexpr int nh = Luding::history_size(MODES);
@@ -150,7 +151,7 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
       double fc[3], ti[3], tj[3];
       Luding::Report report;
       Luding::contact<MODES, EVFLAG ? Luding::ENERGY : Luding::FORCES>(
-          coeffs[itype * ntp1 + type[j]], p, history, dt, fc, ti, tj, report);
+          coeffs[itype * ntp1 + type[j]], p, history, step, fc, ti, tj, report);
 
       for (int d = 0; d < 3; d++) {
         f[i][d] += fc[d];

@@ -30,6 +30,12 @@ class Model:
     slide: Mode | None = None
     roll: Mode | None = None
     twist: Mode | None = None
+    # the friction springs take this step's increment before the force
+    # (pair_style luding spring_update before) instead of after it (the page)
+    spring_first: bool = False
+
+    def pair_style(self) -> str:
+        return "pair_style luding" + (" spring_update before" if self.spring_first else "")
 
     def pair_coeff(self) -> str:
         words = ["normal", self.k1, self.k2, self.kc, self.phi_f, self.gamma_n]
@@ -88,10 +94,13 @@ def _in_plane(xi: np.ndarray, n: np.ndarray) -> np.ndarray:
     return projected * (length / plen) if plen > 0 else np.zeros(3)
 
 
-def _stick_slip(mode: Mode, f_coulomb: float, v: np.ndarray, xi: np.ndarray, dt: float):
+def _stick_slip(mode: Mode, f_coulomb: float, v: np.ndarray, xi: np.ndarray, dt: float,
+                spring_first: bool):
+    if spring_first:
+        xi = xi + v * dt
     f0 = -mode.k * xi - mode.gamma * v
     if np.linalg.norm(f0) <= mode.mu_s * f_coulomb:
-        return f0, xi + v * dt, False
+        return f0, (xi if spring_first else xi + v * dt), False
     f = mode.mu_d * f_coulomb * f0 / np.linalg.norm(f0)
     return f, -(f + mode.gamma * v) / mode.k, True
 
@@ -119,7 +128,7 @@ def contact(m: Model, c: Contact, xi_pos, xj_pos, vi, vj, wi, wj, ai, aj, dt) ->
         dv = np.asarray(vi) - np.asarray(vj)
         v_t = dv - np.dot(dv, n) * n + api * np.cross(n, wi) + apj * np.cross(n, wj)
         c.xi_t = _in_plane(c.xi_t, n)
-        f_t, c.xi_t, sliding["slide"] = _stick_slip(m.slide, f_coulomb, v_t, c.xi_t, dt)
+        f_t, c.xi_t, sliding["slide"] = _stick_slip(m.slide, f_coulomb, v_t, c.xi_t, dt, m.spring_first)
         force = force + f_t
         torque_i -= api * np.cross(n, f_t)
         torque_j -= apj * np.cross(n, f_t)
@@ -127,7 +136,7 @@ def contact(m: Model, c: Contact, xi_pos, xj_pos, vi, vj, wi, wj, ai, aj, dt) ->
     if m.roll is not None:
         v_r = -apij * (np.cross(n, wi) - np.cross(n, wj))
         c.xi_r = _in_plane(c.xi_r, n)
-        f_r, c.xi_r, sliding["roll"] = _stick_slip(m.roll, f_coulomb, v_r, c.xi_r, dt)
+        f_r, c.xi_r, sliding["roll"] = _stick_slip(m.roll, f_coulomb, v_r, c.xi_r, dt, m.spring_first)
         torque_i += apij * np.cross(n, f_r)
         torque_j -= apij * np.cross(n, f_r)
         energy += 0.5 * m.roll.k * np.dot(c.xi_r, c.xi_r)
@@ -135,7 +144,7 @@ def contact(m: Model, c: Contact, xi_pos, xj_pos, vi, vj, wi, wj, ai, aj, dt) ->
         v_o = apij * np.dot(n, wi - wj) * n
         # the torsion spring lies along n: turn it with n, keeping its length
         c.xi_o = np.copysign(np.linalg.norm(c.xi_o), np.dot(c.xi_o, n)) * n
-        f_o, c.xi_o, sliding["twist"] = _stick_slip(m.twist, f_coulomb, v_o, c.xi_o, dt)
+        f_o, c.xi_o, sliding["twist"] = _stick_slip(m.twist, f_coulomb, v_o, c.xi_o, dt, m.spring_first)
         torque_i += apij * f_o
         torque_j -= apij * f_o
         energy += 0.5 * m.twist.k * np.dot(c.xi_o, c.xi_o)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 
@@ -41,7 +42,7 @@ def two_spheres(model: Model, a1: float, a2: float, x2: float, dt: float, extra:
         group two id 2
         neighbor {0.5 * min(a1, a2)} bin
         neigh_modify delay 0 every 1 check yes
-        {pair or "pair_style luding"}
+        {pair or model.pair_style()}
         {"" if pair else model.pair_coeff()}
         timestep {dt}
         thermo 1
@@ -198,20 +199,23 @@ def test_sliding_stick_then_slip(retreat, mu_d):
         assert max(r.f_n for _, r, _ in shear) < 0  # pulling, yet friction holds
 
 
-def test_all_modes_against_reference():
+@pytest.mark.parametrize("spring_first", [False, True])
+def test_all_modes_against_reference(spring_first):
     """Sliding, rolling and torsion at once under a mixed motion (approach,
-    shear, spin of both spheres), against the independent implementation."""
+    shear, spin of both spheres), against the independent implementation;
+    with either order of spring update and force."""
     a1, a2, dt, steps = 5e-4, 6e-4, 2e-6, 200
     dstar = 100 / 80 * 0.05 * 2 * (a1 * a2 / (a1 + a2))
     x2 = a1 + a2 - 0.7 * dstar
-    lmp = two_spheres(TABLE2, a1, a2, a1 + a2, dt)
+    model = dataclasses.replace(TABLE2, spring_first=spring_first)
+    lmp = two_spheres(model, a1, a2, a1 + a2, dt)
     segments = [
         move(f"linear {-0.7 * dstar / (steps * dt)} 0 0", first=True),
         move("linear 0 3e-3 1e-3") + ["fix spin one move rotate 0 0 0 0.3 0.5 1 2e-2"],
         move(f"rotate {x2} 0 0 1 -0.2 0.1 1e-2") + ["unfix spin"],
         move(f"rotate {x2} 0 0 1 0 0 5e-3"),
     ]
-    worst, records = replay(TABLE2, lmp, steps, a1, a2, dt, segments)
+    worst, records = replay(model, lmp, steps, a1, a2, dt, segments)
     lmp.close()
     assert worst < 1e-9
     slipped = {k for _, r, _ in records for k, v in r.sliding.items() if v}
@@ -318,14 +322,16 @@ def test_deep_overlap_is_reported(tmp_path):
                      r"the smaller radius \(worst overlap 1.2 radii\)", proc.stdout), proc.stdout
 
 
-def test_sliding_matches_granular_linear_history_one_step_later():
-    """granular linear_history adds v_t dt to the spring before it takes the force,
-    the model page after: in a steady tangential ramp granular's force at step n
-    is ours at step n + 1.  Slip forces (mu f_n) agree at the same step."""
+@pytest.mark.parametrize("spring_first", [False, True])
+def test_sliding_matches_granular_linear_history(spring_first):
+    """granular linear_history adds v_t dt to the spring before it takes the force.
+    With spring_update before ours does too, and the forces agree at every step;
+    with the page's order (after) granular's force at step n is ours at step n + 1
+    in a steady tangential ramp.  Slip forces (mu f_n) agree at the same step."""
     a, dt, steps, mu = 5e-4, 1e-6, 150, 0.1
     dstar = 100 / 80 * 0.05 * 2 * (a / 2)
     x2 = 2 * a - 0.5 * dstar
-    model = Model(100, 100, 0, 0.05, 2e-4, slide=Mode(20, 5e-5, mu, mu))
+    model = Model(100, 100, 0, 0.05, 2e-4, slide=Mode(20, 5e-5, mu, mu), spring_first=spring_first)
     granular = ("pair_style granular\npair_coeff * * hooke 100 2e-4 tangential linear_history "
                 f"20 0.25 {mu} damping velocity")
     tangential = []
@@ -343,9 +349,12 @@ def test_sliding_matches_granular_linear_history_one_step_later():
     ours, theirs = tangential
     slipping = ours > 0.999 * ours.max()
     assert 20 < np.argmax(slipping) < steps - 20  # sticks, then slides
-    stick = ~slipping[1:]
     # the contact turns by 1e-2 rad: the two codes rotate their springs alike to 1e-4
-    np.testing.assert_allclose(theirs[:-1][stick], ours[1:][stick], rtol=5e-4)
+    if spring_first:
+        np.testing.assert_allclose(theirs[~slipping], ours[~slipping], rtol=5e-4)
+    else:
+        stick = ~slipping[1:]
+        np.testing.assert_allclose(theirs[:-1][stick], ours[1:][stick], rtol=5e-4)
     np.testing.assert_allclose(theirs[slipping], ours[slipping], rtol=1e-6)
 
 
@@ -376,15 +385,33 @@ def test_history_survives_boundary_crossing():
     assert len(records) == 3 * steps  # in contact throughout
 
 
+@pytest.mark.parametrize("spring_update", ["after", "before"])
 @pytest.mark.parametrize("block, inv_mass_factor", [("tangential", 3.5), ("rolling", 2.5), ("twisting", 2.5)])
-def test_guard_limit_of_damped_friction_springs(tmp_path, block, inv_mass_factor):
+def test_guard_limit_of_damped_friction_springs(tmp_path, block, inv_mass_factor, spring_update):
     """The limit the guard reports for a damped friction spring is the exact one of
-    the linear step map (Verlet with the lagged spring), from test_stability."""
+    the linear step map (Verlet with the lagged spring, or, with spring_update
+    before, the same map as the normal spring), from test_stability."""
     from test_stability import INV_M12, limit
     k, inv_mass = 1000.0, inv_mass_factor * INV_M12
     gamma = math.sqrt(k * inv_mass) / inv_mass  # damping ratio 0.5
-    exact = limit(k, gamma, inv_mass, lagged=True)
+    exact = limit(k, gamma, inv_mass, lagged=(spring_update == "after"))
     coeff = f"normal 20 100 0 0.05 0 {block} {k} {gamma} 1 1"
-    proc = run_lmp(GUARD.format(coeff=coeff, dt=1.2 * exact, x2=0.005), tmp_path, check=False)
+    deck = GUARD.format(coeff=coeff, dt=1.2 * exact, x2=0.005).replace(
+        "pair_style luding", f"pair_style luding spring_update {spring_update}")
+    proc = run_lmp(deck, tmp_path, check=False)
     reported = float(re.search(r"stable below dt = ([0-9.e+-]+)\)", proc.stdout).group(1))
     assert reported == pytest.approx(exact, rel=1e-3)
+
+
+@pytest.mark.parametrize("spring_update, dt, fails", [
+    ("after", 2.6e-6, True), ("before", 2.6e-6, False), ("before", 8e-6, False)])
+def test_table2_time_step_limit_depends_on_the_spring_update(tmp_path, spring_update, dt, fails):
+    """Table 2 with the page's order is unstable above dt = gamma_t / k_t = 2.5e-6
+    whatever the size; with spring_update before the normal law sets the limit."""
+    coeff = TABLE2.pair_coeff().replace("pair_coeff * * ", "")
+    deck = GUARD.format(coeff=coeff, dt=dt, x2=0.005).replace(
+        "pair_style luding", f"pair_style luding spring_update {spring_update}")
+    proc = run_lmp(deck, tmp_path, check=False)
+    assert ("ERROR" in proc.stdout) == fails, proc.stdout[-2000:]
+    if fails:
+        assert "tangential mode of types 1 1" in proc.stdout

@@ -106,15 +106,17 @@ def test_openmp_variant_gives_the_same_forces(serial_reference, tmp_path):
     np.testing.assert_allclose(thermo1[-1][1:3], thermo0[-1][1:3], rtol=1e-8)
 
 
-def test_restart_continues_the_trajectory(tmp_path):
-    """run 500 + run 500 against run 500, write_restart, read_restart, run 500."""
+@pytest.mark.parametrize("settings", ["", " spring_update before"])
+def test_restart_continues_the_trajectory(tmp_path, settings):
+    """run 500 + run 500 against run 500, write_restart, read_restart, run 500
+    (the restart keeps the pair style's settings)."""
     a, b = tmp_path / "a", tmp_path / "b"
     a.mkdir(), b.mkdir()
     # a pair style replaced before the run must not matter to the restart
-    base = PACKING.format(newton="on", pair="luding", coeff=FULL, every=100)
-    base = base.replace("pair_style   luding\n", "pair_style   luding\npair_coeff   * * normal 20 100 0 0.05 0\n"
-                        "pair_style   none\npair_style   luding\n")
-    assert base.count("pair_style   luding") == 2
+    style = "pair_style   luding" + settings + "\n"
+    base = PACKING.format(newton="on", pair="luding" + settings, coeff=FULL, every=100)
+    base = base.replace(style, style + "pair_coeff   * * normal 20 100 0 0.05 0\npair_style   none\n" + style)
+    assert base.count(style) == 2
     run_lmp(base + """
 run 500
 write_restart state.restart
@@ -197,6 +199,9 @@ BAD = [
     ({"coeff": "normal 20 100 100 0.05 2e-4 cutoff -1"}, "cutoff must be > 0, got -1"),
     ({"coeff": "normal 20 100 100 0.05 2e-4 cutoff"}, "block 'cutoff' needs 1 numbers"),
     ({"style_args": "0.1"}, "Illegal pair_style luding command: unexpected argument 0.1"),
+    ({"style_args": "guard maybe"}, r"guard maybe \(expected error or warn\)"),
+    ({"style_args": "spring_update first"}, r"spring_update first \(expected after or before\)"),
+    ({"style_args": "spring_update"}, "pair_style luding spring_update"),
     ({"vel": "no"}, "use comm_modify vel yes"),
     ({"dt": "1e-3"}, "timestep 0.001 makes the integration unstable: normal mode of types 1 1"),
 ]
