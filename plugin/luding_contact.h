@@ -76,8 +76,17 @@ namespace Luding {
     if (old2 == 0.0) return;
     const double xn = dot3(xi, n);
     for (int d = 0; d < 3; d++) xi[d] -= xn * n[d];
-    const double new2 = dot3(xi, xi);
-    const double scale = (new2 > 0.0) ? std::sqrt(old2 / new2) : 0.0;
+    // the length is restored by sqrt(old2 / new2) = (1 - eps)^(-1/2), eps = xn^2 / old2.
+    // A contact turns little in one step: for eps < 1e-5 the series 1 + eps/2 + 3 eps^2/8
+    // equals it to round-off and saves a square root per spring (the kernel's slowest chain)
+    const double eps = xn * xn / old2;
+    double scale;
+    if (eps < 1e-5) {
+      scale = 1.0 + eps * (0.5 + 0.375 * eps);
+    } else {
+      const double new2 = dot3(xi, xi);
+      scale = (new2 > 0.0) ? std::sqrt(old2 / new2) : 0.0;
+    }
     for (int d = 0; d < 3; d++) xi[d] *= scale;
   }
 
