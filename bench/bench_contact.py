@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
 """Cost of the contact kernel: ns per particle-step of pair_style luding (each
-subset of its modes, its OpenMP variant) and of LAMMPS' granular styles on one
-dense, contact-rich state, measured side by side in one run.
+subset of its modes, its OpenMP variant), of LAMMPS' granular styles and of
+LIGGGHTS' luding and hooke/hysteresis models on one dense, contact-rich state,
+measured side by side in one run.
 
     python bench/bench_contact.py [--steps 2000] [--repeats 3] [--out FILE]
 
 The state: 1728 spheres on a jittered 12^3 lattice, 6% wider than its spacing
 (nu = 0.62), relaxed under background damping until about 5.5 contacts per
-particle remain.  Every variant then reads the same data file and runs the same
-steps; the runs are alternated and repeated, and the table gives the median and
+particle remain.  Every variant then reads the same data file (LIGGGHTS: the
+same positions, radii and velocities through inputs/liggghts/write_data.py, its
+coefficients from the same mapping as the peer decks) and runs the same steps; the runs are alternated and repeated, and the table gives the median and
 the spread (min-max) of the loop time per particle-step and its ratio to the
 full Luding model.  This is a benchmark, not a test: nothing asserts on time.
 """
@@ -19,6 +21,7 @@ import argparse
 import os
 import platform
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -40,6 +43,7 @@ LUDING_FULL = " ".join(TABLE2.values())
 # name -> (pair_style, pair_coeff, extra command-line arguments, MPI ranks)
 VARIANTS = {
     "luding full": ("luding", LUDING_FULL, [], 1),
+    "luding full, spring_update before": ("luding spring_update before", LUDING_FULL, [], 1),
     "luding normal": ("luding", TABLE2["normal"], [], 1),
     "luding normal+sliding": ("luding", f"{TABLE2['normal']} {TABLE2['tangential']}", [], 1),
     "luding normal+sliding+rolling": (
@@ -57,6 +61,10 @@ VARIANTS = {
         "twisting sds 20 5e-5 0.1 damping velocity", [], 2),
     # legacy style: kn kt gamma_n gamma_t (per unit mass) mu dampflag; sliding only
     "gran/hooke/history (sliding only)": ("gran/hooke/history", "", ["__legacy__"], 1),
+    # LIGGGHTS 3.8 (Debian), the decks of inputs/liggghts/ (skipped when liggghts is missing)
+    "LIGGGHTS luding, torsion off": ("liggghts", "luding off", [], 1),
+    "LIGGGHTS luding, torsion on": ("liggghts", "luding on", [], 1),
+    "LIGGGHTS hooke/hysteresis": ("liggghts", "hysteresis off", [], 1),
 }
 LEGACY = "pair_style gran/hooke/history 100 20 200 50 1 1\npair_coeff * *"
 
@@ -89,6 +97,44 @@ thermo_style custom step press v_contacts_per_particle
 thermo_modify norm no
 run          0
 write_data   {data} pair ij
+write_dump   all custom {dump} id type x y z radius vx vy vz modify format float %.17g
+"""
+
+# LIGGGHTS on the same state: Table 2 with the mapping of inputs/liggghts/ at a = 5.3e-4
+LIGGGHTS_RUN = """
+units           lj
+atom_style      sphere
+atom_modify     map array
+boundary        p p p
+newton          off
+communicate     single vel yes
+read_data       {data}
+neighbor        1e-4 bin
+neigh_modify    delay 0 every 1 check yes
+timestep        2e-6
+variable rho    equal 2000
+variable k1     equal 20
+variable phif   equal 0.05
+variable gn     equal 2e-4
+variable gt     equal 5e-5
+variable grr    equal 5e-5
+variable kt2k1  equal 1
+variable kr2k1  equal 4
+variable torsion index {torsion}
+variable cur_k1 equal 20
+variable cur_kn2k1 equal 5
+variable cur_kn2kc equal 5
+variable cur_mu  equal 1
+variable cur_rmu equal 0.2
+variable amid   equal 5.3e-4
+include         {root}/inputs/liggghts/damping.in
+include         {root}/inputs/liggghts/props_{model}.in
+include         {root}/inputs/liggghts/pair_{model}.in
+pair_coeff      * *
+fix             integr all nve/sphere
+fix             damp all viscous 2e-5
+thermo          {steps}
+run             {steps}
 """
 
 RUN = """
@@ -123,9 +169,24 @@ def lmp(script: str, workdir: Path, ranks: int = 1, extra: list[str] | None = No
     return proc.stdout
 
 
+def liggghts(script: str, workdir: Path) -> str:
+    deck = workdir / "in.liggghts"
+    deck.write_text(script)
+    proc = subprocess.run(["liggghts", "-in", str(deck), "-log", "none"], cwd=workdir,
+                          capture_output=True, text=True, env=_child_env())
+    if proc.returncode != 0 or "Loop time of" not in proc.stdout:
+        raise RuntimeError(f"liggghts failed:\n{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
+    return proc.stdout
+
+
 def prepare(workdir: Path) -> tuple[Path, str]:
     data = workdir / "dense.data"
-    out = lmp(PREPARE.format(coeff=LUDING_FULL, data=data), workdir)
+    dump = workdir / "dense.dump"
+    out = lmp(PREPARE.format(coeff=LUDING_FULL, data=data, dump=dump), workdir)
+    if shutil.which("liggghts"):
+        subprocess.run([sys.executable, str(ROOT / "inputs" / "liggghts" / "write_data.py"),
+                        str(workdir / "dense_liggghts.data"), "--from-dump", str(dump)],
+                       check=True, capture_output=True)
     last = [line.split() for line in out.splitlines() if re.match(r"\s+3000\s", line)][-1]
     return data, f"pressure {float(last[1]):.4g}, {float(last[2]):.2f} contacts per particle"
 
@@ -138,6 +199,13 @@ def pair_commands(name: str) -> tuple[str, list[str], int]:
 
 
 def time_variant(name: str, data: Path, steps: int, workdir: Path, natoms: int) -> float:
+    style, coeff, _, _ = VARIANTS[name]
+    if style == "liggghts":
+        model, torsion = coeff.split()
+        out = liggghts(LIGGGHTS_RUN.format(data=workdir / "dense_liggghts.data", root=ROOT, model=model,
+                                           torsion=torsion, steps=steps), workdir)
+        loop = float(re.search(r"Loop time of ([0-9.eE+-]+) on", out).group(1))
+        return loop / (natoms * steps) * 1e9
     pair, extra, ranks = pair_commands(name)
     out = lmp(RUN.format(data=data, pair=pair, steps=steps), workdir, ranks, extra)
     loop = float(re.search(r"Loop time of ([0-9.eE+-]+) on", out).group(1))
@@ -164,6 +232,11 @@ def main() -> int:
     parser.add_argument("--out", type=Path, help="also write the table (Markdown) here")
     args = parser.parse_args()
     names = args.only or list(VARIANTS)
+    if not shutil.which("liggghts"):
+        skipped = [n for n in names if VARIANTS[n][0] == "liggghts"]
+        names = [n for n in names if n not in skipped]
+        if skipped:
+            print(f"bench_contact: liggghts not found, skipping {', '.join(skipped)}", file=sys.stderr)
     if "luding full" not in names:
         names.insert(0, "luding full")
 
