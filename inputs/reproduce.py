@@ -45,7 +45,8 @@ RESULTS = Path(os.environ.get("LUDING_RESULTS", ROOT / "results"))
 
 # knobs of inputs/in.compress and their deck defaults
 DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 0.0, "gru": 0.0,
-            "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5, "spring": "after"}
+            "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5, "spring": "after",
+            "coulomb": "repulsive", "lever": 1.0}
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
 TDIS = 0.1                                               # disordering time of the deck
 
@@ -84,6 +85,10 @@ class Spec:
             s += f"_gbr{fmt(k['gbr'])}"
         if k["spring"] != DEFAULTS["spring"]:
             s += f"_spring{k['spring']}"
+        if k["coulomb"] != DEFAULTS["coulomb"]:
+            s += f"_coulomb{k['coulomb']}"
+        if k["lever"] != DEFAULTS["lever"]:
+            s += f"_lever{fmt(k['lever'])}"
         if self.np > 1:
             s += f"_np{self.np}"
         return s
@@ -159,6 +164,11 @@ def studies() -> dict[str, list[Spec]]:
                     spec(mu=1, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
                     spec(mu=0.01, mur=0.1, gr=0.2, spring="before",
                          note="one detail: friction springs advance before the force (no lag)")]
+    for mu in (0.01, 1):
+        s["details"] += [spec(mu=mu, mur=0.1, gr=0.2, coulomb="net",
+                              note="one detail: adhesion reduces friction (f_N = max(0, f_n))"),
+                         spec(mu=mu, mur=0.1, gr=0.2, lever=0.5,
+                              note="one detail: rolling/torsion lever arm a/2 (granular, LIGGGHTS)")]
     seen, every = set(), []
     for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed"):
         for r in s[name]:
@@ -213,6 +223,10 @@ def parse_id(rid: str) -> Spec | None:
             kw["gb"] = float(mm[1])
         elif mm := re.fullmatch(r"spring(after|before)", part):
             kw["spring"] = mm[1]
+        elif mm := re.fullmatch(r"coulomb(repulsive|net)", part):
+            kw["coulomb"] = mm[1]
+        elif mm := re.fullmatch(r"lever([\d.e+-]+)", part):
+            kw["lever"] = float(mm[1])
         elif mm := re.fullmatch(r"np(\d+)", part):
             np_ = int(mm[1])
         else:

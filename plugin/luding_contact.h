@@ -90,24 +90,27 @@ namespace Luding {
     for (int d = 0; d < 3; d++) xi[d] *= scale;
   }
 
-  // how a contact is advanced over one step: the time step, and whether the
-  // friction springs take this step's increment before the force (as LAMMPS'
-  // granular) or after it (step 3 of the model; a lag that acts as a viscosity
-  // -k dt, see the time-step guard)
-  struct Step {
+  // the time step and the two readings of the model a user may choose:
+  // whether the friction springs take this step's increment before the force
+  // (as LAMMPS' granular) or after it (step 3 of the model; a lag that acts as
+  // a viscosity -k dt, see the time-step guard), and whether the Coulomb limit
+  // takes the net normal force max(0, f_n) or, as the model page, its
+  // repulsive part max(0, f_n + kc delta + f0) (adhesion does not reduce friction)
+  struct Scheme {
     double dt;
     bool spring_first;
+    bool coulomb_net;
   };
 
   // the one stick/slip routine of the model, for a spring of DIM components:
   // force f from spring xi and relative velocity v under the Coulomb force
-  // f_coulomb; advances xi over the step.  Returns true when the mode slips.
+  // f_coulomb; advances xi over the time step.  Returns true when the mode slips.
   template <int DIM>
   inline bool stick_slip(const Friction &c, double f_coulomb, const double *v, double *xi,
-                         double *f, const Step &step)
+                         double *f, const Scheme &scheme)
   {
-    if (step.spring_first)
-      for (int d = 0; d < DIM; d++) xi[d] += v[d] * step.dt;
+    if (scheme.spring_first)
+      for (int d = 0; d < DIM; d++) xi[d] += v[d] * scheme.dt;
     double f2 = 0.0;
     for (int d = 0; d < DIM; d++) {
       f[d] = -c.k * xi[d] - c.gamma * v[d];
@@ -115,8 +118,8 @@ namespace Luding {
     }
     const double limit = c.mu_s * f_coulomb;
     if (f2 <= limit * limit) {
-      if (!step.spring_first)
-        for (int d = 0; d < DIM; d++) xi[d] += v[d] * step.dt;
+      if (!scheme.spring_first)
+        for (int d = 0; d < DIM; d++) xi[d] += v[d] * scheme.dt;
       return false;
     }
     // slip: cap the force at the dynamic limit, keep the spring consistent with it
@@ -160,7 +163,7 @@ namespace Luding {
   enum Output { FORCES = 0, ENERGY = 1, REPORT = 2 };
 
   template <int MODES, int OUTPUT>
-  LUDING_ALWAYS_INLINE void contact(const Coeffs &c, const Pair &p, double *history, const Step &step, double *f,
+  LUDING_ALWAYS_INLINE void contact(const Coeffs &c, const Pair &p, double *history, const Scheme &scheme, double *f,
                       double *ti, double *tj, Report &out)
   {
     const double r = std::sqrt(p.rsq);
@@ -187,8 +190,7 @@ namespace Luding {
     for (int d = 0; d < 3; d++) ti[d] = tj[d] = 0.0;
     if constexpr (MODES == 0) return;
 
-    // the adhesive part does not reduce friction
-    const double f_normal = fn + c.kc * delta + c.f0;
+    const double f_normal = scheme.coulomb_net ? fn : fn + c.kc * delta + c.f0;
     const double f_coulomb = (f_normal > 0.0) ? f_normal : 0.0;
     const double ai = p.radi - 0.5 * delta, aj = p.radj - 0.5 * delta;
     const double aij = 2.0 * ai * aj * rinv;    // a'_i + a'_j = r
@@ -203,7 +205,7 @@ namespace Luding {
       cross3(n, w, nxw);
       for (int d = 0; d < 3; d++) vt[d] = vrel[d] - vrel_n * n[d] + nxw[d];
       rotate_into_plane(xi, n);
-      if (stick_slip<3>(c.slide, f_coulomb, vt, xi, ft, step)) out.sliding |= SLIDE;
+      if (stick_slip<3>(c.slide, f_coulomb, vt, xi, ft, scheme)) out.sliding |= SLIDE;
       cross3(n, ft, t);
       for (int d = 0; d < 3; d++) {
         f[d] += ft[d];
@@ -221,7 +223,7 @@ namespace Luding {
       cross3(n, dw, nxw);
       for (int d = 0; d < 3; d++) vr[d] = -aij * nxw[d];
       rotate_into_plane(xi, n);
-      if (stick_slip<3>(c.roll, f_coulomb, vr, xi, fr, step)) out.sliding |= ROLL;
+      if (stick_slip<3>(c.roll, f_coulomb, vr, xi, fr, scheme)) out.sliding |= ROLL;
       cross3(n, fr, t);
       for (int d = 0; d < 3; d++) {
         ti[d] += aij * t[d];
@@ -236,7 +238,7 @@ namespace Luding {
       double *xi = history + twist_slot(MODES);
       const double vo = aij * (dot3(n, p.wi) - dot3(n, p.wj));
       double fo;
-      if (stick_slip<1>(c.twist, f_coulomb, &vo, xi, &fo, step)) out.sliding |= TWIST;
+      if (stick_slip<1>(c.twist, f_coulomb, &vo, xi, &fo, scheme)) out.sliding |= TWIST;
       for (int d = 0; d < 3; d++) {
         ti[d] += aij * fo * n[d];
         tj[d] -= aij * fo * n[d];

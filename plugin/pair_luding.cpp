@@ -56,7 +56,7 @@ std::string modes_text(int modes)
 /* ---------------------------------------------------------------------- */
 
 PairLuding::PairLuding(LAMMPS *lmp) :
-    Pair(lmp), modes(-1), guard_stops(true), spring_first(false), maxrad(nullptr), fix_history(nullptr),
+    Pair(lmp), modes(-1), guard_stops(true), spring_first(false), coulomb_net(false), maxrad(nullptr), fix_history(nullptr),
     overlap_count(0), overlap_worst(0.0)
 {
   single_enable = 1;
@@ -110,10 +110,11 @@ void PairLuding::settings(int narg, char **arg)
 {
   guard_stops = true;
   spring_first = false;
+  coulomb_net = false;
   int iarg = 0;
   while (iarg < narg) {
     const std::string key = arg[iarg];
-    if (key != "guard" && key != "spring_update")
+    if (key != "guard" && key != "spring_update" && key != "coulomb")
       error->all(FLERR, "Illegal pair_style luding command: unexpected argument {}", key);
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style luding " + key, error);
     const std::string value = arg[iarg + 1];
@@ -121,6 +122,10 @@ void PairLuding::settings(int narg, char **arg)
       if (value == "error") guard_stops = true;
       else if (value == "warn") guard_stops = false;
       else error->all(FLERR, "Illegal pair_style luding command: guard {} (expected error or warn)", value);
+    } else if (key == "coulomb") {
+      if (value == "repulsive") coulomb_net = false;
+      else if (value == "net") coulomb_net = true;
+      else error->all(FLERR, "Illegal pair_style luding command: coulomb {} (expected repulsive or net)", value);
     } else {
       if (value == "after") spring_first = false;
       else if (value == "before") spring_first = true;
@@ -565,8 +570,8 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
   double fc[3], ti[3], tj[3];
   Report r;
   const Coeffs &c = coeff_of(itype, jtype);
-  const Step step{update->dt, spring_first};
-  with_modes(modes, [&](auto m) { contact<decltype(m)::value, REPORT>(c, p, history, step, fc, ti, tj, r); });
+  const Scheme scheme{update->dt, spring_first, coulomb_net};
+  with_modes(modes, [&](auto m) { contact<decltype(m)::value, REPORT>(c, p, history, scheme, fc, ti, tj, r); });
   fforce = r.fn / std::sqrt(rsq);
   const double values[] = {r.delta, r.delta_max, r.fn, r.ft, r.fr, r.fo,
                            double((r.sliding & SLIDE) != 0), double((r.sliding & ROLL) != 0),
@@ -592,9 +597,9 @@ void PairLuding::transfer_history(double *source, double *target, int, int)
 
 void PairLuding::write_restart(FILE *fp)
 {
-  // one int of settings: bit 0 guard error, bit 1 spring_update before
-  // (restart files written before the spring_update keyword existed hold 0 or 1)
-  const int settings_bits = (guard_stops ? 1 : 0) | (spring_first ? 2 : 0);
+  // one int of settings: bit 0 guard error, bit 1 spring_update before, bit 2
+  // coulomb net (restart files written before these keywords existed hold 0 or 1)
+  const int settings_bits = (guard_stops ? 1 : 0) | (spring_first ? 2 : 0) | (coulomb_net ? 4 : 0);
   fwrite(&settings_bits, sizeof(int), 1, fp);
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
@@ -616,6 +621,7 @@ void PairLuding::read_restart(FILE *fp)
   MPI_Bcast(&settings_bits, 1, MPI_INT, 0, world);
   guard_stops = (settings_bits & 1) != 0;
   spring_first = (settings_bits & 2) != 0;
+  coulomb_net = (settings_bits & 4) != 0;
   for (int i = 1; i < n; i++)
     for (int j = i; j < n; j++) {
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);

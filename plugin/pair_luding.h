@@ -50,6 +50,7 @@ class PairLuding : public Pair {
   int modes;    // Luding::Mode bits shared by all type pairs, -1 until known
   bool guard_stops;    // an unstable time step is an error (else a warning)
   bool spring_first;   // friction springs advance before the force (else after)
+  bool coulomb_net;    // Coulomb limit from the net normal force (else its repulsive part)
   std::vector<Luding::Coeffs> coeffs;    // (ntypes+1)^2, indexed by type pair
   std::vector<int> pair_modes;           // modes of each type pair given or mixed
   double *maxrad;                        // largest radius a type can reach
@@ -105,7 +106,7 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
-  const Luding::Step step{update->dt, spring_first};
+  const Luding::Scheme scheme{update->dt, spring_first, coulomb_net};
   // the set-up force evaluation must not advance the history
   const bool advance = !update->setupflag;
   constexpr int nh = Luding::history_size(MODES);
@@ -151,7 +152,7 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
       double fc[3], ti[3], tj[3];
       Luding::Report report;
       Luding::contact<MODES, EVFLAG ? Luding::ENERGY : Luding::FORCES>(
-          coeffs[itype * ntp1 + type[j]], p, history, step, fc, ti, tj, report);
+          coeffs[itype * ntp1 + type[j]], p, history, scheme, fc, ti, tj, report);
 
       for (int d = 0; d < 3; d++) {
         f[i][d] += fc[d];

@@ -33,9 +33,13 @@ class Model:
     # the friction springs take this step's increment before the force
     # (pair_style luding spring_update before) instead of after it (the page)
     spring_first: bool = False
+    # the Coulomb limit takes the net normal force max(0, f_n) (pair_style luding
+    # coulomb net) instead of max(0, f_n + kc delta) (the page)
+    coulomb_net: bool = False
 
     def pair_style(self) -> str:
-        return "pair_style luding" + (" spring_update before" if self.spring_first else "")
+        return ("pair_style luding" + (" spring_update before" if self.spring_first else "")
+                + (" coulomb net" if self.coulomb_net else ""))
 
     def pair_coeff(self) -> str:
         words = ["normal", self.k1, self.k2, self.kc, self.phi_f, self.gamma_n]
@@ -119,7 +123,7 @@ def contact(m: Model, c: Contact, xi_pos, xj_pos, vi, vj, wi, wj, ai, aj, dt) ->
     force = f_n * n
     torque_i = np.zeros(3)
     torque_j = np.zeros(3)
-    f_coulomb = max(0.0, f_n + m.kc * delta)
+    f_coulomb = max(0.0, f_n if m.coulomb_net else f_n + m.kc * delta)
     api, apj = ai - delta / 2, aj - delta / 2
     apij = 2 * api * apj / (api + apj)
     wi, wj = np.asarray(wi), np.asarray(wj)

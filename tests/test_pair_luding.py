@@ -162,13 +162,15 @@ def test_loading_unloading_reloading_path():
 
 # ------------------------------------------------------- sliding, rolling, torsion
 
-@pytest.mark.parametrize("retreat, mu_d", [(0.0, 0.5), (0.3, 0.5), (0.0, 0.3)])
-def test_sliding_stick_then_slip(retreat, mu_d):
+@pytest.mark.parametrize("retreat, mu_d, coulomb_net", [(0.0, 0.5, False), (0.3, 0.5, False),
+                                                        (0.0, 0.3, False), (0.3, 0.5, True)])
+def test_sliding_stick_then_slip(retreat, mu_d, coulomb_net):
     """Tangential ramp at fixed overlap: sticks with f_t = -k_t xi - gamma v_t until
     |f_t| = mu_s f_N, then slips at mu_d f_N (steadily when mu_d = mu_s, in
     stick-slip cycles when mu_d < mu_s).  With retreat > 0 the contact is first
-    loaded deeper and then pulls (f_n < 0): f_N = f_n + kc delta matters."""
-    model = Model(20, 100, 100, 0.05, 1e-4, slide=Mode(20, 5e-5, 0.5, mu_d))
+    loaded deeper and then pulls (f_n < 0): f_N = f_n + kc delta matters, and
+    with coulomb net (f_N = max(0, f_n)) the pulling contact carries no friction."""
+    model = Model(20, 100, 100, 0.05, 1e-4, slide=Mode(20, 5e-5, 0.5, mu_d), coulomb_net=coulomb_net)
     a, dt, steps = 5e-4, 1e-6, 100
     dstar = 100 / 80 * 0.05 * 2 * (a / 2)
     lmp = two_spheres(model, a, a, 2 * a, dt)
@@ -185,8 +187,14 @@ def test_sliding_stick_then_slip(retreat, mu_d):
     f_t = np.array([np.linalg.norm(s["f"][0] - np.dot(s["f"][0], n) * n)
                     for _, _, s in shear
                     for n in [(s["x"][0] - s["x"][1]) / np.linalg.norm(s["x"][0] - s["x"][1])]])
-    f_coulomb = np.array([r.f_n + 100 * (2 * a - dist) for dist, r, _ in shear])
+    f_coulomb = np.array([max(0.0, r.f_n if coulomb_net else r.f_n + 100 * (2 * a - dist))
+                          for dist, r, _ in shear])
     stuck = np.array([not r.sliding["slide"] for _, r, _ in shear])
+    if coulomb_net:  # pulling throughout the shear: no friction at all
+        assert max(r.f_n for _, r, _ in shear) < 0 and f_coulomb.max() == 0
+        # (a slip leaves the spring at -gamma v / k, so the next trial force is zero: "stuck" at 0)
+        assert (~stuck).sum() > 10 and f_t.max() < 1e-12 * max(abs(r.f_n) for _, r, _ in shear)
+        return
     first_slip = int(np.argmin(stuck))
     assert stuck[:first_slip].all() and first_slip > 10
     assert np.all(f_t[stuck] <= 0.5 * f_coulomb[stuck] * (1 + 1e-12))
@@ -199,15 +207,15 @@ def test_sliding_stick_then_slip(retreat, mu_d):
         assert max(r.f_n for _, r, _ in shear) < 0  # pulling, yet friction holds
 
 
-@pytest.mark.parametrize("spring_first", [False, True])
-def test_all_modes_against_reference(spring_first):
+@pytest.mark.parametrize("spring_first, coulomb_net", [(False, False), (True, False), (False, True)])
+def test_all_modes_against_reference(spring_first, coulomb_net):
     """Sliding, rolling and torsion at once under a mixed motion (approach,
     shear, spin of both spheres), against the independent implementation;
-    with either order of spring update and force."""
+    with either order of spring update and force, and either Coulomb limit."""
     a1, a2, dt, steps = 5e-4, 6e-4, 2e-6, 200
     dstar = 100 / 80 * 0.05 * 2 * (a1 * a2 / (a1 + a2))
     x2 = a1 + a2 - 0.7 * dstar
-    model = dataclasses.replace(TABLE2, spring_first=spring_first)
+    model = dataclasses.replace(TABLE2, spring_first=spring_first, coulomb_net=coulomb_net)
     lmp = two_spheres(model, a1, a2, a1 + a2, dt)
     segments = [
         move(f"linear {-0.7 * dstar / (steps * dt)} 0 0", first=True),

@@ -106,7 +106,7 @@ def test_openmp_variant_gives_the_same_forces(serial_reference, tmp_path):
     np.testing.assert_allclose(thermo1[-1][1:3], thermo0[-1][1:3], rtol=1e-8)
 
 
-@pytest.mark.parametrize("settings", ["", " spring_update before"])
+@pytest.mark.parametrize("settings", ["", " spring_update before coulomb net"])
 def test_restart_continues_the_trajectory(tmp_path, settings):
     """run 500 + run 500 against run 500, write_restart, read_restart, run 500
     (the restart keeps the pair style's settings)."""
@@ -202,6 +202,7 @@ BAD = [
     ({"style_args": "guard maybe"}, r"guard maybe \(expected error or warn\)"),
     ({"style_args": "spring_update first"}, r"spring_update first \(expected after or before\)"),
     ({"style_args": "spring_update"}, "pair_style luding spring_update"),
+    ({"style_args": "coulomb total"}, r"coulomb total \(expected repulsive or net\)"),
     ({"vel": "no"}, "use comm_modify vel yes"),
     ({"dt": "1e-3"}, "timestep 0.001 makes the integration unstable: normal mode of types 1 1"),
 ]
