@@ -151,8 +151,9 @@ def studies() -> dict[str, list[Spec]]:
     fast = dict(mu=0.01, mur=0.1, gr=0.2)
     s["speed"] = ([spec(**fast, seed=seed, note="speed/accuracy: reference (paper's dt), seed scatter")
                    for seed in SEEDS3]
+                  + [spec(**fast, dt=1e-6, note="speed/accuracy: convergence in dt, the page's spring update")]
                   + [spec(**fast, spring="before", dt=dt, note="speed/accuracy: fixed dt, spring update before")
-                     for dt in (2e-6, 4e-6, 8e-6)]
+                     for dt in (1e-6, 2e-6, 4e-6, 8e-6)]
                   + [spec(**fast, spring="before", dtF=F, note="speed/accuracy: dt = t_c/F (dt/contact)")
                      for F in (113, 50, 25)]
                   + [spec(mu=0.01, mur=0.1, gr=gr, note="speed/accuracy: faster growth") for gr in (0.5, 1.0)]
@@ -160,6 +161,12 @@ def studies() -> dict[str, list[Spec]]:
                           note="speed/accuracy: faster growth and dt = t_c/50")])
     s["size"] = [spec(N=24, np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 8 x 1728 on 2 ranks"),
                  spec(np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 1728 on 2 ranks")]
+    # the same check with the fast method of the speed study (dt = t_c/50, springs first): 8x cheaper
+    quick = dict(mu=0.01, mur=0.1, gr=0.2, spring="before", dtF=50)
+    s["size"] += ([spec(N=24, np=2, **quick, note="size check, fast method: 8 x 1728 on 2 ranks"),
+                   spec(np=2, **quick, note="size check, fast method: 1728 on 2 ranks")]
+                  + [spec(**quick, seed=seed, note="size check, fast method: seed scatter of 1728")
+                     for seed in SEEDS3[1:]])
     s["details"] = [spec(mu=0.01, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
                     spec(mu=1, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
                     spec(mu=0.01, mur=0.1, gr=0.2, spring="before",

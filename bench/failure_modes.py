@@ -1,0 +1,129 @@
+#!/usr/bin/env python3
+"""Where the growth scene fails: growth so fast that overlaps pass the plasticity limit
+delta*_max or the radius, and adhesion so stiff that the adhesive collapse is violent.
+
+    python bench/failure_modes.py [--out results/stability] [--N 6]
+
+Runs inputs/in.compress (216 spheres, mu = 0.01, mu_r = 0.1, the paper's dt) with the growth
+rate g_r and the adhesion stiffness k_c swept one at a time, and reads from each run: whether
+it finished, the pair style's warnings (overlaps beyond the radius), from the final state
+(nu = 0.75) the largest overlap in radii and in delta*_max = k2/(k2-k1) phi_f 2 a12 and the
+fraction of contacts beyond delta*_max, the largest E_k/E_p once p > 1 (nu > 0.3), and e at nu = 0.75.
+Writes failure_modes.md and failure_modes.csv with the commands and the commit.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "analysis" / "src"))
+from luding_analysis.logs import read_log  # noqa: E402
+
+K1, K2, PHI_F = 20.0, 100.0, 0.05
+# (what is swept, deck knobs)
+CASES = ([("g_r", {"gr": g}) for g in (0.2, 2, 20, 200, 2000)]
+         + [("k_c", {"gr": 2, "kc": kc}) for kc in (400, 1600, 6400, 25600)])
+
+
+def final_overlaps(dump: Path) -> tuple[float, float, float]:
+    """(max delta/a, max delta/delta*, fraction of contacts with delta > delta*) of a dump."""
+    lines = dump.read_text().splitlines()
+    n = int(lines[lines.index("ITEM: NUMBER OF ATOMS") + 1])
+    b = next(i for i, line in enumerate(lines) if line.startswith("ITEM: BOX BOUNDS"))
+    box = np.array([float(lines[b + 1 + d].split()[1]) - float(lines[b + 1 + d].split()[0]) for d in range(3)])
+    h = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+    cols = lines[h].split()[2:]
+    data = np.array([[float(t) for t in line.split()] for line in lines[h + 1:h + 1 + n]])
+    x = data[:, [cols.index(c) for c in ("x", "y", "z")]]
+    a = data[:, cols.index("radius")]
+    d = x[:, None, :] - x[None, :, :]
+    d -= box * np.round(d / box)
+    r = np.sqrt((d ** 2).sum(axis=2))
+    i, j = np.triu_indices(n, 1)
+    delta = a[i] + a[j] - r[i, j]
+    touch = delta > 0
+    delta, ai, aj = delta[touch], a[i][touch], a[j][touch]
+    a12 = ai * aj / (ai + aj)
+    dstar = K2 / (K2 - K1) * PHI_F * 2 * a12
+    return float((delta / np.minimum(ai, aj)).max()), float((delta / dstar).max()), float((delta > dstar).mean())
+
+
+def run_case(knobs: dict, n: int, out: Path) -> dict:
+    args = ["-var", "N", str(n), "-var", "mu", "0.01", "-var", "mur", "0.1", "-var", "rsteps", "0"]
+    for k, v in knobs.items():
+        args += ["-var", k, f"{v:g}"]
+    cmd = ["bash", str(ROOT / "inputs" / "run_compress.sh"), str(out)] + args
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    log = (out / "log.lammps").read_text() if (out / "log.lammps").exists() else ""
+    row = {"command": "inputs/run_compress.sh OUT " + " ".join(args), "finished": "compress: done" in log,
+           "rc": proc.returncode}
+    m = re.search(r"(\d+) contact evaluations had an overlap larger than the smaller radius "
+                  r"\(worst overlap ([0-9.e+-]+) radii\)", log)
+    row["overlap_warnings"] = int(m.group(1)) if m else 0
+    row["error"] = next((line.strip() for line in log.splitlines() if line.startswith("ERROR")), "")
+    th = read_log(out / "log.lammps").concatenated(["p", "Ek_Ep", "Ep", "e", "nu"])
+    # once contacts carry the pressure (a gas has E_p = 0 and a huge ratio)
+    grown = (th["p"] > 1) & (th["Ep"] > 0) & (th["nu"] > 0.3)
+    row["max_Ek_Ep_p>1"] = float(np.nanmax(th["Ek_Ep"][grown])) if grown.any() else float("nan")
+    row["nan_in_log"] = bool(np.isnan(th["p"]).any())
+    row["e_final"] = float(th["e"][-1])
+    row["p_final"] = float(th["p"][-1])
+    dump = out / "dump.load_numax.lammpstrj"
+    if dump.exists():
+        row["max_delta_over_a"], row["max_delta_over_dstar"], row["frac_beyond_dstar"] = final_overlaps(dump)
+    return row
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "results" / "stability")
+    parser.add_argument("--N", type=int, default=6)
+    args = parser.parse_args()
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short=12", "HEAD"],
+                            capture_output=True, text=True).stdout.strip()
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for swept, knobs in CASES:
+            row = run_case(knobs, args.N, Path(tmp) / "_".join(f"{k}{v:g}" for k, v in knobs.items()))
+            row.update({"swept": swept, "g_r": knobs.get("gr"), "k_c": knobs.get("kc", 100)})
+            rows.append(row)
+            print(row, flush=True)
+
+    args.out.mkdir(parents=True, exist_ok=True)
+    keys = ["swept", "g_r", "k_c", "finished", "error", "overlap_warnings", "max_delta_over_a",
+            "max_delta_over_dstar", "frac_beyond_dstar", "max_Ek_Ep_p>1", "e_final", "p_final", "nan_in_log",
+            "command"]
+    with open(args.out / "failure_modes.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    fmt = lambda v: f"{v:.3g}" if isinstance(v, float) else str(v)  # noqa: E731
+    lines = [f"# Failure modes of the growth scene ({args.N ** 3} spheres, μ = 0.01, μ_r = 0.1, Δt = 2·10⁻⁶)",
+             "", f"Made by `python bench/failure_modes.py` at commit {commit}; each run is "
+             "`inputs/run_compress.sh OUT -var N 6 -var mu 0.01 -var mur 0.1 -var rsteps 0` plus the knobs "
+             "in the row (Table 2 otherwise, k_c = 100). Overlaps at ν = 0.75 from the final dump; δ* = "
+             "k₂/(k₂−k₁) φ_f 2a₁₂ is where plasticity saturates; E_k/E_p > 0.1 means not quasi-static.", "",
+             "| swept | g_r | k_c | finished | pair warnings (overlap > radius) | max δ/a | max δ/δ* | "
+             "contacts beyond δ* | max E_k/E_p (p > 1) | e at ν = 0.75 | p at ν = 0.75 |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append("| " + " | ".join(fmt(r.get(k, "")) for k in
+                                        ("swept", "g_r", "k_c", "finished", "overlap_warnings", "max_delta_over_a",
+                                         "max_delta_over_dstar", "frac_beyond_dstar", "max_Ek_Ep_p>1",
+                                         "e_final", "p_final")) + " |")
+    (args.out / "failure_modes.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
