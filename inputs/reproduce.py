@@ -677,7 +677,7 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
         made.append(name)
 
     # Fig. 3: e(p) of the Fig.-3 parameters with the two-branch fits and the paper's
-    rs = [r for r in st["fig3"] + st["default"] + st["details"] + st["size"] if have(r) and r.k["mu"] == 0.01]
+    rs = [r for r in st["fig3"] + st["default"] if have(r)]
     rs = list({r.id: r for r in rs + [r for r in extra if have(r)]}.values())
     if rs:
         fig, ax = plt.subplots(figsize=(6.5, 4.8))
@@ -704,6 +704,32 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
         fig.savefig(out / "fig3_bauer.png", dpi=130)
         plt.close(fig)
         made.append(out / "fig3_bauer.png")
+
+    # one model detail switched at a time, against the Table-2 runs (all seeds) at the same mu
+    rs = [r for r in st["details"] if have(r)]
+    if rs:
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+        for ax, mu in zip(axes, (0.01, 1.0)):
+            base = [r for r in st["all"] if have(r) and r.k == {**DEFAULTS, "mu": mu, "mur": 0.1, "seed": r.k["seed"]}
+                    and r.np == 1]
+            for j, r in enumerate(base):
+                p, e = ep(r)
+                ax.plot(p, e, ".", ms=2, color="0.6", label=f"Table 2 ({len(base)} seeds)" if j == 0 else None)
+            for i, r in enumerate(x for x in rs if x.k["mu"] == mu):
+                p, e = ep(r)
+                ax.plot(p, e, ".", ms=2, color=f"C{i}", label=r.note.replace("one detail: ", ""))
+            if mu == 0.01:
+                paper(ax, np.geomspace(1, 2500, 200))
+            ax.set_xscale("log")
+            ax.set_xlabel("p [paper units]")
+            ax.set_ylabel("e")
+            ax.set_title(f"μ = {fmt(mu)}, μ_r = 0.1, g_r = 0.2: one model detail at a time", fontsize=9)
+            ax.legend(fontsize=6.5, frameon=False, markerscale=4)
+            ax.grid(alpha=0.3, which="both")
+        fig.tight_layout()
+        fig.savefig(out / "details_e_p.png", dpi=130)
+        plt.close(fig)
+        made.append(out / "details_e_p.png")
     return made
 
 

@@ -1,0 +1,38 @@
+"""The helpers of bench/speed_accuracy.py on hand-made curves (the study itself is a benchmark)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+import speed_accuracy as sa  # noqa: E402
+
+
+def write_curve(root: Path, run: str, p: np.ndarray, e: np.ndarray) -> None:
+    (root / run).mkdir(parents=True)
+    rows = ["Step,nu,p,e"] + [f"{i},{1 / (1 + ei)},{pi},{ei}" for i, (pi, ei) in enumerate(zip(p, e))]
+    (root / run / "e_p_loading.csv").write_text("\n".join(rows) + "\n")
+
+
+def test_curve_error_is_the_largest_gap_where_both_curves_exist(tmp_path):
+    p = np.geomspace(5, 3000, 80)
+    write_curve(tmp_path, "ref", p, 0.6 * np.exp(-p / 2000))
+    # a bump of 0.03 at p = 100 (inside [20, 2000]) and a far larger one at p = 7 (outside)
+    bump = 0.03 * np.exp(-np.log(p / 100) ** 2 / 0.1) + 0.5 * np.exp(-np.log(p / 7) ** 2 / 0.1)
+    write_curve(tmp_path, "run", p, 0.6 * np.exp(-p / 2000) + bump)
+    assert sa.curve_error(tmp_path, "run", "ref") == pytest.approx(0.03, rel=0.02)
+    # a run that starts at p = 500 is compared on [500, 2000] only
+    q = p[p > 500]
+    write_curve(tmp_path, "late", q, 0.6 * np.exp(-q / 2000) + 0.01)
+    assert sa.curve_error(tmp_path, "late", "ref") == pytest.approx(0.01, rel=1e-6)
+
+
+def test_pareto_keeps_only_undominated_points():
+    pt = lambda name, wall, err: sa.Point(name, "m", wall, 1, err, 20.0, {})  # noqa: E731
+    points = [pt("slow exact", 100, 0.0), pt("fast rough", 10, 0.1), pt("dominated", 50, 0.2),
+              pt("middle", 30, 0.02), pt("tie loses", 30, 0.05)]
+    assert [p.run for p in sa.pareto(points)] == ["fast rough", "middle", "slow exact"]
