@@ -34,9 +34,13 @@ constexpr double PERIOD_FRACTION_WARN = 1.0 / 20.0;
 // ... and so does one above this fraction of a mode's stability limit
 constexpr double STABLE_FRACTION_WARN = 0.9;
 
+// the guard's name for the adhesive branch, checked like a mode (not a Mode bit of the kernel)
+constexpr int ADHESIVE = 8;
+
 const char *mode_name(int mode)
 {
   switch (mode) {
+    case ADHESIVE: return "adhesive branch of the normal";
     case SLIDE: return "tangential";
     case ROLL: return "rolling";
     case TWIST: return "twisting";
@@ -393,13 +397,16 @@ std::vector<PairLuding::Oscillator> PairLuding::oscillators()
       if (mmin[i] == NONE || mmin[j] == NONE) continue;
       const Coeffs &c = coeff_of(i, j);
       const double inv_m12 = 1.0 / mmin[i] + 1.0 / mmin[j];
+      // the adhesive branch f = -kc delta pulls harder the deeper the contact: a growth
+      // rate sqrt(kc / m12) that the step must resolve as it resolves the k2 oscillation
       const struct { int mode; double k, gamma, inv_mass; } springs[] = {
           {0, c.k2, c.gamma_n, inv_m12},
+          {ADHESIVE, c.kc, 0.0, inv_m12},
           {SLIDE, c.slide.k, c.slide.gamma, (1.0 + A2_OVER_I_TIMES_M) * inv_m12},
           {ROLL, c.roll.k, c.roll.gamma, A2_OVER_I_TIMES_M * inv_m12},
           {TWIST, c.twist.k, c.twist.gamma, A2_OVER_I_TIMES_M * inv_m12}};
       for (const auto &s : springs) {
-        if (s.mode && !(modes & s.mode)) continue;
+        if (s.mode == ADHESIVE ? s.k <= c.k2 : (s.mode && !(modes & s.mode))) continue;
         const double omega0 = std::sqrt(s.k * s.inv_mass);
         result.push_back({s.mode, i, j, omega0, 0.5 * s.gamma * s.inv_mass / omega0});
       }
@@ -444,7 +451,7 @@ void PairLuding::check_timestep()
   double shortest_period = std::numeric_limits<double>::max();
   std::string worst, overdamped, lag_note;
   for (const auto &o : oscillators()) {
-    const bool lagged = (o.mode != 0) && !spring_first;
+    const bool lagged = (o.mode & (SLIDE | ROLL | TWIST)) != 0 && !spring_first;
     const double dt_stable = stable_step(o.omega0, o.zeta, lagged);
     const double period = MY_2PI / o.omega0;
     const double ratio = (dt_stable > 0.0) ? dt / dt_stable : std::numeric_limits<double>::infinity();

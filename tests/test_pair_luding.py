@@ -312,6 +312,9 @@ run 10
     # strong damping: zeta = 6.9, stable below 2 (sqrt(1 + zeta^2) - zeta) / omega0
     ("normal 20 100 100 0.05 0.1", 1.1e-5, "ERROR: .*unstable: normal mode .*damping ratio 6.91"),
     ("normal 20 100 100 0.05 0.1", 2e-6, "WARNING: Pair luding: normal mode of types 1 1 is overdamped"),
+    # adhesion stiffer than k2: the adhesive branch's rate sqrt(kc/m12) sets the limit (2/omega = 1.447e-5)
+    ("normal 20 100 10000 0.05 0", 1.5e-5, "ERROR: .*unstable: adhesive branch of the normal mode .*stable below dt = 1.447e-05"),
+    ("normal 20 100 10000 0.05 0", 3e-6, "WARNING: Pair luding: timestep 3e-06 is large: adhesive branch"),
 ])
 def test_time_step_guard(tmp_path, coeff, dt, message):
     proc = run_lmp(GUARD.format(coeff=coeff, dt=dt, x2=0.005), tmp_path, check=False)
