@@ -39,6 +39,7 @@ ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = "mu0.01_mur0.1_gr0.2_N12_s4711"
 SEEDS = [REFERENCE, "mu0.01_mur0.1_gr0.2_N12_s4712", "mu0.01_mur0.1_gr0.2_N12_s4713"]
 P_RANGE = (20.0, 2000.0)
+MAX_LN_GAP = 0.3   # quasi-static points further apart in ln p than this leave a gap
 PARAMS = [(window, name) for window in ("low", "high") for name in ("e0", "hs", "ns")]
 
 
@@ -69,12 +70,18 @@ def label_of(knobs: dict) -> str:
 
 
 def curve(results: Path, run: str) -> tuple[np.ndarray, np.ndarray]:
+    """The quasi-static e(p) of a run from its continuous stretch up to the highest pressure:
+    isolated quasi-static states far below it (a gas, a passing lull) are left out, so that no
+    comparison interpolates across a gap."""
     rows = list(csv.DictReader(open(results / run / "e_p_loading.csv")))
     p = np.array([float(r["p"]) for r in rows])
     e = np.array([float(r["e"]) for r in rows])
     keep = p > 0
     order = np.argsort(p[keep])
-    return p[keep][order], e[keep][order]
+    p, e = p[keep][order], e[keep][order]
+    gaps = np.flatnonzero(np.diff(np.log(p)) > MAX_LN_GAP)
+    start = gaps[-1] + 1 if len(gaps) else 0
+    return p[start:], e[start:]
 
 
 def curve_error(results: Path, run: str, reference: str) -> float:

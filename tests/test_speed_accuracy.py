@@ -36,3 +36,11 @@ def test_pareto_keeps_only_undominated_points():
     points = [pt("slow exact", 100, 0.0), pt("fast rough", 10, 0.1), pt("dominated", 50, 0.2),
               pt("middle", 30, 0.02), pt("tie loses", 30, 0.05)]
     assert [p.run for p in sa.pareto(points)] == ["fast rough", "middle", "slow exact"]
+
+
+def test_curve_starts_after_the_last_gap(tmp_path):
+    """Quasi-static states of the gas (p ~ 1e-4) are not joined to the dense stretch."""
+    p = np.concatenate([[1e-4, 2e-4], np.geomspace(30, 2000, 60)])
+    write_curve(tmp_path, "run", p, np.linspace(3, 0.3, len(p)))
+    q, _ = sa.curve(tmp_path, "run")
+    assert q[0] == pytest.approx(30) and len(q) == 60
