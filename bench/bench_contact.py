@@ -172,8 +172,9 @@ def lmp(script: str, workdir: Path, ranks: int = 1, extra: list[str] | None = No
 def liggghts(script: str, workdir: Path) -> str:
     deck = workdir / "in.liggghts"
     deck.write_text(script)
+    # LIGGGHTS may print stray non-UTF-8 bytes
     proc = subprocess.run(["liggghts", "-in", str(deck), "-log", "none"], cwd=workdir,
-                          capture_output=True, text=True, env=_child_env())
+                          capture_output=True, text=True, errors="replace", env=_child_env())
     if proc.returncode != 0 or "Loop time of" not in proc.stdout:
         raise RuntimeError(f"liggghts failed:\n{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
     return proc.stdout
