@@ -96,6 +96,16 @@ def curve_error(results: Path, run: str, reference: str) -> float:
                                - np.interp(np.log(grid), np.log(p0), e0))))
 
 
+def ensemble_gap(results: Path, runs: list[str], reference: list[str]) -> float:
+    """max |mean e(p) of runs - mean e(p) of reference| on a common log-p grid in P_RANGE."""
+    curves = {r: curve(results, r) for r in runs + reference}
+    lo = max([P_RANGE[0]] + [c[0][0] for c in curves.values()])
+    hi = min([P_RANGE[1]] + [c[0][-1] for c in curves.values()])
+    grid = np.log(np.geomspace(lo, hi, 200))
+    mean = lambda rs: np.mean([np.interp(grid, np.log(curves[r][0]), curves[r][1]) for r in rs], axis=0)  # noqa: E731
+    return float(np.max(np.abs(mean(runs) - mean(reference))))
+
+
 def bauer(results: Path, run: str) -> dict:
     fit = json.loads((results / run / "fit" / "fit.json").read_text())["two_windows"]
     return {(w, n): fit[w]["params"][n] for w, n in PARAMS}
@@ -194,6 +204,15 @@ def main() -> int:
               f"the fastest run whose e(p) error ({recommended.error:.4f}) is within the seed scatter "
               f"({scatter:.4f}) and which is quasi-static from p = {recommended.p_low:.3g} (reference: "
               f"{ref.p_low:.3g}); {ref.wall_s / recommended.wall_s:.2f}x faster than the reference."]
+    # with seeds of the recommended method too, compare the two ensembles' mean curves: a bias of
+    # the method shows there, below the noise of single runs
+    rec_seeds = [recommended.run.replace("_s4711", f"_s{seed}") for seed in (4711, 4712, 4713)]
+    rec_seeds = [s for s in rec_seeds if (args.results / s / "run.json").is_file()]
+    if len(rec_seeds) > 1 and len(seeds) > 1 and recommended.run != REFERENCE:
+        bias = ensemble_gap(args.results, rec_seeds, seeds)
+        lines += ["", f"Ensembles: the recommended method's {len(rec_seeds)} seeds against the reference's "
+                  f"{len(seeds)}: max |mean e - mean e_ref| over p in [20, 2000] = {bias:.4f} (single-run "
+                  f"seed scatter {scatter:.4f})."]
     if missing:
         lines += ["", "Not run yet: " + ", ".join(f"`{m}`" for m in missing)]
     (args.out / "table.md").write_text("\n".join(lines) + "\n")

@@ -129,8 +129,10 @@ SEEDS3 = (4711, 4712, 4713)
 
 def studies() -> dict[str, list[Spec]]:
     s: dict[str, list[Spec]] = {}
-    s["default"] = [spec(mu=0.01, mur=0.1, gr=0.2,
-                         note="make run: Fig. 3 parameters at fast growth (NP=2 make run: on 2 ranks)")]
+    # the recommended method of results/speed_accuracy (bench/speed_accuracy.py): e(p) within the
+    # seed scatter of the paper's dt, 6x cheaper; the paper's dt and spring order: study fig3
+    s["default"] = [spec(mu=0.01, mur=0.1, gr=0.2, spring="before", dtF=25,
+                         note="make run: Fig. 3 parameters at fast growth, dt = t_c/25 (NP=2 make run: on 2 ranks)")]
     s["fig3"] = [spec(mu=0.01, mur=0.1, gr=0.2, note="Fig. 3 parameters, fast growth, the paper's dt"),
                  spec(mu=0.01, mur=0.1, gr=0.02, unload=0.5, gru=0.2,
                       note="Fig. 3: slow growth (the paper's fit); also Fig. 1 (unloading)")]
@@ -161,8 +163,8 @@ def studies() -> dict[str, list[Spec]]:
                           note="speed/accuracy: faster growth and dt = t_c/50")])
     s["size"] = [spec(N=24, np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 8 x 1728 on 2 ranks"),
                  spec(np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 1728 on 2 ranks")]
-    # the same check with the fast method of the speed study (dt = t_c/50, springs first): 8x cheaper
-    quick = dict(mu=0.01, mur=0.1, gr=0.2, spring="before", dtF=50)
+    # the same check with the recommended method (dt = t_c/25, springs first): 6x cheaper
+    quick = dict(mu=0.01, mur=0.1, gr=0.2, spring="before", dtF=25)
     s["size"] += ([spec(N=24, np=2, **quick, note="size check, fast method: 8 x 1728 on 2 ranks"),
                    spec(np=2, **quick, note="size check, fast method: 1728 on 2 ranks")]
                   + [spec(**quick, seed=seed, note="size check, fast method: seed scatter of 1728")
