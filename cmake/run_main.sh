@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # The main job (make run): the default case of inputs/reproduce.py -- the seed's Fig. 3
-# parameters (mu = 0.01, mu_r = 0.1) at fast growth (g_r = 0.2), N = 1728, the paper's
-# dt = 2e-6 (2.18 M steps; 7-16 min on one core here), one MPI rank (NP=2: two) -- with
-# a progress line while LAMMPS runs, then the two-branch Bauer fit, Fig. 3 and the
+# parameters (mu = 0.01, mu_r = 0.1) at fast growth (g_r = 0.2), N = 1728, with the
+# recommended method of results/speed_accuracy: dt = t_c/25 as the particles grow (fix
+# dt/contact) and the friction springs advanced before the force (pair_style luding
+# spring_update before), 0.31 M steps, about a minute on one core; its e(p) lies within
+# the seed scatter of the paper's dt = 2e-6 (2.18 M steps) -- one MPI rank (NP=2: two),
+# with a progress line while LAMMPS runs, then the two-branch Bauer fit, Fig. 3 and the
 # comparison with the paper.
 # Output under runs/main/ (OUT=DIR to change); a finished case is not run again
 # (delete runs/main to rerun it).  QUICK=1: the 216-sphere short deck instead (seconds).
@@ -45,7 +48,7 @@ tw = f["two_windows"]
 print(f"\n[run] two-branch Bauer fit (windows [20, 200] and [500, 2000]) of {info['id']}")
 print(f"      {info['steps']} steps in {info['wall_s']:.0f} s on {info['np']} rank(s), {info['machine']['cpu']}")
 print("      paper: g_r = 0.02 (slow), mu = 0.01, mu_r = 0.1; this case grows 10x faster, which the paper")
-print("      says changes e by a few percent at low pressure only")
+print("      says changes e by a few percent at low pressure only (see results/README.md)")
 print(f"      {'':8}{'paper low':>12}{'run low':>20}{'paper high':>14}{'run high':>20}")
 for n in ("e0", "hs", "ns"):
     lo, hi = tw["low"], tw["high"]
