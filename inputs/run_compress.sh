@@ -22,7 +22,11 @@ BUILD_DIR=${BUILD_DIR:-$ROOT/build}
 [ -f "$BUILD_DIR/env.sh" ] && source "$BUILD_DIR/env.sh"
 
 exact="inputs/run_compress.sh"
-for a in "$@"; do exact+=" $(printf '%q' "$a")"; done
+# plain words as they are, anything else in single quotes (the command is stored in JSON,
+# where the backslashes of printf %q would not survive)
+for a in "$@"; do
+  if [[ "$a" =~ ^[A-Za-z0-9_./=:,+-]+$ ]]; then exact+=" $a"; else exact+=" '${a//\'/}'"; fi
+done
 
 out=""
 np=1
