@@ -13,7 +13,8 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
     inputs/reproduce.py --figures [RUN ...]           results/figures/ (Figs. 1-3) from the committed results
                                                       (and RUN in Fig. 3)
 
-TARGET is a run id (see --list all) or a study: default, fig1, fig2mu, fig2mur, fig3, size, details, speed, all.
+TARGET is a run id (see --list all) or a study: default, fig1, fig2mu, fig2mur, fig3, size, details, speed, details_fast,
+fig2mur_fast, all.
 A run is current when results/<run>/run.json holds the same key (the run's knobs and the deck's
 version); it is resumable when runs/<run>/ holds restart files and its log does not say done.
 Also: `make reproduce ARGS="fig2mu --jobs 2"`.
@@ -46,9 +47,8 @@ RESULTS = Path(os.environ.get("LUDING_RESULTS", ROOT / "results"))
 # knobs of inputs/in.compress and their deck defaults
 DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 0.0, "gru": 0.0,
             "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5, "spring": "after",
-            "coulomb": "repulsive", "lever": 1.0}
+            "coulomb": "repulsive", "lever": 1.0, "tdis": 0.1}
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
-TDIS = 0.1                                               # disordering time of the deck
 
 
 def fmt(v: float | str) -> str:
@@ -89,6 +89,8 @@ class Spec:
             s += f"_coulomb{k['coulomb']}"
         if k["lever"] != DEFAULTS["lever"]:
             s += f"_lever{fmt(k['lever'])}"
+        if k["tdis"] != DEFAULTS["tdis"]:
+            s += f"_tdis{fmt(k['tdis'])}"
         if self.np > 1:
             s += f"_np{self.np}"
         return s
@@ -178,8 +180,21 @@ def studies() -> dict[str, list[Spec]]:
                               note="one detail: adhesion reduces friction (f_N = max(0, f_n))"),
                          spec(mu=mu, mur=0.1, gr=0.2, lever=0.5,
                               note="one detail: rolling/torsion lever arm a/2 (granular, LIGGGHTS)")]
+    # the same switches with make run's method (6x cheaper), three seeds each, so that a detail's
+    # effect is read off ensemble means against the seed scatter; and the mu_r saturation of Fig. 2
+    fast = dict(mur=0.1, gr=0.2, spring="before", dtF=25)
+    switches = [(dict(gbr=0), "no rotational background damping"),
+                (dict(coulomb="net"), "adhesion reduces friction (f_N = max(0, f_n))"),
+                (dict(lever=0.5), "rolling/torsion lever arm a/2"),
+                (dict(tdis=0.3), "three times longer disordering")]
+    s["details_fast"] = [spec(mu=mu, seed=seed, **fast, **sw, note=f"fast method, one detail: {text}")
+                         for mu in (0.01, 1) for sw, text in [({}, "none (Table 2)")] + switches
+                         if not (mu == 1 and "tdis" in sw) for seed in SEEDS3]
+    s["fig2mur_fast"] = [spec(mu=1, mur=mur, gr=0.2, spring="before", dtF=25, seed=seed,
+                              note="Fig. 2 bottom, fast method") for mur in (0.1, 0.5, 1) for seed in SEEDS3]
     seen, every = set(), []
-    for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed"):
+    for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
+                 "fig2mur_fast"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
@@ -236,6 +251,8 @@ def parse_id(rid: str) -> Spec | None:
             kw["coulomb"] = mm[1]
         elif mm := re.fullmatch(r"lever([\d.e+-]+)", part):
             kw["lever"] = float(mm[1])
+        elif mm := re.fullmatch(r"tdis([\d.e+-]+)", part):
+            kw["tdis"] = float(mm[1])
         elif mm := re.fullmatch(r"np(\d+)", part):
             np_ = int(mm[1])
         else:
@@ -251,7 +268,7 @@ def total_work(k: dict, t_now: float) -> tuple[float, float]:
     disordering at dt, growth to numax (dt fixed, or dt/contact: dt grows as a^1.5), unloading."""
     dt0, F = k["dt"], k["dtF"]
     gr, gru = k["gr"], (k["gru"] or k["gr"])
-    t1 = TDIS
+    t1 = k["tdis"]
     t2 = t1 + math.log(k["numax"] / NU0) / (3 * gr)
     t3 = t2 + (math.log(k["numax"] / k["unload"]) / (3 * gru) if k["unload"] else 0.0)
     tc0 = 2.27e-4  # contact duration at a0 (Eq. 3)
