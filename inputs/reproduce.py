@@ -749,6 +749,44 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
         fig.savefig(out / "details_e_p.png", dpi=130)
         plt.close(fig)
         made.append(out / "details_e_p.png")
+
+    # ensemble means (3 seeds) of make run's method with one detail switched, and Fig. 2 bottom
+    def mean_curve(group):
+        grid = np.geomspace(20, 2000, 60)
+        curves = []
+        for r in group:
+            p, e = ep(r)
+            if len(p) > 1:
+                curves.append(np.interp(np.log(grid), np.log(p), e, left=np.nan, right=np.nan))
+        c = np.array(curves)
+        return grid, np.nanmean(c, axis=0), (np.nanstd(c, axis=0, ddof=1) if len(c) > 1 else 0 * grid), len(c)
+
+    for study, panels, key in (("details_fast", (0.01, 1.0), "mu"), ("fig2mur_fast", (1.0,), "mu")):
+        rs = [r for r in st[study] if have(r)]
+        if not rs:
+            continue
+        fig, axes = plt.subplots(1, len(panels), figsize=(5.5 * len(panels), 4.5), squeeze=False)
+        for ax, v in zip(axes[0], panels):
+            groups: dict[str, list] = {}
+            for r in rs:
+                if r.k[key] == v:
+                    groups.setdefault(r.note.split(": ", 1)[-1] if study == "details_fast"
+                                      else f"μ_r = {fmt(r.k['mur'])}", []).append(r)
+            for i, (name, group) in enumerate(groups.items()):
+                grid, m, sd, n = mean_curve(group)
+                ax.plot(grid, m, "-", color=f"C{i}", label=f"{name} ({n} seeds)")
+                ax.fill_between(grid, m - sd, m + sd, color=f"C{i}", alpha=0.2)
+            ax.set_xscale("log")
+            ax.set_xlabel("p [paper units]")
+            ax.set_ylabel("e (mean over seeds, band: ±1 std)")
+            ax.set_title(f"μ = {fmt(v)}, g_r = 0.2, dt = t_c/25, springs first", fontsize=9)
+            ax.legend(fontsize=6.5, frameon=False)
+            ax.grid(alpha=0.3, which="both")
+        fig.tight_layout()
+        name = out / f"{study}_e_p.png"
+        fig.savefig(name, dpi=130)
+        plt.close(fig)
+        made.append(name)
     return made
 
 
