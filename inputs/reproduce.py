@@ -141,6 +141,9 @@ def studies() -> dict[str, list[Spec]]:
     s["fig1"] = [spec(mu=mu, mur=mur, gr=gr, unload=0.5, gru=0.2,
                       note="Fig. 1: loading to 0.75, unloading at g_r = -0.2")
                  for mu, mur in ((0.01, 0.1), (1, 0.01)) for gr in (0.2, 0.02)]
+    # the slow mu = 1 run with make run's method: ~3 M steps instead of 21.7 M
+    s["fig1"].append(spec(mu=1, mur=0.01, gr=0.02, unload=0.5, gru=0.2, spring="before", dtF=25,
+                          note="Fig. 1: slow growth with make run's method (dt = t_c/25, springs first)"))
     top, bottom = [], []
     for mu in (0.01, 0.1, 0.3, 1, 3, 10):
         for seed in (SEEDS3 if mu >= 1 else SEEDS3[:1]):
@@ -656,9 +659,10 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
                     continue
                 c = read_csv(result_dir(r) / "p_nu.csv")
                 nu, pdk, ph = map(np.array, (c["nu"], c["pdk"], c["phase"]))
-                col = "C3" if r.k["gr"] < 0.1 else "C2"
-                ax.plot(nu[ph == 1], pdk[ph == 1], "-", color=col, label=f"g_r = {fmt(r.k['gr'])}")
-                ax.plot(nu[ph == -1], pdk[ph == -1], "--", color=col, label="g_r = -0.2 (unloading)")
+                col = ("C1" if r.k["dtF"] else "C3") if r.k["gr"] < 0.1 else "C2"
+                how = " (dt = t_c/25)" if r.k["dtF"] else ""
+                ax.plot(nu[ph == 1], pdk[ph == 1], "-", color=col, label=f"g_r = {fmt(r.k['gr'])}{how}")
+                ax.plot(nu[ph == -1], pdk[ph == -1], "--", color=col, label=f"g_r = -0.2 (unloading){how}")
             ax.set_title(f"μ = {fmt(mu)}, μ_r = {fmt(mur)}")
             ax.set_xlabel("ν")
             ax.set_xlim(0.3, 0.76)
