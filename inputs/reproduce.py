@@ -14,7 +14,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
                                                       (and RUN in Fig. 3)
 
 TARGET is a run id (see --list all) or a study: default, fig1, fig2mu, fig2mur, fig3, size, details, speed, details_fast,
-fig2mur_fast, all.
+fig2mur_fast, fig2mu_fast, all.
 A run is current when results/<run>/run.json holds the same key (the run's knobs and the deck's
 version); it is resumable when runs/<run>/ holds restart files and its log does not say done.
 Also: `make reproduce ARGS="fig2mu --jobs 2"`.
@@ -195,9 +195,11 @@ def studies() -> dict[str, list[Spec]]:
                          if not (mu == 1 and "tdis" in sw) for seed in SEEDS3]
     s["fig2mur_fast"] = [spec(mu=1, mur=mur, gr=0.2, spring="before", dtF=25, seed=seed,
                               note="Fig. 2 bottom, fast method") for mur in (0.1, 0.5, 1) for seed in SEEDS3]
+    s["fig2mu_fast"] = [spec(mu=mu, mur=0.1, gr=0.2, spring="before", dtF=25, seed=seed,
+                             note="Fig. 2 top, fast method") for mu in (0.01, 0.1, 0.3, 1, 3) for seed in SEEDS3]
     seen, every = set(), []
     for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
-                 "fig2mur_fast"):
+                 "fig2mur_fast", "fig2mu_fast"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
@@ -765,7 +767,8 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
         c = np.array(curves)
         return grid, np.nanmean(c, axis=0), (np.nanstd(c, axis=0, ddof=1) if len(c) > 1 else 0 * grid), len(c)
 
-    for study, panels, key in (("details_fast", (0.01, 1.0), "mu"), ("fig2mur_fast", (1.0,), "mu")):
+    for study, panels, key in (("details_fast", (0.01, 1.0), "mu"), ("fig2mur_fast", (1.0,), "mu"),
+                               ("fig2mu_fast", (0.1,), "mur")):
         rs = [r for r in st[study] if have(r)]
         if not rs:
             continue
@@ -775,7 +778,8 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
             for r in rs:
                 if r.k[key] == v:
                     groups.setdefault(r.note.split(": ", 1)[-1] if study == "details_fast"
-                                      else f"μ_r = {fmt(r.k['mur'])}", []).append(r)
+                                      else f"μ_r = {fmt(r.k['mur'])}" if study == "fig2mur_fast"
+                                      else f"μ = {fmt(r.k['mu'])}", []).append(r)
             for i, (name, group) in enumerate(groups.items()):
                 grid, m, sd, n = mean_curve(group)
                 ax.plot(grid, m, "-", color=f"C{i}", label=f"{name} ({n} seeds)")
@@ -783,7 +787,8 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
             ax.set_xscale("log")
             ax.set_xlabel("p [paper units]")
             ax.set_ylabel("e (mean over seeds, band: ±1 std)")
-            ax.set_title(f"μ = {fmt(v)}, g_r = 0.2, dt = t_c/25, springs first", fontsize=9)
+            ax.set_title(f"{'μ_r' if key == 'mur' else 'μ'} = {fmt(v)}, g_r = 0.2, dt = t_c/25, springs first",
+                         fontsize=9)
             ax.legend(fontsize=6.5, frameon=False)
             ax.grid(alpha=0.3, which="both")
         fig.tight_layout()
