@@ -220,22 +220,22 @@ def main() -> int:
     fig, ax = plt.subplots(figsize=(7.5, 5))
     for i, method in enumerate(sorted({p.method for p in methods})):
         pts = sorted((p for p in methods if p.method == method), key=lambda p: p.wall_s)
-        ax.plot([p.wall_s for p in pts], [max(p.error, 1e-4) for p in pts], "-", color=f"C{i}", label=method)
+        ax.plot([p.wall_s for p in pts], [p.error for p in pts], "-", color=f"C{i}", label=method)
         for p in pts:  # open marker: not quasi-static down to the reference's lowest pressure
-            ax.plot([p.wall_s], [max(p.error, 1e-4)], "o", color=f"C{i}", mfc=f"C{i}" if covers(p) else "none")
+            ax.plot([p.wall_s], [p.error], "o", color=f"C{i}", mfc=f"C{i}" if covers(p) else "none")
         for p in pts:
             knobs = dict(next(r for r in runs if r.id == p.run).knobs)
-            ax.annotate(label_of(knobs), (p.wall_s, max(p.error, 1e-4)), fontsize=7,
+            ax.annotate(label_of(knobs), (p.wall_s, p.error), fontsize=7,
                         xytext=(3, 3), textcoords="offset points")
-    ax.plot([p.wall_s for p in front], [max(p.error, 1e-4) for p in front], "k--", lw=0.8, label="Pareto front")
+    ax.plot([p.wall_s for p in front], [p.error for p in front], "k--", lw=0.8, label="Pareto front")
     ax.axhline(scatter, color="gray", ls=":", label=f"seed scatter ({len(seeds)} seeds)")
-    ax.plot([recommended.wall_s], [max(recommended.error, 1e-4)], "*", ms=16, mfc="none", mec="k",
+    ax.plot([recommended.wall_s], [recommended.error], "*", ms=16, mfc="none", mec="k",
             label=f"recommended: {recommended.method}")
     ax.set_xscale("log")
-    ax.set_yscale("log")
+    ax.set_ylim(bottom=0)
     ax.set_xlabel("wall time (s, 1 rank, 2-core VM)")
     ax.set_ylabel("max |Δe| over p ∈ [20, 2000] against the reference")
-    ax.set_title("Fast Table-2 growth: speed against accuracy (reference plotted at 1e-4;\n"
+    ax.set_title("Fast Table-2 growth: speed against accuracy (the reference at 0;\n"
                  "open: not quasi-static down to the reference's lowest pressure)", fontsize=9)
     ax.legend(fontsize=7)
     fig.text(0.01, 0.005, f"{command} · commit {commit} · runs: inputs/reproduce.py speed · deck inputs/in.compress",
