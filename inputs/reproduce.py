@@ -14,7 +14,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
                                                       (and RUN in Fig. 3)
 
 TARGET is a run id (see --list all) or a study: default, fig1, fig2mu, fig2mur, fig3, size, details, speed, details_fast,
-fig2mur_fast, fig2mu_fast, all.
+fig2mur_fast, fig2mu_fast, fig2_net, all.
 A run is current when results/<run>/run.json holds the same key (the run's knobs and the deck's
 version); it is resumable when runs/<run>/ holds restart files and its log does not say done.
 Also: `make reproduce ARGS="fig2mu --jobs 2"`.
@@ -197,9 +197,16 @@ def studies() -> dict[str, list[Spec]]:
                               note="Fig. 2 bottom, fast method") for mur in (0.1, 0.5, 1) for seed in SEEDS3]
     s["fig2mu_fast"] = [spec(mu=mu, mur=0.1, gr=0.2, spring="before", dtF=25, seed=seed,
                              note="Fig. 2 top, fast method") for mu in (0.01, 0.1, 0.3, 1, 3) for seed in SEEDS3]
+    # Fig. 2 once more with the Coulomb limit from the net normal force (coulomb net), the reading
+    # of the model under which this project's e(p) and nu_min match the paper's (results/README.md)
+    net = dict(gr=0.2, spring="before", dtF=25, coulomb="net")
+    s["fig2_net"] = ([spec(mu=mu, mur=0.1, seed=seed, **net, note="Fig. 2 top, coulomb net, fast method")
+                      for mu in (0.01, 0.1, 0.3, 1, 3, 10) for seed in (SEEDS3[:2] if mu >= 1 else SEEDS3[:1])]
+                     + [spec(mu=1, mur=mur, seed=seed, **net, note="Fig. 2 bottom, coulomb net, fast method")
+                        for mur in (0.01, 0.05, 0.2, 0.5, 1) for seed in (SEEDS3[:2] if mur >= 0.5 else SEEDS3[:1])])
     seen, every = set(), []
     for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
-                 "fig2mur_fast", "fig2mu_fast"):
+                 "fig2mur_fast", "fig2mu_fast", "fig2_net"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
