@@ -137,7 +137,9 @@ def studies() -> dict[str, list[Spec]]:
                          note="make run: Fig. 3 parameters at fast growth, dt = t_c/25 (NP=2 make run: on 2 ranks)")]
     s["fig3"] = [spec(mu=0.01, mur=0.1, gr=0.2, note="Fig. 3 parameters, fast growth, the paper's dt"),
                  spec(mu=0.01, mur=0.1, gr=0.02, unload=0.5, gru=0.2,
-                      note="Fig. 3: slow growth (the paper's fit); also Fig. 1 (unloading)")]
+                      note="Fig. 3: slow growth (the paper's fit); also Fig. 1 (unloading)"),
+                 spec(mu=0.01, mur=0.1, gr=0.02, spring="before", dtF=25, coulomb="net",
+                      note="Fig. 3: slow growth, coulomb net, make run's method")]
     s["fig1"] = [spec(mu=mu, mur=mur, gr=gr, unload=0.5, gru=0.2,
                       note="Fig. 1: loading to 0.75, unloading at g_r = -0.2")
                  for mu, mur in ((0.01, 0.1), (1, 0.01)) for gr in (0.2, 0.02)]
