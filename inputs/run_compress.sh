@@ -16,6 +16,9 @@
 # The deck writes provenance.json itself (parameters, LAMMPS version, git
 # commit); this wrapper hands it the exact command line it was started with.
 set -euo pipefail
+# the whole script is one block: bash reads it before running it, so an edit of this file
+# cannot derail a run in progress (bash otherwise reads a script as it goes)
+{
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD_DIR=${BUILD_DIR:-$ROOT/build}
 # shellcheck disable=SC1091
@@ -84,3 +87,5 @@ if [ "$resume" = 0 ] || [ ! -f "$out/in.compress" ]; then cp inputs/in.compress 
 "${launch[@]}" -in "$out/in.compress" "${logargs[@]}" -screen none -nocite \
   -var out "$out" -var cmd "$cmd" "${vars[@]}"
 grep -E "^compress: (done|stopped)" "$out/log.lammps" || true
+exit
+}
