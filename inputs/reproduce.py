@@ -51,6 +51,10 @@ DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
 
 
+# knobs named in a run id by name and value when they differ from the default, in this order
+SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis")
+
+
 def fmt(v: float | str) -> str:
     return v if isinstance(v, str) else f"{v:g}"
 
@@ -75,22 +79,9 @@ class Spec:
             s += f"_dtF{fmt(k['dtF'])}"
         if k["unload"]:
             s += f"_un{fmt(k['unload'])}" + (f"at{fmt(k['gru'])}" if k["gru"] else "")
-        if k["numax"] != DEFAULTS["numax"]:
-            s += f"_numax{fmt(k['numax'])}"
-        if k["dt"] != DEFAULTS["dt"]:
-            s += f"_dt{fmt(k['dt'])}"
-        if k["gb"] != DEFAULTS["gb"]:
-            s += f"_gb{fmt(k['gb'])}"
-        if k["gbr"] != DEFAULTS["gbr"]:
-            s += f"_gbr{fmt(k['gbr'])}"
-        if k["spring"] != DEFAULTS["spring"]:
-            s += f"_spring{k['spring']}"
-        if k["coulomb"] != DEFAULTS["coulomb"]:
-            s += f"_coulomb{k['coulomb']}"
-        if k["lever"] != DEFAULTS["lever"]:
-            s += f"_lever{fmt(k['lever'])}"
-        if k["tdis"] != DEFAULTS["tdis"]:
-            s += f"_tdis{fmt(k['tdis'])}"
+        for name in SUFFIX_KNOBS:
+            if k[name] != DEFAULTS[name]:
+                s += f"_{name}{fmt(k[name])}"
         if self.np > 1:
             s += f"_np{self.np}"
         return s
@@ -251,22 +242,10 @@ def parse_id(rid: str) -> Spec | None:
             kw["unload"] = float(mm[1])
             if mm[2]:
                 kw["gru"] = float(mm[2])
-        elif mm := re.fullmatch(r"numax([\d.e+-]+)", part):
-            kw["numax"] = float(mm[1])
-        elif mm := re.fullmatch(r"dt([\d.e+-]+)", part):
-            kw["dt"] = float(mm[1])
-        elif mm := re.fullmatch(r"gbr([\d.e+-]+)", part):
-            kw["gbr"] = float(mm[1])
-        elif mm := re.fullmatch(r"gb([\d.e+-]+)", part):
-            kw["gb"] = float(mm[1])
-        elif mm := re.fullmatch(r"spring(after|before)", part):
-            kw["spring"] = mm[1]
-        elif mm := re.fullmatch(r"coulomb(repulsive|net)", part):
-            kw["coulomb"] = mm[1]
-        elif mm := re.fullmatch(r"lever([\d.e+-]+)", part):
-            kw["lever"] = float(mm[1])
-        elif mm := re.fullmatch(r"tdis([\d.e+-]+)", part):
-            kw["tdis"] = float(mm[1])
+        elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis)([\d.e+-]+)", part):
+            kw[mm[1]] = float(mm[2])
+        elif mm := re.fullmatch(r"(spring)(after|before)|(coulomb)(repulsive|net)", part):
+            kw[mm[1] or mm[3]] = mm[2] or mm[4]
         elif mm := re.fullmatch(r"np(\d+)", part):
             np_ = int(mm[1])
         else:
