@@ -56,6 +56,8 @@ class Point:
 
 def method_of(knobs: dict) -> str:
     """The curve a run belongs to in the figure."""
+    if knobs["N"] != 12:
+        return "system size, dt = t_c/25"
     if knobs["gr"] != 0.2:
         return f"g_r = {knobs['gr']:g}" + (", dt = t_c/F" if knobs["dtF"] else ", paper's dt")
     if knobs["dtF"]:
@@ -64,6 +66,8 @@ def method_of(knobs: dict) -> str:
 
 
 def label_of(knobs: dict) -> str:
+    if knobs["N"] != 12:
+        return f"N={knobs['N'] ** 3}"
     if knobs["dtF"]:
         return f"F={knobs['dtF']:g}"
     return f"dt={knobs['dt']:g}"
@@ -164,7 +168,9 @@ def main() -> int:
     front = pareto(methods)
     # a method must also give a quasi-static e(p) as low in pressure as the reference does
     covers = lambda p: p.p_low <= 1.5 * ref.p_low  # noqa: E731
-    within = [p for p in methods if p.error <= scatter and covers(p)]
+    # and simulate the reference's system: a smaller one has its own, larger seed scatter
+    same_size = lambda p: dict(next(r for r in runs if r.id == p.run).knobs)["N"] == 12  # noqa: E731
+    within = [p for p in methods if p.error <= scatter and covers(p) and same_size(p)]
     recommended = min(within, key=lambda p: p.wall_s) if within else ref
 
     args.out.mkdir(parents=True, exist_ok=True)
@@ -187,7 +193,8 @@ def main() -> int:
         "(deck `inputs/in.compress`). Wall times: each run on one rank of the 2-core VM while a second",
         "simulation used the other core (run.json); error = max |e(p) - e_ref(p)| over p in [20, 2000]",
         f"against `{REFERENCE}`; Bauer parameters of the windows [20, 200] and [500, 2000] relative",
-        "to the reference's.",
+        "to the reference's. System-size points (N = 512, 13 824) are shown but not candidates for the",
+        "recommendation: a single run of another size is read against another seed scatter.",
         "",
         f"Seed scatter at the reference settings ({len(seeds)} seeds): max |Δe| = {scatter:.4f}; "
         "parameter scatter (std/value): " + ", ".join(f"{w} {n} {param_scatter[(w, n)]:.1%}" for w, n in PARAMS),

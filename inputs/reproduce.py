@@ -158,7 +158,9 @@ def studies() -> dict[str, list[Spec]]:
                      for F in (113, 50, 25)]
                   + [spec(mu=0.01, mur=0.1, gr=gr, note="speed/accuracy: faster growth") for gr in (0.5, 1.0)]
                   + [spec(mu=0.01, mur=0.1, gr=0.5, spring="before", dtF=50,
-                          note="speed/accuracy: faster growth and dt = t_c/50")])
+                          note="speed/accuracy: faster growth and dt = t_c/50")]
+                  + [spec(**fast, N=n, np=np_, spring="before", dtF=25, note="speed/accuracy: system size")
+                     for n, np_ in ((8, 1), (24, 2))])
     s["size"] = [spec(N=24, np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 8 x 1728 on 2 ranks"),
                  spec(np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 1728 on 2 ranks")]
     # the same check with the recommended method (dt = t_c/25, springs first): 6x cheaper
