@@ -625,6 +625,21 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     made = []
 
+    def e_axes(ax, title, ylabel="e", fontsize=None, legend=6.5):
+        """the look of every e(p) panel"""
+        ax.set_xscale("log")
+        ax.set_xlabel("p [paper units]")
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize=fontsize)
+        ax.legend(fontsize=legend, frameon=False, markerscale=4)
+        ax.grid(alpha=0.3, which="both")
+
+    def save(fig, name):
+        fig.tight_layout()
+        fig.savefig(out / name, dpi=130)
+        plt.close(fig)
+        made.append(out / name)
+
     def ep(r):
         c = read_csv(result_dir(r) / "e_p_loading.csv")
         p, e = np.array(c["p"]), np.array(c["e"])
@@ -661,10 +676,7 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
             ax.legend(fontsize=8, frameon=False)
             ax.grid(alpha=0.3)
         axes[0].set_ylabel("p d / k")
-        fig.tight_layout()
-        fig.savefig(out / "fig1_pdk_nu.png", dpi=130)
-        plt.close(fig)
-        made.append(out / "fig1_pdk_nu.png")
+        save(fig, "fig1_pdk_nu.png")
 
     # Fig. 2: e(p) sweeps, all seeds (same colour)
     for study, key, title in (("fig2mu", "mu", "μ_r = 0.1, g_r = 0.2"), ("fig2mur", "mur", "μ = 1, g_r = 0.2")):
@@ -679,17 +691,8 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
                 ax.plot(p, e, ".", ms=2, color=f"C{i}", label=(f"{'μ' if key == 'mu' else 'μ_r'} = {fmt(v)}"
                         + (f" ({sum(1 for x in rs if x.k[key] == v)} seeds)" if sum(1 for x in rs if x.k[key] == v) > 1 else ""))
                         if j == 0 else None)
-        ax.set_xscale("log")
-        ax.set_xlabel("p [paper units]")
-        ax.set_ylabel("e")
-        ax.set_title(f"Fig. 2: {title}, E_k/E_p < 0.1")
-        ax.legend(fontsize=8, frameon=False, markerscale=4)
-        ax.grid(alpha=0.3, which="both")
-        fig.tight_layout()
-        name = out / f"fig2_{'top_mu' if key == 'mu' else 'bottom_mur'}.png"
-        fig.savefig(name, dpi=130)
-        plt.close(fig)
-        made.append(name)
+        e_axes(ax, f"Fig. 2: {title}, E_k/E_p < 0.1", legend=8)
+        save(fig, f"fig2_{'top_mu' if key == 'mu' else 'bottom_mur'}.png")
 
     # Fig. 3: e(p) of the Fig.-3 parameters with the two-branch fits and the paper's
     rs = [r for r in st["fig3"] + st["default"] if have(r)]
@@ -709,16 +712,8 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
                     q = np.geomspace(lo, hi, 50)
                     ax.plot(q, x["e0"] * np.exp(-(q / x["hs"]) ** x["ns"]), "-", color=f"C{i}", lw=1.5)
         paper(ax, pp)
-        ax.set_xscale("log")
-        ax.set_xlabel("p [paper units]")
-        ax.set_ylabel("e")
-        ax.set_title("Fig. 3: μ = 0.01, μ_r = 0.1 (lines: two-branch Bauer fits)")
-        ax.legend(fontsize=6.5, frameon=False, markerscale=4)
-        ax.grid(alpha=0.3, which="both")
-        fig.tight_layout()
-        fig.savefig(out / "fig3_bauer.png", dpi=130)
-        plt.close(fig)
-        made.append(out / "fig3_bauer.png")
+        e_axes(ax, "Fig. 3: μ = 0.01, μ_r = 0.1 (lines: two-branch Bauer fits)")
+        save(fig, "fig3_bauer.png")
 
     # one model detail switched at a time, against the Table-2 runs (all seeds) at the same mu
     rs = [r for r in st["details"] if have(r)]
@@ -735,16 +730,8 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
                 ax.plot(p, e, ".", ms=2, color=f"C{i}", label=r.note.replace("one detail: ", ""))
             if mu == 0.01:
                 paper(ax, np.geomspace(1, 2500, 200))
-            ax.set_xscale("log")
-            ax.set_xlabel("p [paper units]")
-            ax.set_ylabel("e")
-            ax.set_title(f"μ = {fmt(mu)}, μ_r = 0.1, g_r = 0.2: one model detail at a time", fontsize=9)
-            ax.legend(fontsize=6.5, frameon=False, markerscale=4)
-            ax.grid(alpha=0.3, which="both")
-        fig.tight_layout()
-        fig.savefig(out / "details_e_p.png", dpi=130)
-        plt.close(fig)
-        made.append(out / "details_e_p.png")
+            e_axes(ax, f"μ = {fmt(mu)}, μ_r = 0.1, g_r = 0.2: one model detail at a time", fontsize=9)
+        save(fig, "details_e_p.png")
 
     # ensemble means (3 seeds) of make run's method with one detail switched, and Fig. 2 bottom
     def mean_curve(group):
@@ -774,18 +761,9 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
                 grid, m, sd, n = mean_curve(group)
                 ax.plot(grid, m, "-", color=f"C{i}", label=f"{name} ({n} seeds)")
                 ax.fill_between(grid, m - sd, m + sd, color=f"C{i}", alpha=0.2)
-            ax.set_xscale("log")
-            ax.set_xlabel("p [paper units]")
-            ax.set_ylabel("e (mean over seeds, band: ±1 std)")
-            ax.set_title(f"{'μ_r' if key == 'mur' else 'μ'} = {fmt(v)}, g_r = 0.2, dt = t_c/25, springs first",
-                         fontsize=9)
-            ax.legend(fontsize=6.5, frameon=False)
-            ax.grid(alpha=0.3, which="both")
-        fig.tight_layout()
-        name = out / f"{study}_e_p.png"
-        fig.savefig(name, dpi=130)
-        plt.close(fig)
-        made.append(name)
+            e_axes(ax, f"{'μ_r' if key == 'mur' else 'μ'} = {fmt(v)}, g_r = 0.2, dt = t_c/25, springs first",
+                   ylabel="e (mean over seeds, band: ±1 std)", fontsize=9)
+        save(fig, f"{study}_e_p.png")
     return made
 
 
