@@ -35,6 +35,7 @@ import subprocess
 import sys
 import threading
 import time
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -631,7 +632,8 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
         ax.set_xlabel("p [paper units]")
         ax.set_ylabel(ylabel)
         ax.set_title(title, fontsize=fontsize)
-        ax.legend(fontsize=legend, frameon=False, markerscale=4)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=legend, frameon=False, markerscale=4)
         ax.grid(alpha=0.3, which="both")
 
     def save(fig, name):
@@ -673,7 +675,8 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
             ax.set_title(f"μ = {fmt(mu)}, μ_r = {fmt(mur)}")
             ax.set_xlabel("ν")
             ax.set_xlim(0.3, 0.76)
-            ax.legend(fontsize=8, frameon=False)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=8, frameon=False)
             ax.grid(alpha=0.3)
         axes[0].set_ylabel("p d / k")
         save(fig, "fig1_pdk_nu.png")
@@ -742,7 +745,9 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
             if len(p) > 1:
                 curves.append(np.interp(np.log(grid), np.log(p), e, left=np.nan, right=np.nan))
         c = np.array(curves)
-        return grid, np.nanmean(c, axis=0), (np.nanstd(c, axis=0, ddof=1) if len(c) > 1 else 0 * grid), len(c)
+        with warnings.catch_warnings():  # pressures no run of the group reached stay NaN
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return grid, np.nanmean(c, axis=0), (np.nanstd(c, axis=0, ddof=1) if len(c) > 1 else 0 * grid), len(c)
 
     for study, panels, key in (("details_fast", (0.01, 1.0), "mu"), ("fig2mur_fast", (1.0,), "mu"),
                                ("fig2mu_fast", (0.1,), "mur")):
