@@ -213,6 +213,14 @@ def time_variant(name: str, data: Path, steps: int, workdir: Path, natoms: int) 
     return loop / (natoms * steps) * 1e9
 
 
+def report(lines: list[str], out: Path | None, command: str) -> None:
+    """Print a benchmark's table; with out, also write it there under the command that made it."""
+    table = "\n".join(lines)
+    print(table)
+    if out:
+        out.write_text(f"Command: {command}\n\n{table}\n")
+
+
 def machine() -> str:
     cpu = "unknown CPU"
     try:
@@ -260,11 +268,7 @@ def main() -> int:
         s = samples[name]
         med = statistics.median(s)
         lines.append(f"| {name} | {med:.1f} | {min(s):.1f}-{max(s):.1f} | {med / reference:.2f} |")
-    table = "\n".join(lines)
-    print(table)
-    if args.out:
-        args.out.write_text(f"Command: python bench/bench_contact.py --steps {args.steps} "
-                            f"--repeats {args.repeats}\n\n{table}\n")
+    report(lines, args.out, f"python bench/bench_contact.py --steps {args.steps} --repeats {args.repeats}")
     return 0
 
 

@@ -23,7 +23,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "bench"))
-from bench_contact import LUDING_FULL, RUN, lmp, machine, prepare  # noqa: E402
+from bench_contact import LUDING_FULL, RUN, lmp, machine, prepare, report  # noqa: E402
 
 PAIR = f"pair_style luding\npair_coeff * * {LUDING_FULL}"
 # name -> (replicas along x, MPI ranks, OpenMP threads)
@@ -88,11 +88,7 @@ def main() -> int:
               f"Weak scaling (1728 per rank), 1 -> 2 ranks: efficiency {weak:.0%} "
               "(time per step of 1728 on 1 rank over that of 3456 on 2 ranks); strong scaling of 3456, "
               f"1 -> 2 ranks: {strong_big:.2f}."]
-    table = "\n".join(lines)
-    print(table)
-    if args.out:
-        args.out.write_text(f"Command: python bench/scaling.py --steps {args.steps} --repeats {args.repeats}\n\n"
-                            f"{table}\n")
+    report(lines, args.out, f"python bench/scaling.py --steps {args.steps} --repeats {args.repeats}")
     return 0
 
 

@@ -52,6 +52,7 @@ class Point:
     error: float            # max |e - e_ref| over P_RANGE (where both are quasi-static)
     p_low: float            # lowest quasi-static pressure of the run
     param_change: dict      # (window, name) -> relative change against the reference
+    knobs: dict             # the run's deck knobs (inputs/reproduce.py)
 
 
 def method_of(knobs: dict) -> str:
@@ -159,7 +160,7 @@ def main() -> int:
         points.append(Point(r.id, method_of(r.k), float(info["wall_s"]), int(info["steps"]),
                             0.0 if r.id == REFERENCE else curve_error(args.results, r.id, REFERENCE),
                             max(P_RANGE[0], float(curve(args.results, r.id)[0][0])),
-                            {k: params[k] / ref_params[k] - 1 for k in PARAMS}))
+                            {k: params[k] / ref_params[k] - 1 for k in PARAMS}, r.k))
     ref = next(p for p in points if p.run == REFERENCE)
     # the reference's cost: the median over its seeds (run under the same load as the sweep)
     ref.wall_s = float(np.median([p.wall_s for p in points if p.run in seeds]))
@@ -169,8 +170,7 @@ def main() -> int:
     # a method must also give a quasi-static e(p) as low in pressure as the reference does
     covers = lambda p: p.p_low <= 1.5 * ref.p_low  # noqa: E731
     # and simulate the reference's system: a smaller one has its own, larger seed scatter
-    same_size = lambda p: dict(next(r for r in runs if r.id == p.run).knobs)["N"] == 12  # noqa: E731
-    within = [p for p in methods if p.error <= scatter and covers(p) and same_size(p)]
+    within = [p for p in methods if p.error <= scatter and covers(p) and p.knobs["N"] == ref.knobs["N"]]
     recommended = min(within, key=lambda p: p.wall_s) if within else ref
 
     args.out.mkdir(parents=True, exist_ok=True)
@@ -207,7 +207,7 @@ def main() -> int:
         mark = " **(Pareto)**" if p in front else ""
         lines.append(f"| {p.run}{mark} | {p.method} | {p.wall_s:.0f} | {p.steps} | {ref.wall_s / p.wall_s:.2f} | "
                      f"{p.error:.4f} | {p.p_low:.3g} | " + " | ".join(f"{p.param_change[k]:+.1%}" for k in PARAMS) + " |")
-    lines += ["", f"Recommended default: `{recommended.run}` ({recommended.method}, {label_of(dict(next(r for r in runs if r.id == recommended.run).knobs))}): "
+    lines += ["", f"Recommended default: `{recommended.run}` ({recommended.method}, {label_of(recommended.knobs)}): "
               f"the fastest run whose e(p) error ({recommended.error:.4f}) is within the seed scatter "
               f"({scatter:.4f}) and which is quasi-static from p = {recommended.p_low:.3g} (reference: "
               f"{ref.p_low:.3g}); {ref.wall_s / recommended.wall_s:.2f}x faster than the reference."]
@@ -230,9 +230,7 @@ def main() -> int:
         ax.plot([p.wall_s for p in pts], [p.error for p in pts], "-", color=f"C{i}", label=method)
         for p in pts:  # open marker: not quasi-static down to the reference's lowest pressure
             ax.plot([p.wall_s], [p.error], "o", color=f"C{i}", mfc=f"C{i}" if covers(p) else "none")
-        for p in pts:
-            knobs = dict(next(r for r in runs if r.id == p.run).knobs)
-            ax.annotate(label_of(knobs), (p.wall_s, p.error), fontsize=7,
+            ax.annotate(label_of(p.knobs), (p.wall_s, p.error), fontsize=7,
                         xytext=(3, 3), textcoords="offset points")
     ax.plot([p.wall_s for p in front], [p.error for p in front], "k--", lw=0.8, label="Pareto front")
     ax.axhline(scatter, color="gray", ls=":", label=f"seed scatter ({len(seeds)} seeds)")

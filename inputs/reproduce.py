@@ -119,24 +119,27 @@ def deck_version() -> int:
 # ------------------------------------------------------------------ the studies
 
 SEEDS3 = (4711, 4712, 4713)
+# make run's method, the recommendation of results/speed_accuracy: dt = t_c/25 as the particles
+# grow, friction springs advanced before the force (the only order stable at that dt with Table 2)
+METHOD = dict(spring="before", dtF=25)
 
 
 def studies() -> dict[str, list[Spec]]:
     s: dict[str, list[Spec]] = {}
     # the recommended method of results/speed_accuracy (bench/speed_accuracy.py): e(p) within the
     # seed scatter of the paper's dt, 6x cheaper; the paper's dt and spring order: study fig3
-    s["default"] = [spec(mu=0.01, mur=0.1, gr=0.2, spring="before", dtF=25,
+    s["default"] = [spec(mu=0.01, mur=0.1, gr=0.2, **METHOD,
                          note="make run: Fig. 3 parameters at fast growth, dt = t_c/25 (NP=2 make run: on 2 ranks)")]
     s["fig3"] = [spec(mu=0.01, mur=0.1, gr=0.2, note="Fig. 3 parameters, fast growth, the paper's dt"),
                  spec(mu=0.01, mur=0.1, gr=0.02, unload=0.5, gru=0.2,
                       note="Fig. 3: slow growth (the paper's fit); also Fig. 1 (unloading)"),
-                 spec(mu=0.01, mur=0.1, gr=0.02, spring="before", dtF=25, coulomb="net",
+                 spec(mu=0.01, mur=0.1, gr=0.02, **METHOD, coulomb="net",
                       note="Fig. 3: slow growth, coulomb net, make run's method")]
     s["fig1"] = [spec(mu=mu, mur=mur, gr=gr, unload=0.5, gru=0.2,
                       note="Fig. 1: loading to 0.75, unloading at g_r = -0.2")
                  for mu, mur in ((0.01, 0.1), (1, 0.01)) for gr in (0.2, 0.02)]
     # the slow mu = 1 run with make run's method: ~3 M steps instead of 21.7 M
-    s["fig1"].append(spec(mu=1, mur=0.01, gr=0.02, unload=0.5, gru=0.2, spring="before", dtF=25,
+    s["fig1"].append(spec(mu=1, mur=0.01, gr=0.02, unload=0.5, gru=0.2, **METHOD,
                           note="Fig. 1: slow growth with make run's method (dt = t_c/25, springs first)"))
     top, bottom = [], []
     for mu in (0.01, 0.1, 0.3, 1, 3, 10):
@@ -149,26 +152,25 @@ def studies() -> dict[str, list[Spec]]:
     # dt/contact (dtF) needs spring=before: with the page's order (after) the sliding, rolling and
     # torsion springs of Table 2 are stable only for dt < gamma/k = 2.5e-6 (the pair's guard stops a
     # dtF = 113 run at nu = 0.09, where t_c/113 passes 2.5e-6)
-    fast = dict(mu=0.01, mur=0.1, gr=0.2)
-    s["speed"] = ([spec(**fast, seed=seed, note="speed/accuracy: reference (paper's dt), seed scatter")
+    fig3_fast = dict(mu=0.01, mur=0.1, gr=0.2)
+    s["speed"] = ([spec(**fig3_fast, seed=seed, note="speed/accuracy: reference (paper's dt), seed scatter")
                    for seed in SEEDS3]
-                  + [spec(**fast, dt=1e-6, note="speed/accuracy: convergence in dt, the page's spring update")]
-                  + [spec(**fast, spring="before", dt=dt, note="speed/accuracy: fixed dt, spring update before")
+                  + [spec(**fig3_fast, dt=1e-6, note="speed/accuracy: convergence in dt, the page's spring update")]
+                  + [spec(**fig3_fast, spring="before", dt=dt, note="speed/accuracy: fixed dt, spring update before")
                      for dt in (1e-6, 2e-6, 4e-6, 8e-6)]
-                  + [spec(**fast, spring="before", dtF=F, note="speed/accuracy: dt = t_c/F (dt/contact)")
+                  + [spec(**fig3_fast, spring="before", dtF=F, note="speed/accuracy: dt = t_c/F (dt/contact)")
                      for F in (113, 50, 25)]
                   + [spec(mu=0.01, mur=0.1, gr=gr, note="speed/accuracy: faster growth") for gr in (0.5, 1.0)]
                   + [spec(mu=0.01, mur=0.1, gr=0.5, spring="before", dtF=50,
                           note="speed/accuracy: faster growth and dt = t_c/50")]
-                  + [spec(**fast, N=n, np=np_, spring="before", dtF=25, note="speed/accuracy: system size")
+                  + [spec(**fig3_fast, **METHOD, N=n, np=np_, note="speed/accuracy: system size")
                      for n, np_ in ((8, 1), (24, 2))])
     s["size"] = [spec(N=24, np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 8 x 1728 on 2 ranks"),
                  spec(np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 1728 on 2 ranks")]
-    # the same check with the recommended method (dt = t_c/25, springs first): 6x cheaper
-    quick = dict(mu=0.01, mur=0.1, gr=0.2, spring="before", dtF=25)
-    s["size"] += ([spec(N=24, np=2, **quick, note="size check, fast method: 8 x 1728 on 2 ranks"),
-                   spec(np=2, **quick, note="size check, fast method: 1728 on 2 ranks")]
-                  + [spec(**quick, seed=seed, note="size check, fast method: seed scatter of 1728")
+    # the same check with make run's method: 6x cheaper
+    s["size"] += ([spec(N=24, np=2, **fig3_fast, **METHOD, note="size check, fast method: 8 x 1728 on 2 ranks"),
+                   spec(np=2, **fig3_fast, **METHOD, note="size check, fast method: 1728 on 2 ranks")]
+                  + [spec(**fig3_fast, **METHOD, seed=seed, note="size check, fast method: seed scatter of 1728")
                      for seed in SEEDS3[1:]])
     s["details"] = [spec(mu=0.01, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
                     spec(mu=1, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
@@ -181,21 +183,20 @@ def studies() -> dict[str, list[Spec]]:
                               note="one detail: rolling/torsion lever arm a/2 (granular, LIGGGHTS)")]
     # the same switches with make run's method (6x cheaper), three seeds each, so that a detail's
     # effect is read off ensemble means against the seed scatter; and the mu_r saturation of Fig. 2
-    fast = dict(mur=0.1, gr=0.2, spring="before", dtF=25)
     switches = [(dict(gbr=0), "no rotational background damping"),
                 (dict(coulomb="net"), "adhesion reduces friction (f_N = max(0, f_n))"),
                 (dict(lever=0.5), "rolling/torsion lever arm a/2"),
                 (dict(tdis=0.3), "three times longer disordering")]
-    s["details_fast"] = [spec(mu=mu, seed=seed, **fast, **sw, note=f"fast method, one detail: {text}")
+    s["details_fast"] = [spec(mu=mu, mur=0.1, gr=0.2, seed=seed, **METHOD, **sw, note=f"fast method, one detail: {text}")
                          for mu in (0.01, 1) for sw, text in [({}, "none (Table 2)")] + switches
                          if not (mu == 1 and "tdis" in sw) for seed in SEEDS3]
-    s["fig2mur_fast"] = [spec(mu=1, mur=mur, gr=0.2, spring="before", dtF=25, seed=seed,
+    s["fig2mur_fast"] = [spec(mu=1, mur=mur, gr=0.2, **METHOD, seed=seed,
                               note="Fig. 2 bottom, fast method") for mur in (0.1, 0.5, 1) for seed in SEEDS3]
-    s["fig2mu_fast"] = [spec(mu=mu, mur=0.1, gr=0.2, spring="before", dtF=25, seed=seed,
+    s["fig2mu_fast"] = [spec(mu=mu, mur=0.1, gr=0.2, **METHOD, seed=seed,
                              note="Fig. 2 top, fast method") for mu in (0.01, 0.1, 0.3, 1, 3) for seed in SEEDS3]
     # Fig. 2 once more with the Coulomb limit from the net normal force (coulomb net), the reading
     # of the model under which this project's e(p) and nu_min match the paper's (results/README.md)
-    net = dict(gr=0.2, spring="before", dtF=25, coulomb="net")
+    net = dict(gr=0.2, **METHOD, coulomb="net")
     s["fig2_net"] = ([spec(mu=mu, mur=0.1, seed=seed, **net, note="Fig. 2 top, coulomb net, fast method")
                       for mu in (0.01, 0.1, 0.3, 1, 3, 10) for seed in (SEEDS3[:2] if mu >= 1 else SEEDS3[:1])]
                      + [spec(mu=1, mur=mur, seed=seed, **net, note="Fig. 2 bottom, coulomb net, fast method")

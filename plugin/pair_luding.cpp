@@ -122,21 +122,16 @@ void PairLuding::settings(int narg, char **arg)
       error->all(FLERR, "Illegal pair_style luding command: unexpected argument {}", key);
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style luding " + key, error);
     const std::string value = arg[iarg + 1];
-    if (key == "guard") {
-      if (value == "error") guard_stops = true;
-      else if (value == "warn") guard_stops = false;
-      else error->all(FLERR, "Illegal pair_style luding command: guard {} (expected error or warn)", value);
-    } else if (key == "coulomb") {
-      if (value == "repulsive") coulomb_net = false;
-      else if (value == "net") coulomb_net = true;
-      else error->all(FLERR, "Illegal pair_style luding command: coulomb {} (expected repulsive or net)", value);
-    } else {
-      if (value == "after") spring_first = false;
-      else if (value == "before") spring_first = true;
-      else
-        error->all(FLERR, "Illegal pair_style luding command: spring_update {} (expected after or before)",
-                   value);
-    }
+    // each keyword takes one of two words: true for the first, false for the second
+    auto first_of = [&](const char *first, const char *second) {
+      if (value != first && value != second)
+        error->all(FLERR, "Illegal pair_style luding command: {} {} (expected {} or {})", key, value,
+                   first, second);
+      return value == first;
+    };
+    if (key == "guard") guard_stops = first_of("error", "warn");
+    else if (key == "coulomb") coulomb_net = !first_of("repulsive", "net");
+    else spring_first = !first_of("after", "before");
     iarg += 2;
   }
 }

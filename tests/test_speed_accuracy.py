@@ -32,7 +32,7 @@ def test_curve_error_is_the_largest_gap_where_both_curves_exist(tmp_path):
 
 
 def test_pareto_keeps_only_undominated_points():
-    pt = lambda name, wall, err: sa.Point(name, "m", wall, 1, err, 20.0, {})  # noqa: E731
+    pt = lambda name, wall, err: sa.Point(name, "m", wall, 1, err, 20.0, {}, {})  # noqa: E731
     points = [pt("slow exact", 100, 0.0), pt("fast rough", 10, 0.1), pt("dominated", 50, 0.2),
               pt("middle", 30, 0.02), pt("tie loses", 30, 0.05)]
     assert [p.run for p in sa.pareto(points)] == ["fast rough", "middle", "slow exact"]
