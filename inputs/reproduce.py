@@ -39,6 +39,8 @@ import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from luding_analysis.tables import read_csv
+
 ROOT = Path(__file__).resolve().parents[1]
 DECK = ROOT / "inputs" / "in.compress"
 WRAPPER = ROOT / "inputs" / "run_compress.sh"
@@ -128,8 +130,13 @@ def studies() -> dict[str, list[Spec]]:
     s: dict[str, list[Spec]] = {}
     # the recommended method of results/speed_accuracy (bench/speed_accuracy.py): e(p) within the
     # seed scatter of the paper's dt, 6x cheaper; the paper's dt and spring order: study fig3
-    s["default"] = [spec(mu=0.01, mur=0.1, gr=0.2, **METHOD,
-                         note="make run: Fig. 3 parameters at fast growth, dt = t_c/25 (NP=2 make run: on 2 ranks)")]
+    # in both Coulomb readings: the pair style's default and the net one the paper's numbers follow
+    s["default"] = [spec(mu=0.01, mur=0.1, gr=0.2, **METHOD, coulomb=c,
+                         note=f"make run: Fig. 3 parameters at fast growth, dt = t_c/25, coulomb {c}")
+                    for c in ("repulsive", "net")]
+    # QUICK=1 make run: the same method and readings on 216 spheres at g_r = 2 (seconds)
+    s["quick"] = [spec(N=6, mu=1, mur=0.1, gr=2, **METHOD, coulomb=c, note=f"QUICK=1 make run, coulomb {c}")
+                  for c in ("repulsive", "net")]
     s["fig3"] = [spec(mu=0.01, mur=0.1, gr=0.2, note="Fig. 3 parameters, fast growth, the paper's dt"),
                  spec(mu=0.01, mur=0.1, gr=0.02, unload=0.5, gru=0.2,
                       note="Fig. 3: slow growth (the paper's fit); also Fig. 1 (unloading)"),
@@ -322,16 +329,16 @@ def hms(s: float) -> str:
 
 class Progress(threading.Thread):
     """Prints `[run] nu p elapsed ETA` while LAMMPS runs (a line every `every` seconds;
-    one rewritten line on a terminal)."""
+    one rewritten line on a terminal, unless other runs print beside it)."""
 
-    def __init__(self, r: Spec, log: Path, every: float = 10.0, stream=sys.stdout):
+    def __init__(self, r: Spec, log: Path, every: float = 10.0, stream=sys.stdout, alone: bool = True):
         super().__init__(daemon=True)
         self.r, self.log, self.every, self.stream = r, log, every, stream
         self.stop = threading.Event()
         self.t0 = time.time()
         th = last_thermo(log)   # a resumed run starts where its log ends
         self.w0: float = total_work(r.k, th[1])[0] if th else 0.0
-        self.tty = stream.isatty()
+        self.tty = stream.isatty() and alone
 
     def line(self) -> str | None:
         th = last_thermo(self.log)
@@ -458,7 +465,7 @@ def default_rsteps(r: Spec) -> int:
     return max(20000, int(200000 * (12 / r.k["N"]) ** 3 * r.np))
 
 
-def execute(r: Spec, progress_every: float = 10.0, quiet: bool = False) -> bool:
+def execute(r: Spec, progress_every: float = 10.0, quiet: bool = False, alone: bool = True) -> bool:
     """Run (or resume) r into runs/<id>; True when the deck finished."""
     d = run_dir(r)
     owner = running_pid(d)
@@ -479,7 +486,7 @@ def execute(r: Spec, progress_every: float = 10.0, quiet: bool = False) -> bool:
     th0 = last_thermo(d / "log.lammps") if resume else None
     print(f"[reproduce] {'resume' if resume else 'start '} {r.id}" + (f" at step {th0[0]}" if th0 else ""), flush=True)
     t0 = time.time()
-    prog = None if quiet else Progress(r, d / "log.lammps", progress_every)
+    prog = None if quiet else Progress(r, d / "log.lammps", progress_every, alone=alone)
     with open(d / "wrapper.out", "a") as wout:
         proc = subprocess.Popen(cmd, cwd=ROOT, stdout=wout, stderr=subprocess.STDOUT)
         (d / "running.pid").write_text(f"{proc.pid}\n")
@@ -710,7 +717,7 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
             fj = result_dir(r) / "fit" / "fit.json"
             if fj.is_file():
                 tw = json.loads(fj.read_text())["two_windows"]
-                for b in ("low", "high"):
+                for b in (x for x in ("low", "high") if tw[x].get("determined", True)):
                     x = tw[b]["params"]
                     lo, hi = tw[b]["window"]
                     q = np.geomspace(lo, hi, 50)
@@ -805,7 +812,7 @@ def run_all(rs: list[Spec], jobs: int, force: bool = False, progress_every: floa
     def worker(r: Spec) -> None:
         nonlocal failed
         try:
-            ok = execute(r, progress_every, quiet=False)
+            ok = execute(r, progress_every, quiet=False, alone=limit <= r.np)
             if ok:
                 print(f"[reproduce] {r.id}: done, reduced into {reduce(r)}", flush=True)
             else:
@@ -831,16 +838,6 @@ def run_all(rs: list[Spec], jobs: int, force: bool = False, progress_every: floa
 
 
 # ------------------------------------------------------------------ --check
-
-def read_csv(path: Path) -> dict[str, list[float]]:
-    lines = path.read_text().splitlines()
-    names = lines[0].split(",")
-    cols: dict[str, list[float]] = {n: [] for n in names}
-    for line in lines[1:]:
-        for n, v in zip(names, line.split(",")):
-            cols[n].append(float(v))
-    return cols
-
 
 def check(r: Spec, numax: float, tol: float, workdir: Path | None = None) -> int:
     """Rerun r up to nu = numax (same knobs and seed) and compare nu(step), and p(nu) where the
@@ -980,7 +977,9 @@ def table(out: Path | None = None) -> Path:
         for br in ("low", "high"):
             b = tw.get(br) or {}
             pp = b.get("params") or {}
-            if isinstance(pp, dict):
+            if not b.get("determined", True):
+                par.append("n.d.")
+            elif isinstance(pp, dict):
                 par.append("/".join(f"{pp.get(n, float('nan')):.3g}" for n in ("e0", "hs", "ns")))
             elif isinstance(pp, list):
                 par.append("/".join(f"{v:.3g}" for v in pp))
@@ -1021,11 +1020,14 @@ def table(out: Path | None = None) -> Path:
     out.write_text("# All committed results (written by `inputs/reproduce.py --table`)\n\n"
                    "e(p): model-free, read off the quasi-static loading data (E_k/E_p < 0.1), local straight "
                    "line in ln p within ±5 % (~: within ±15 %, where the thermo output is sparse); empty where "
-                   "the run has no such points. Wall time: all segments.\n\n"
+                   "the run has no such points. Wall time: all segments. Bauer parameters of the two windows "
+                   "[20, 200] ; [500, 2000]: n.d. where the run does not determine them (fewer than 20 "
+                   "quasi-static points in the window, or an error above half a parameter's value; "
+                   "results/<run>/fit.txt gives the reason).\n\n"
                    + "\n".join(text) + "\n\n"
                    "## e(p) against the paper's fitted curve\n\n"
-                   "The paper's two Bauer branches (g_r = 0.02, mu = 0.01, mu_r = 0.1; low below p = 316, high "
-                   "above); in brackets the difference in %. Seed ensembles: mean ± standard deviation over seeds.\n\n"
+                   "The paper's two Bauer branches (g_r = 0.02, mu = 0.01, mu_r = 0.1; low below p = 321, where "
+                   "they meet, high above); in brackets the difference in %. Seed ensembles: mean ± standard deviation over seeds.\n\n"
                    + "\n".join(cmp) + "\n")
     return out
 
@@ -1041,29 +1043,18 @@ def first_stable(res: Path, pmin: float = 1.0) -> str:
 
 
 def e_fixed(res: Path) -> list[tuple[float, bool]]:
-    """e at the fixed pressures read off results/<run>/e_p_loading.csv (quasi-static loading points):
-    the analysis' local line in ln p within ±5 %; where that window holds fewer than 3 points
-    (sparse thermo output), within ±15 % (flagged True)."""
-    import numpy as np
-    from luding_analysis.curves import e_at
-    from luding_analysis.paper import FIXED_PRESSURES
+    """e at the fixed pressures read off results/<run>/e_p_loading.csv, and whether the wider
+    window was needed (the analysis' e_at_fixed)."""
+    from luding_analysis.curves import e_at_fixed
     c = read_csv(res / "e_p_loading.csv")
-    p, e = np.array(c["p"]), np.array(c["e"])
-    if not len(p):
-        return [(float("nan"), False)] * len(FIXED_PRESSURES)
-    narrow = e_at(p, e, FIXED_PRESSURES)
-    wide = e_at(p, e, FIXED_PRESSURES, half_width=0.15)
-    return [(float(a), False) if math.isfinite(a) else (float(b), math.isfinite(b)) for a, b in zip(narrow, wide)]
+    values, wide = e_at_fixed(c["p"], c["e"])
+    return [(float(v), bool(w)) for v, w in zip(values, wide)]
 
 
 def paper_curve() -> list[float]:
-    from luding_analysis.paper import FIXED_PRESSURES, PAPER_BAUER
-    cross = math.sqrt(200 * 500)
-    out = []
-    for p in FIXED_PRESSURES:
-        b = 0 if p <= cross else 1
-        out.append(PAPER_BAUER["e0"][b] * math.exp(-(p / PAPER_BAUER["hs"][b]) ** PAPER_BAUER["ns"][b]))
-    return out
+    from luding_analysis.bauer import paper_curve as curve
+    from luding_analysis.paper import FIXED_PRESSURES
+    return [float(v) for v in curve(FIXED_PRESSURES)]
 
 
 # ------------------------------------------------------------------ main

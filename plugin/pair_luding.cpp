@@ -403,7 +403,7 @@ std::vector<PairLuding::Oscillator> PairLuding::oscillators()
       for (const auto &s : springs) {
         if (s.mode == ADHESIVE ? s.k <= c.k2 : (s.mode && !(modes & s.mode))) continue;
         const double omega0 = std::sqrt(s.k * s.inv_mass);
-        result.push_back({s.mode, i, j, omega0, 0.5 * s.gamma * s.inv_mass / omega0});
+        result.push_back({s.mode, i, j, omega0, 0.5 * s.gamma * s.inv_mass / omega0, s.inv_mass});
       }
     }
   return result;
@@ -437,14 +437,55 @@ double stable_step(double omega0, double zeta, bool lagged)
   }
   return lo;
 }
+
+// pair_coeff block that holds a mode's viscosity
+const char *block_name(int mode)
+{
+  return (mode == SLIDE) ? "tangential" : (mode == ROLL) ? "rolling" : (mode == TWIST) ? "twisting" : "normal";
+}
 }    // namespace
+
+/* ----------------------------------------------------------------------
+   The ways out of an unstable mode at this dt.  With x = omega0 dt / 2 the
+   step is stable for 0 <= z < (1 - x^2) / (2 x), z the damping ratio left
+   after the spring lag (zeta - x when lagged): a viscosity gamma = 2 zeta
+   omega0 / inv_mass in that window helps where x < 1; the adhesive branch has
+   no viscosity of its own.
+------------------------------------------------------------------------- */
+
+std::string PairLuding::remedies(const Oscillator &o, double dt) const
+{
+  const bool lagged = (o.mode & (SLIDE | ROLL | TWIST)) != 0 && !spring_first;
+  std::vector<std::string> ways;
+  if (lagged)
+    ways.push_back(fmt::format("'pair_style luding spring_update before' (stable below dt = {:.4g})",
+                               stable_step(o.omega0, o.zeta, false)));
+  const double x = 0.5 * o.omega0 * dt;
+  if (o.mode != ADHESIVE && x < 1.0) {
+    const double zeta_lo = lagged ? x : 0.0;
+    const double zeta_hi = zeta_lo + (1.0 - x * x) / (2.0 * x);
+    const double to_gamma = 2.0 * o.omega0 / o.inv_mass;
+    ways.push_back(fmt::format("a {} viscosity gamma {} {:.4g} (now {:.4g})", block_name(o.mode),
+                               (o.zeta < zeta_lo) ? "above" : "below",
+                               to_gamma * ((o.zeta < zeta_lo) ? zeta_lo : zeta_hi),
+                               to_gamma * o.zeta));
+  }
+  if (o.mode == ADHESIVE) ways.emplace_back("kc no larger than k2");
+  const double dt_stable = stable_step(o.omega0, o.zeta, lagged);
+  if (dt_stable > 0.0) ways.push_back(fmt::format("a timestep below {:.4g}", dt_stable));
+  ways.emplace_back("'pair_style luding guard warn' to run anyway");
+  std::string text = ways.front();
+  for (std::size_t k = 1; k < ways.size(); k++)
+    text += ((k + 1 == ways.size()) ? ", or " : ", ") + ways[k];
+  return text;
+}
 
 void PairLuding::check_timestep()
 {
   const double dt = update->dt;
   double worst_ratio = 0.0;    // dt over its stability limit
   double shortest_period = std::numeric_limits<double>::max();
-  std::string worst, overdamped, lag_note;
+  std::string worst, way_out, overdamped, lag_note;
   for (const auto &o : oscillators()) {
     const bool lagged = (o.mode & (SLIDE | ROLL | TWIST)) != 0 && !spring_first;
     const double dt_stable = stable_step(o.omega0, o.zeta, lagged);
@@ -457,6 +498,7 @@ void PairLuding::check_timestep()
                           o.zeta, lagged ? fmt::format(", {:.3g} after the spring lag",
                                                        o.zeta - 0.5 * o.omega0 * dt) : "",
                           dt_stable);
+      way_out = remedies(o, dt);
     }
     shortest_period = MIN(shortest_period, period);
     if (o.zeta > 1.0 && overdamped.empty())
@@ -471,7 +513,8 @@ void PairLuding::check_timestep()
   // only a run that integrates is stopped (run 0 and minimize merely evaluate)
   const bool integrates = (update->whichflag == 1) && (update->nsteps > 0);
   if (worst_ratio >= 1.0 && integrates && guard_stops)
-    error->all(FLERR, "Pair luding: timestep {} makes the integration unstable: {}", dt, worst);
+    error->all(FLERR, "Pair luding: timestep {} makes the integration unstable: {}; remedies: {}", dt,
+               worst, way_out);
 
   std::string message;
   if (worst_ratio >= 1.0)

@@ -86,8 +86,11 @@ class PairLuding : public Pair {
   struct Oscillator {
     int mode, itype, jtype;
     double omega0, zeta;    // undamped frequency and damping ratio
+    double inv_mass;        // of the mode's effective mass
   };
   std::vector<Oscillator> oscillators();
+  // what makes an unstable mode stable at timestep dt, for the guard's message
+  std::string remedies(const Oscillator &o, double dt) const;
 
   // loop over the neighbors of ilist[iifrom..iito): forces into f and torque,
   // energy, virial and overlap reports into sink (serial or per thread)

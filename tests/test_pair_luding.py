@@ -321,6 +321,47 @@ def test_time_step_guard(tmp_path, coeff, dt, message):
     assert re.search(message, proc.stdout), proc.stdout[-2000:]
 
 
+GUARD_SPRING = GUARD.replace("pair_style luding", "pair_style luding spring_update {order}")
+
+
+@pytest.mark.parametrize("order, coeff, dt, named, absent", [
+    # an undamped, lagged friction spring: the order and a viscosity above k dt = 1e-4 help, no dt does
+    ("after", "normal 20 100 0 0.05 0 tangential 1000 0 1 1", 1e-7,
+     [r"remedies: 'pair_style luding spring_update before' \(stable below dt = 2.446e-05\)",
+      r"a tangential viscosity gamma above 0.0001 \(now 0\)", r"or 'pair_style luding guard warn' to run anyway"],
+     ["a timestep below"]),
+    # beyond 2/omega0 no viscosity helps, only a smaller step
+    ("before", "normal 20 100 0 0.05 0 tangential 1000 0 1 1", 1e-4,
+     [r"remedies: a timestep below 2.446e-05, or 'pair_style luding guard warn'"], ["viscosity", "spring_update"]),
+    # too much damping: a viscosity below the window's top, or a smaller step
+    ("after", "normal 20 100 100 0.05 0.1", 1.1e-5,
+     [r"a normal viscosity gamma below 0.09465 \(now 0.1\)", r"a timestep below 1.042e-05"], ["spring_update"]),
+    # the adhesive branch has no viscosity of its own
+    ("after", "normal 20 100 10000 0.05 0", 1.5e-5, [r"remedies: kc no larger than k2, a timestep below 1.447e-05"],
+     ["viscosity"]),
+])
+def test_time_step_guard_names_the_remedies(tmp_path, order, coeff, dt, named, absent):
+    proc = run_lmp(GUARD_SPRING.format(order=order, coeff=coeff, dt=dt, x2=0.005), tmp_path, check=False)
+    error = next((line for line in proc.stdout.splitlines() if line.startswith("ERROR")), "")
+    for pattern in named:
+        assert re.search(pattern, error), error or proc.stdout[-2000:]
+    for text in absent:
+        assert text not in error.split("remedies:")[1], error
+
+
+@pytest.mark.parametrize("order, block, dt, stable, unstable", [
+    # the viscosity the guard names is the edge: just past it the run starts, just short it stops
+    ("after", "normal 20 100 0 0.05 0 tangential 1000 {g} 1 1", 1e-7, 1.01e-4, 0.99e-4),
+    ("after", "normal 20 100 100 0.05 {g}", 1.1e-5, 0.0940, 0.0953),
+])
+def test_the_named_viscosity_is_the_stability_edge(tmp_path, order, block, dt, stable, unstable):
+    for g, ok in ((stable, True), (unstable, False)):
+        d = tmp_path / f"g{g}"
+        d.mkdir()
+        proc = run_lmp(GUARD_SPRING.format(order=order, coeff=block.format(g=g), dt=dt, x2=0.005), d, check=False)
+        assert ("unstable" not in proc.stdout) == ok, proc.stdout[-1500:]
+
+
 def test_guard_is_quiet_on_table2(tmp_path):
     coeff = TABLE2.pair_coeff().replace("pair_coeff * * ", "")
     proc = run_lmp(GUARD.format(coeff=coeff, dt=2e-6, x2=0.005), tmp_path)

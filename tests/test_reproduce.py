@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -20,6 +21,7 @@ sys.path.insert(0, str(ROOT / "inputs"))
 import reproduce as R  # noqa: E402
 
 QUICK = "mu1_mur0.1_gr2_N6_s4711"   # the short deck as a run id
+MAIN = [r.id for r in R.studies()["quick"]]   # QUICK=1 make run: its method, both Coulomb readings
 PY = sys.executable
 
 
@@ -48,23 +50,45 @@ def main_job(tmp_path_factory):
 
 def test_main_job_writes_reduced_outputs_fit_and_figure(main_job):
     out, stdout = main_job
-    res = out / "results" / QUICK
-    for name in ("p_nu.csv", "e_p_loading.csv", "fit/fit.json", "fit/paper_comparison.md", "provenance.json",
-                 "run.json", "log.lammps"):
-        assert (res / name).is_file(), name
-    assert (out / "results" / "figures" / "fig3_bauer.png").is_file()
-    pnu = np.genfromtxt(res / "p_nu.csv", delimiter=",", names=True)
-    assert pnu["nu"].max() == pytest.approx(0.75, rel=1e-8)  # the line at numax has grow = 0
-    ep = np.genfromtxt(res / "e_p_loading.csv", delimiter=",", names=True)
-    assert len(ep) > 50 and np.all(ep["p"] > 0)
-    info = json.loads((res / "run.json").read_text())
-    assert info["steps"] > 200000 and info["key"]["deck_version"] == R.deck_version()
-    fit = json.loads((res / "fit" / "fit.json").read_text())
-    assert set(fit["two_windows"]["low"]["params"]) == {"e0", "hs", "ns"}
-    # printed: progress lines, the fit beside the paper's, e at fixed pressures, what was written
-    assert "ETA" in stdout and "elapsed" in stdout
-    assert "paper low" in stdout and "e0" in stdout and "1500" in stdout
-    assert str(res / "fit" / "fit.json") in stdout
+    assert [R.resolve_targets([m])[0].k["coulomb"] for m in MAIN] == ["repulsive", "net"]
+    for rid in MAIN:
+        res = out / "results" / rid
+        for name in ("p_nu.csv", "e_p_loading.csv", "fit/fit.json", "fit/paper_comparison.md", "provenance.json",
+                     "run.json", "log.lammps", "figures/packing.png"):
+            assert (res / name).is_file(), (rid, name)
+        pnu = np.genfromtxt(res / "p_nu.csv", delimiter=",", names=True)
+        assert pnu["nu"].max() == pytest.approx(0.75, rel=1e-8)  # the line at numax has grow = 0
+        ep = np.genfromtxt(res / "e_p_loading.csv", delimiter=",", names=True)
+        assert len(ep) > 50 and np.all(ep["p"] > 0)
+        info = json.loads((res / "run.json").read_text())
+        assert info["steps"] > 50000 and info["key"]["deck_version"] == R.deck_version()
+        # make run's method ran: dt/contact and the springs first, in the reading of the run id
+        prov = json.loads((res / "provenance.json").read_text())["params"]
+        assert (prov["dtF"], prov["spring_update"]) == (25, "before")
+        assert prov["coulomb"] == ("net" if rid.endswith("coulombnet") else "repulsive")
+        assert "fix dtc all dt/contact 25" in (res / "log.lammps").read_text()
+    report = out / "results" / "report"
+    for name in ("report.txt", "report.json", "e_p_readings.png", "e_p_readings.caption.md"):
+        assert (report / name).is_file(), name
+    # printed: a progress line per run, both readings beside the paper, what was written
+    for rid in MAIN:
+        assert f"[{rid}] nu = " in stdout and "ETA" in stdout
+    assert "'coulomb net' takes the net normal force" in stdout and "The paper's numbers follow the net" in stdout
+    assert "A repulsive" in stdout and "B net" in stdout and "paper" in stdout and "1500" in stdout
+    # no undetermined number shown as a result: every 'value ± error' has an error below half the value
+    for v, err in re.findall(r"(-?[\d.]+(?:e[+-]?\d+)?) ± ([\d.]+(?:e[+-]?\d+)?)", stdout):
+        assert float(err) <= 0.5 * abs(float(v)), (v, err)
+    assert str(report / "report.txt") in stdout
+
+
+def test_main_job_pictures_are_not_blank(main_job):
+    from PIL import Image
+
+    out, _ = main_job
+    for rid in MAIN:
+        img = np.asarray(Image.open(out / "results" / rid / "figures" / "packing.png").convert("RGB"), dtype=float)
+        # spheres in many colours on white: a blank or one-colour image fails
+        assert img.std() > 30 and len(np.unique(img.reshape(-1, 3), axis=0)) > 200, rid
 
 
 def test_main_job_again_skips_the_simulation(main_job):
@@ -74,16 +98,16 @@ def test_main_job_again_skips_the_simulation(main_job):
     p = subprocess.run(["bash", str(ROOT / "cmake" / "run_main.sh")], cwd=ROOT, capture_output=True, text=True,
                        timeout=120, env=env)
     assert p.returncode == 0, p.stderr[-2000:]
-    assert "current, skipped" in p.stdout and "ETA" not in p.stdout
+    assert p.stdout.count("current, skipped") == len(MAIN) and "ETA" not in p.stdout
 
 
 def test_check_reproduces_the_committed_curve_and_catches_a_changed_one(main_job, tmp_path):
     out, _ = main_job
     results = tmp_path / "results"
-    (results / QUICK).mkdir(parents=True)
-    ref = out / "results" / QUICK / "p_nu.csv"
-    (results / QUICK / "p_nu.csv").write_text(ref.read_text())
-    p = repro(tmp_path, "--check", QUICK, "--check-numax", "0.45")
+    (results / MAIN[0]).mkdir(parents=True)
+    ref = out / "results" / MAIN[0] / "p_nu.csv"
+    (results / MAIN[0] / "p_nu.csv").write_text(ref.read_text())
+    p = repro(tmp_path, "--check", MAIN[0], "--check-numax", "0.45")
     assert p.returncode == 0, p.stdout + p.stderr
     assert "OK" in p.stdout and "p identical" in p.stdout
 
@@ -97,8 +121,8 @@ def test_check_reproduces_the_committed_curve_and_catches_a_changed_one(main_job
         if float(v[inu]) > 0.35:
             v[ip] = repr(float(v[ip]) * 1.4)
         bad.append(",".join(v))
-    (results / QUICK / "p_nu.csv").write_text("\n".join(bad) + "\n")
-    p = repro(tmp_path, "--check", QUICK, "--check-numax", "0.45")
+    (results / MAIN[0] / "p_nu.csv").write_text("\n".join(bad) + "\n")
+    p = repro(tmp_path, "--check", MAIN[0], "--check-numax", "0.45")
     assert p.returncode == 1 and "DIFFERS" in p.stdout
 
 
@@ -180,20 +204,21 @@ def test_the_table_reads_every_committed_result(tmp_path, monkeypatch):
 
 def test_an_unloading_run_starts_from_its_loading_runs_restart(main_job):
     out, _ = main_job
-    rid = QUICK + "_un0.5at2"
+    loading = R.resolve_targets([MAIN[0]])[0]
+    rid = R.spec(**{**loading.k, "unload": 0.5, "gru": 2.0}).id
     env = _child_env()
     env.update(LUDING_RUNS=str(out), LUDING_RESULTS=str(out / "results"))
     p = subprocess.run([PY, str(ROOT / "inputs" / "reproduce.py"), rid, "--progress", "1"], cwd=ROOT,
                        capture_output=True, text=True, timeout=200, env=env)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
-    assert "loading taken from " + QUICK in p.stdout
+    assert "loading taken from " + MAIN[0] in p.stdout
     res = out / "results" / rid
     pnu = np.genfromtxt(res / "p_nu.csv", delimiter=",", names=True)
-    load = np.genfromtxt(out / "results" / QUICK / "p_nu.csv", delimiter=",", names=True)
+    load = np.genfromtxt(out / "results" / MAIN[0] / "p_nu.csv", delimiter=",", names=True)
     n = len(load)
     assert np.array_equal(pnu["Step"][:n], load["Step"]) and np.array_equal(pnu["p"][:n], load["p"])
     assert np.all(np.diff(pnu["Step"]) > 0)
     assert pnu["nu"][-1] == pytest.approx(0.5, rel=1e-9) and (pnu["phase"] == -1).sum() > 50
     prov = json.loads((res / "provenance.json").read_text())
-    assert prov["params"]["unload"] == 0.5 and prov["seeded_from"]["run"] == QUICK
+    assert prov["params"]["unload"] == 0.5 and prov["seeded_from"]["run"] == MAIN[0]
     assert (res / "e_p_unloading.csv").is_file()

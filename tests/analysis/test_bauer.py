@@ -141,3 +141,51 @@ def test_ensemble_over_seeds() -> None:
     assert ens["e0"]["n_runs"] == 6
     assert abs(ens["e0"]["mean"] - LOW[0]) < 3 * ens["e0"]["sem"]
     assert ens["e(100)"]["std"] < ens["e0"]["std"]
+
+
+# ---- fits a run does not determine (make run's report shows them as such, never as numbers)
+
+def law(p: np.ndarray, e0: float, hs: float, ns: float) -> np.ndarray:
+    """Bauer's law written out here, independently of the module under test."""
+    return e0 * np.exp(-(p / hs) ** ns)
+
+
+def test_a_full_window_is_determined() -> None:
+    p, e = synthetic()
+    two = B.fit_two_windows(p, e, n_boot=50)
+    assert two.low.undetermined() is None and two.high.undetermined() is None
+    assert two.low.as_dict()["determined"] is True
+
+
+def test_a_window_the_quasi_static_data_barely_reach_is_not_determined() -> None:
+    # quasi-static points only above p = 150: [20, 200] holds a short, nearly straight piece
+    rng = np.random.default_rng(3)
+    p = np.geomspace(150, 2000, 400)
+    e = np.where(p <= 321.4, law(p, *LOW), law(p, *HIGH)) + rng.normal(0, 3e-3, len(p))
+    two = B.fit_two_windows(p, e, n_boot=100)
+    why = two.low.undetermined()
+    assert why is not None and why.startswith("quasi-static only above p = 150: [20, 200] holds")
+    assert "errors above 0.5 of the value" in why
+    assert two.low.as_dict()["determined"] is False and two.low.as_dict()["undetermined_reason"] == why
+    # too few points is reason enough by itself
+    few = B.fit(p[:12], e[:12], (20, 200))
+    assert "holds 12 points (need 20)" in few.undetermined()
+
+
+def test_the_joined_low_branch_meets_the_high_one_and_recovers_a_law_through_that_point() -> None:
+    p = np.geomspace(20, 200, 300)
+    p_x = 316.2
+    e = law(p, *LOW)
+    j = B.fit_joined(p, e, (20, 200), p_x, float(law(np.array([p_x]), *LOW)[0]))
+    assert j.predict([p_x])[0] == pytest.approx(law(np.array([p_x]), *LOW)[0], rel=1e-12)
+    assert j.params == pytest.approx(LOW, rel=1e-6)   # two free parameters, e0 follows
+    B.bootstrap(j, p, e + np.random.default_rng(1).normal(0, 1e-3, len(p)), 50)
+    assert j.undetermined() is None and len(j.boot_params) >= 45
+
+
+def test_the_paper_curve_switches_where_its_branches_meet() -> None:
+    x = B.paper_crossing()
+    assert x == pytest.approx(crossing(), rel=1e-9) and 321 < x < 322
+    assert law(np.array([x]), *LOW)[0] == pytest.approx(law(np.array([x]), *HIGH)[0], rel=1e-9)
+    assert B.paper_curve([200.0, 500.0]) == pytest.approx([law(np.array([200.0]), *LOW)[0],
+                                                           law(np.array([500.0]), *HIGH)[0]], rel=1e-12)

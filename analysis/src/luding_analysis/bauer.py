@@ -17,13 +17,17 @@ import numpy as np
 from scipy.optimize import OptimizeWarning, curve_fit
 
 from .errors import AnalysisError, FitWindowError
-from .paper import FIXED_PRESSURES, PAPER_WINDOWS
+from .paper import FIXED_PRESSURES, PAPER_BAUER, PAPER_WINDOWS
 from .stats import (ar1_autocorr_time, block_length, block_resample, information_criteria,
                     integrated_autocorr_time)
 
 #: Reference pressure of the power law e = e_ref (p/P_REF)^(-beta); near the middle of the data.
 P_REF = 100.0
 MIN_POINTS = 8
+#: A fit is determined by a run only with at least this many points in its window ...
+MIN_DETERMINED_POINTS = 20
+#: ... and no parameter whose (bootstrap) error exceeds this fraction of its value.
+MAX_RELATIVE_ERROR = 0.5
 
 BAUER_NAMES = ("e0", "hs", "ns")
 POWER_NAMES = ("e_ref", "beta")
@@ -36,6 +40,24 @@ class FitError(AnalysisError):
 def bauer(p: np.ndarray, e0: float, hs: float, ns: float) -> np.ndarray:
     """Bauer's compression law (with the minus sign the seed's Eq. 10 lacks)."""
     return e0 * np.exp(-np.power(np.asarray(p, dtype=float) / hs, ns))
+
+
+def paper_branch(which: int) -> tuple[float, float, float]:
+    """(e0, hs, ns) of the paper's low (0) or high (1) branch."""
+    return tuple(PAPER_BAUER[n][which] for n in BAUER_NAMES)  # type: ignore[return-value]
+
+
+def paper_crossing() -> float:
+    """Pressure where the paper's two branches meet (321.4): where its composite curve switches."""
+    from scipy.optimize import brentq
+
+    return float(brentq(lambda x: bauer(x, *paper_branch(0)) - bauer(x, *paper_branch(1)), 200.0, 500.0))
+
+
+def paper_curve(p: np.ndarray | Sequence[float]) -> np.ndarray:
+    """The paper's fitted e(p): its low branch up to where the branches meet, its high branch above."""
+    p = np.asarray(p, dtype=float)
+    return np.where(p <= paper_crossing(), bauer(p, *paper_branch(0)), bauer(p, *paper_branch(1)))
 
 
 def power_law(p: np.ndarray, e_ref: float, beta: float) -> np.ndarray:
@@ -103,6 +125,8 @@ class Fit:
     block: int | None = None
     n_boot_failed: int = 0
     tau_int: float | None = None
+    p_range: tuple[float, float] | None = None   # pressures of the first and last point used
+    joined: tuple[float, float] | None = None    # (p_x, e_x): e0 held so that e(p_x) = e_x
 
     # ---- derived quantities
     @property
@@ -159,6 +183,25 @@ class Fit:
         i = self.names.index(name)
         return float(self.params[i]), float(self.stderr[i])
 
+    def undetermined(self, min_points: int = MIN_DETERMINED_POINTS,
+                     max_rel_err: float = MAX_RELATIVE_ERROR) -> str | None:
+        """Why this run does not determine the fit's parameters; None where it does."""
+        lo, hi = self.window
+        cover = []
+        if self.p_range and self.p_range[0] > 1.1 * lo:
+            cover.append(f"above p = {self.p_range[0]:.3g}")
+        if self.p_range and self.p_range[1] < hi / 1.1:
+            cover.append(f"below p = {self.p_range[1]:.3g}")
+        where = f"quasi-static only {' and '.join(cover)}: " if cover else ""
+        loose = [f"{n} {v:.4g} (error {err:.2g})" for n, v, err in zip(self.names, self.params, self.stderr)
+                 if not abs(err) <= max_rel_err * abs(v)]
+        if self.n < min_points:
+            return f"{where}[{lo:g}, {hi:g}] holds {self.n} points (need {min_points})"
+        if loose:
+            return (f"{where}[{lo:g}, {hi:g}] holds {self.n} points; errors above {max_rel_err:g} of the value: "
+                    + ", ".join(loose))
+        return None
+
     def as_dict(self) -> dict[str, object]:
         boot = self.stderr_boot
         d: dict[str, object] = {
@@ -175,6 +218,9 @@ class Fit:
             "e_at": {f"{p:g}": float(v) for p, v in zip(self.pressures, self.e_fixed)},
             "e_at_err": None if self.e_fixed_err is None else
             {f"{p:g}": float(v) for p, v in zip(self.pressures, self.e_fixed_err)},
+            "p_range": None if self.p_range is None else list(self.p_range),
+            "joined_at": None if self.joined is None else {"p": self.joined[0], "e": self.joined[1]},
+            "determined": self.undetermined() is None, "undetermined_reason": self.undetermined(),
             **self.ic,
         }
         return d
@@ -252,13 +298,55 @@ def fit(p: np.ndarray, e: np.ndarray, window: tuple[float, float] | None = None,
     params, cov, ssr = raw(ps, es)
     if model == "bauer" and not (params[0] > 0 and params[2] > 0):
         raise FitError(f"Bauer fit over [{window[0]:g}, {window[1]:g}] gave unphysical parameters {params}")
-    return Fit(model, names, params, cov, window, len(ps), ssr, pressures)
+    return Fit(model, names, params, cov, window, len(ps), ssr, pressures,
+               p_range=(float(ps.min()), float(ps.max())))
+
+
+def _joined_raw(p_x: float, e_x: float) -> Callable[..., tuple[np.ndarray, np.ndarray, float]]:
+    """Bauer fit in q = (ln hs, ns) with e0 = e_x exp((p_x/hs)^ns): the branch passes through (p_x, e_x)."""
+    lpx = math.log(p_x)
+
+    def model(lp: np.ndarray, lnhs: float, ns: float) -> np.ndarray:
+        return e_x * np.exp(np.exp(ns * (lpx - lnhs)) - np.exp(ns * (lp - lnhs)))
+
+    def model_jac(lp: np.ndarray, lnhs: float, ns: float) -> np.ndarray:
+        wx, w = math.exp(ns * (lpx - lnhs)), np.exp(ns * (lp - lnhs))
+        f = e_x * np.exp(wx - w)
+        return np.column_stack([f * ns * (w - wx), f * ((lpx - lnhs) * wx - (lp - lnhs) * w)])
+
+    def raw(p: np.ndarray, e: np.ndarray, q0: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, float]:
+        lp = np.log(p)
+        if q0 is None:
+            free = _bauer_start(lp, e)
+            q0 = free[1:]
+        q, qcov = _curve_fit(model, model_jac, lp, e, q0)
+        w = math.exp(q[1] * (lpx - q[0]))
+        e0, hs = e_x * math.exp(w), math.exp(q[0])
+        jac = np.array([[-e0 * w * q[1], e0 * w * (lpx - q[0])], [hs, 0.0], [0.0, 1.0]])
+        ssr = float(np.sum((model(lp, *q) - e) ** 2))
+        return np.array([e0, hs, q[1]]), jac @ qcov @ jac.T, ssr
+
+    return raw
+
+
+def fit_joined(p: np.ndarray, e: np.ndarray, window: tuple[float, float], p_x: float, e_x: float,
+               min_points: int = MIN_POINTS, pressures: tuple[float, ...] = FIXED_PRESSURES) -> Fit:
+    """A Bauer branch over `window` with e0 held so that it meets e_x at p_x (e.g. the other branch
+    at the crossover): two free parameters where the window's data cannot fix three."""
+    ps, es, window = _select(p, e, window, min_points, "joined Bauer fit")
+    params, cov, ssr = _joined_raw(p_x, e_x)(ps, es)
+    return Fit("bauer", BAUER_NAMES, params, cov, window, len(ps), ssr, pressures,
+               p_range=(float(ps.min()), float(ps.max())), joined=(float(p_x), float(e_x)))
+
+
+def _raw_of(fit_: Fit) -> Callable[..., tuple[np.ndarray, np.ndarray, float]]:
+    return _RAW[fit_.model][0] if fit_.joined is None else _joined_raw(*fit_.joined)
 
 
 def bootstrap(fit_: Fit, p: np.ndarray, e: np.ndarray, n_boot: int = 200, block: int | None = None,
               seed: int = 12345) -> Fit:
     """Attach moving-block residual-bootstrap statistics to `fit_` (points must be in time order)."""
-    raw, _ = _RAW[fit_.model]
+    raw = _raw_of(fit_)
     ps, es, _ = _select(p, e, fit_.window, fit_.k + 1, "bootstrap")
     model = fit_.predict(ps)
     resid = es - model
@@ -266,6 +354,8 @@ def bootstrap(fit_: Fit, p: np.ndarray, e: np.ndarray, n_boot: int = 200, block:
     fit_.block = block or block_length(resid)
     rng = np.random.default_rng(seed)
     q0 = _q_of(fit_.model, fit_.params)
+    if fit_.joined is not None:
+        q0 = q0[1:]
     out, out_e, failed = [], [], 0
     for _ in range(n_boot):
         ystar = model + block_resample(resid, fit_.block, rng)

@@ -1,4 +1,4 @@
-"""Command line: luding-analysis {inspect,fit,structure,figures,compare}."""
+"""Command line: luding-analysis {inspect,fit,structure,figures,compare,report,packing}."""
 
 from __future__ import annotations
 
@@ -291,6 +291,38 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_report(args: argparse.Namespace) -> int:
+    from . import report as R
+
+    runs = [_load(args, d) for d in args.run_dirs]
+    settings = _settings(args)
+    fits = [fit_run(r, settings) for r in runs]
+    peer = R.peer_from_csv(Path(args.peer), args.peer_label) if args.peer else None
+    text = R.text(fits, peer)
+    print(text)
+    if args.out:
+        out = Path(args.out)
+        prov = product_provenance([(r.name, r.prov) for r in runs],
+                                  {"settings": _settings_dict(settings), "peer": args.peer})
+        written = R.figure(fits, out, prov, peer)
+        (out / "report.txt").write_text(text + "\n")
+        (out / "report.json").write_text(json.dumps({"provenance": prov, "runs": [f.as_dict() for f in fits]},
+                                                    indent=1, default=_json_default) + "\n")
+        print(f"\nwrote {out / 'report.txt'}, {out / 'report.json'}, " + ", ".join(str(p) for p in written))
+    return 0
+
+
+def cmd_packing(args: argparse.Namespace) -> int:
+    from . import packing as P
+
+    run = _load(args, args.run_dir)
+    out = _out(args, args.run_dir)
+    prov = product_provenance([(run.name, run.prov)], {"slab_diameters": args.slab, "count": args.count})
+    written = P.figure(run, out, prov, args.count, args.slab)
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="luding-analysis",
@@ -349,6 +381,29 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
     _fit_opts(p)
     p.set_defaults(func=cmd_compare)
+
+    p = sub.add_parser("report", help="e(p) of runs beside the paper, both Bauer branches, one figure",
+                       description="The end-of-run report (make run's): e at fixed pressures of every run "
+                                   "against the paper's curve, the two-branch Bauer fits beside the paper's "
+                                   "parameters (a fit the run does not determine is named, not shown), and "
+                                   "with --out the figure e_p_readings.png, report.txt and report.json.")
+    p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")
+    p.add_argument("--out", metavar="DIR", help="write the figure and the report here")
+    p.add_argument("--peer", metavar="CSV", help="another code's curve for the figure (columns p, e[, Ek_Ep])")
+    p.add_argument("--peer-label", default="peer", help="its legend label")
+    _common(p)
+    _fit_opts(p)
+    p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("packing", help="pictures of the packing at its loosest stable state and denser",
+                       description="Slabs through the box at the loosest quasi-static loading dump, the densest "
+                                   "and between, spheres coloured by contact number (packing.png/.pdf).")
+    p.add_argument("run_dir", metavar="RUN_DIR")
+    p.add_argument("--out", metavar="DIR", help="output folder (default RUN_DIR/analysis)")
+    p.add_argument("--count", type=int, default=3, help="how many states (default 3)")
+    p.add_argument("--slab", type=float, default=1.0, help="slab thickness in mean diameters (default 1)")
+    _common(p)
+    p.set_defaults(func=cmd_packing)
     return parser
 
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .logs import ThermoLog
-from .paper import EKEP_MAX
+from .paper import EKEP_MAX, FIXED_PRESSURES
 
 LOADING, HOLD, UNLOADING = 1, 0, -1
 BRANCHES = {"loading": (LOADING,), "unloading": (UNLOADING,), "all": (LOADING, HOLD, UNLOADING)}
@@ -114,3 +114,22 @@ def e_at(p: np.ndarray, e: np.ndarray, pressures: tuple[float, ...] | list[float
         slope, intercept = np.polyfit(x, e[near], 1)
         out[i] = intercept
     return out
+
+
+def e_at_fixed(p: np.ndarray, e: np.ndarray, pressures: tuple[float, ...] = FIXED_PRESSURES,
+               half_width: float = 0.05, wide: float = 0.15) -> tuple[np.ndarray, np.ndarray]:
+    """e at the fixed pressures as reported in tables: the local line within ±half_width in ln p,
+    and where that holds too few points (sparse thermo output) within ±wide; the second array
+    flags the values read with the wider window."""
+    if not len(p):
+        return np.full(len(pressures), np.nan), np.zeros(len(pressures), dtype=bool)
+    narrow = e_at(p, e, pressures, half_width)
+    widened = e_at(p, e, pressures, wide)
+    flag = ~np.isfinite(narrow) & np.isfinite(widened)
+    return np.where(flag, widened, narrow), flag
+
+
+def first_stable(c: EpCurve, p_min: float = 1.0) -> tuple[float, float] | None:
+    """(nu, p) of the first quasi-static state with p >= p_min: the loosest stable packing of the run."""
+    ok = np.flatnonzero(c.p >= p_min)
+    return (float(c.nu[ok[0]]), float(c.p[ok[0]])) if len(ok) else None

@@ -14,7 +14,6 @@ import numpy as np  # noqa: E402
 
 from . import bauer as B  # noqa: E402
 from .curves import LOADING, UNLOADING, ep_curve, phases  # noqa: E402
-from .paper import PAPER_BAUER  # noqa: E402
 from .runs import Run, RunFits  # noqa: E402
 from .structure import PairCorrelation  # noqa: E402
 
@@ -35,9 +34,11 @@ def save(fig: plt.Figure, out: Path, stem: str, caption: str, provenance: dict[s
     lines = [f"# {stem}", "", caption, "", "## Provenance", ""]
     for r in provenance.get("runs", []):
         lines.append(f"- {r['name']}: deck {r.get('deck') or '?'}, params {json.dumps(r.get('params', {}))}, "
-                     f"run commit {r.get('git_commit') or '?'}, LAMMPS {r.get('lammps_version') or '?'}")
-    lines.append(f"- made by {provenance.get('made_by')} at commit {provenance.get('analysis_commit') or '?'}")
-    extra = {k: v for k, v in provenance.items() if k not in ("runs", "made_by", "analysis_commit")}
+                     f"run commit {r.get('git_commit') or '?'}, LAMMPS {r.get('lammps_version') or '?'}, "
+                     f"command `{r.get('command') or '?'}`")
+    lines.append(f"- made by {provenance.get('made_by')} at commit {provenance.get('analysis_commit') or '?'}: "
+                 f"`{provenance.get('analysis_command') or '?'}`")
+    extra = {k: v for k, v in provenance.items() if k not in ("runs", "made_by", "analysis_commit", "analysis_command")}
     if extra:
         lines.append(f"- settings: {json.dumps(extra, sort_keys=True)}")
     cap.write_text("\n".join(lines) + "\n")
@@ -104,7 +105,9 @@ def bauer_branches(f: RunFits, out: Path, provenance: dict[str, Any], paper: boo
     ax.plot(c.p, c.e, ".", ms=2.5, color="0.55", label=f"{f.run.label} (E_k/E_p filter removed {c.n_removed_qs})")
     two = f.windows
     pp = np.geomspace(max(c.p.min(), 1e-3), c.p.max(), 300)
-    for x, color, tag in ((two.low, "C0", "low"), (two.high, "C3", "high")):
+    for x, color, tag in ((two.low, "C0", "low"), (two.high, "C3", "high")) if two else ():
+        if x.undetermined():   # drawn only where the run determines it
+            continue
         inside = (pp >= x.window[0]) & (pp <= x.window[1])
         ax.plot(pp, x.predict(pp), ":", color=color, lw=0.8)
         ax.plot(pp[inside], x.predict(pp[inside]), "-", color=color, lw=2, label=_legend(tag, x))
@@ -114,7 +117,7 @@ def bauer_branches(f: RunFits, out: Path, provenance: dict[str, Any], paper: boo
         ax.axvline(f.search.crossover, color="k", lw=0.8, ls="--", label=label)
     if paper:
         for i, ls in ((0, (0, (5, 3))), (1, (0, (1, 2)))):
-            args = [PAPER_BAUER[n][i] for n in ("e0", "hs", "ns")]
+            args = B.paper_branch(i)
             ax.plot(pp, B.bauer(pp, *args), color="0.2", lw=0.8, ls=ls,
                     label=f"seed paper {'low' if i == 0 else 'high'}: " + ", ".join(f"{a:g}" for a in args))
     ax.set_xscale("log")
@@ -124,7 +127,7 @@ def bauer_branches(f: RunFits, out: Path, provenance: dict[str, Any], paper: boo
     ax.grid(alpha=0.3, which="both")
     caption = ("Pore number against pressure (loading, quasi-static states) with Bauer fits "
                "e = e0 exp(-(p/h_s)^n_s) over two fixed windows (thick inside the window, dotted outside); "
-               "errors from a block bootstrap. Thin grey lines: the seed paper's two branches for comparison.")
+               "errors from a block bootstrap; a branch the run does not determine is not drawn. Thin grey lines: the seed paper's two branches for comparison.")
     return save(fig, out, stem, caption, provenance)
 
 

@@ -40,6 +40,7 @@ DEFAULT_ALIASES: dict[str, str] = {
 
 _PREFIXES = ("v_", "c_", "f_")
 _VERSION_RE = re.compile(r"^\s*(LAMMPS|LIGGGHTS)\s*\((.*)\)\s*$")
+_LOOP_RE = re.compile(r"^Loop time of ([-+.\deE]+) on (\d+) procs for (\d+) steps")
 
 
 @dataclass
@@ -80,6 +81,9 @@ class ThermoLog:
     warnings: list[tuple[int, str]] = field(default_factory=list)
     errors: list[tuple[int, str]] = field(default_factory=list)
     truncated_last_line: bool = False
+    loop_steps: int = 0          # steps integrated, summed over the 'Loop time' lines
+    loop_seconds: float = 0.0    # their wall time
+    procs: int = 0               # MPI ranks of the last 'Loop time' line
 
     @property
     def names(self) -> list[str]:
@@ -262,6 +266,10 @@ def read_log(path: str | os.PathLike[str], aliases: Mapping[str, str] | None = N
                 unsupported_style = "yaml"
             continue
         if stripped.startswith("Loop time of"):
+            m = _LOOP_RE.match(stripped)
+            if m:
+                log.loop_seconds += float(m.group(1))
+                log.procs, log.loop_steps = int(m.group(2)), log.loop_steps + int(m.group(3))
             close(True)
             continue
         if len(tokens) == len(raw_names):

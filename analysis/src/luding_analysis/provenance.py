@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import json
+import shlex
 import subprocess
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -97,6 +99,7 @@ def product_provenance(runs: list[tuple[str, Provenance]], extra: dict[str, Any]
     return {
         "made_by": f"luding-analysis {__version__}",
         "analysis_commit": analysis_commit(),
+        "analysis_command": shlex.join([Path(sys.argv[0]).name, *sys.argv[1:]]),
         "runs": [{"name": name, **prov.summary()} for name, prov in runs],
         **(extra or {}),
     }

@@ -65,6 +65,7 @@ class RunFits:
     settings: FitSettings
     windows: B.TwoBranch | None = None
     search: B.TwoBranch | None = None
+    low_joined: B.Fit | None = None     # offered where the run does not determine the low window's fit
     comparison: B.Comparison | None = None
     problems: list[str] = field(default_factory=list)
 
@@ -84,6 +85,7 @@ class RunFits:
             "e_data": {f"{p:g}": (None if math.isnan(v) else float(v)) for p, v in zip(FIXED_PRESSURES, self.e_data)},
             "two_windows": self.windows.as_dict() if self.windows else None,
             "crossover_search": self.search.as_dict() if self.search else None,
+            "low_joined": self.low_joined.as_dict() if self.low_joined else None,
             "comparison": self.comparison.as_dict() if self.comparison else None,
             "problems": self.problems,
         }
@@ -92,15 +94,27 @@ class RunFits:
 def fit_run(run: Run, settings: FitSettings | None = None) -> RunFits:
     """The seed's two fixed windows, the crossover search and the model comparison.
 
-    A failing fixed-window fit is an error (the seed's procedure must work); the
-    search and comparison, which are extras, only record their failure.
+    A window with too few points is an error (the seed's procedure must be possible);
+    a fit that does not converge, the search and the comparison only record their failure.
     """
     s = settings or FitSettings()
     curve = ep_curve(run.log, s.branch, s.quasistatic, s.ekep_max)
     if len(curve) == 0:
         raise AnalysisError(f"{run.files.log}: no {s.branch} points left ({curve.describe()})")
     out = RunFits(run, curve, s)
-    out.windows = B.fit_two_windows(curve.p, curve.e, s.windows, s.min_points, s.n_boot, s.seed)
+    try:
+        out.windows = B.fit_two_windows(curve.p, curve.e, s.windows, s.min_points, s.n_boot, s.seed)
+    except B.FitError as exc:   # a window without a Bauer optimum: the run does not determine it
+        out.problems.append(f"two fixed windows: {exc}")
+    w = out.windows
+    if w and w.low.undetermined() and not w.high.undetermined():
+        try:
+            out.low_joined = B.fit_joined(curve.p, curve.e, w.low.window, w.crossover,
+                                          float(w.high.predict([w.crossover])[0]), s.min_points)
+            if s.n_boot:
+                B.bootstrap(out.low_joined, curve.p, curve.e, s.n_boot, seed=s.seed + 3)
+        except AnalysisError as exc:
+            out.problems.append(f"low branch joined to the high one: {exc}")
     if s.auto_crossover:
         try:
             out.search = B.search_crossover(curve.p, curve.e, s.search_range, min_points=s.min_points,
@@ -120,6 +134,10 @@ def format_report(f: RunFits) -> str:
     lines = [f"run {f.run.name} ({f.run.label})", f"  log {f.run.files.log}", f"  {f.curve.describe()}"]
 
     def fit_line(tag: str, x: B.Fit) -> list[str]:
+        why = x.undetermined()
+        if why:
+            return [f"  {tag:<7} p in [{x.window[0]:g}, {x.window[1]:g}]: not determined by this run ({why});"
+                    f" read e at the fixed pressures instead"]
         par = "  ".join(f"{n} = {v:.4g} ± {err:.2g}" for n, v, err in zip(x.names, x.params, x.stderr))
         naive = ", ".join(f"{err:.2g}" for err in x.stderr_naive)
         out = [f"  {tag:<7} p in [{x.window[0]:g}, {x.window[1]:g}], n = {x.n}: {par}",
@@ -133,6 +151,10 @@ def format_report(f: RunFits) -> str:
     if f.windows:
         lines.append("  two fixed windows (the seed's procedure):")
         lines += fit_line("low", f.windows.low) + fit_line("high", f.windows.high)
+    if f.low_joined:
+        lines.append(f"  low branch with e0 held so that it meets the high branch at p = {f.windows.crossover:.4g}"
+                     f" (e = {f.low_joined.joined[1]:.4f}):")
+        lines += fit_line("joined", f.low_joined)
     if f.search:
         err = f.search.crossover_err
         lines.append(f"  crossover search over [{f.settings.search_range[0]:g}, {f.settings.search_range[1]:g}]: "

@@ -11,6 +11,7 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 
 from . import bauer as B
+from .errors import AnalysisError
 from .paper import FIXED_PRESSURES, PAPER_BAUER
 from .runs import RunFits
 
@@ -28,6 +29,8 @@ def _fit_row(f: RunFits, tag: str, x: B.Fit, crossover: float | None) -> dict[st
         else:
             row[name] = row[f"{name}_err"] = row[f"{name}_err_naive"] = None
     row["corr_e0_ns"] = x.corr[0, 2] if x.model == "bauer" else None
+    row["determined"] = x.undetermined() is None
+    row["undetermined_reason"] = x.undetermined()
     row["rms"] = x.rms
     row["n_eff"] = x.n_eff
     for col, v in zip(E_COLS, x.e_fixed):
@@ -46,6 +49,8 @@ def results_rows(fits: Iterable[RunFits]) -> list[dict[str, Any]]:
         if f.windows:
             rows.append(_fit_row(f, "window low", f.windows.low, f.windows.crossover))
             rows.append(_fit_row(f, "window high", f.windows.high, f.windows.crossover))
+        if f.low_joined:
+            rows.append(_fit_row(f, "window low, e0 joined", f.low_joined, f.windows.crossover))
         if f.search:
             rows.append(_fit_row(f, "search low", f.search.low, f.search.crossover))
             rows.append(_fit_row(f, "search high", f.search.high, f.search.crossover))
@@ -81,6 +86,16 @@ def write_csv(rows: Sequence[dict[str, Any]], path: Path) -> Path:
     return path
 
 
+def read_csv(path: Path) -> dict[str, np.ndarray]:
+    """Columns of a numeric CSV file written by write_csv (e_p_loading.csv, p_nu.csv, peers' curves)."""
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        raise AnalysisError(f"{path} is empty")
+    data = np.array([[float(v) if v else math.nan for v in r] for r in rows[1:]], dtype=float).reshape(-1, len(rows[0]))
+    return {name: data[:, j] for j, name in enumerate(rows[0])}
+
+
 def markdown(rows: Sequence[dict[str, Any]], columns: Sequence[str]) -> str:
     out = ["| " + " | ".join(columns) + " |", "|" + "|".join("---" for _ in columns) + "|"]
     for r in rows:
@@ -89,19 +104,20 @@ def markdown(rows: Sequence[dict[str, Any]], columns: Sequence[str]) -> str:
 
 
 def with_errors(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Rows with 'value ± error' strings for the Markdown table."""
+    """Rows with 'value ± error' strings for the Markdown table ('n.d.' where the run does not
+    determine the fit)."""
     out = []
     for r in rows:
         r2 = dict(r)
         for name in ("e0", "hs", "ns", "e_ref", "beta"):
             if r.get(name) is not None:
-                r2[name] = f"{r[name]:.4g} ± {r[f'{name}_err']:.2g}"
+                r2[name] = f"{r[name]:.4g} ± {r[f'{name}_err']:.2g}" if r.get("determined", True) else "n.d."
         out.append(r2)
     return out
 
 
 MD_COLUMNS = ["run", "label", "fit", "p_lo", "p_hi", "n", "e0", "hs", "ns", "corr_e0_ns", "rms", "n_eff",
-              "crossover"] + E_COLS
+              "crossover"] + E_COLS + ["undetermined_reason"]
 
 
 def write_results(fits: Sequence[RunFits], out: Path, provenance: dict[str, Any], stem: str = "results") -> list[Path]:
@@ -111,20 +127,12 @@ def write_results(fits: Sequence[RunFits], out: Path, provenance: dict[str, Any]
     csv_path = write_csv(rows, out / f"{stem}.csv")
     md = (f"# Fitted parameters\n\nErrors: block bootstrap where done, else curve_fit's covariance "
           f"(too small for correlated thermo lines). e(p) columns: e of each fit at fixed pressures; the "
-          f"'data' row reads e off the curve itself.\n\n" + markdown(with_errors(rows), MD_COLUMNS)
+          f"'data' row reads e off the curve itself; n.d.: not determined by this run (the reason in the "
+          f"last column).\n\n" + markdown(with_errors(rows), MD_COLUMNS)
           + f"\n<!-- provenance: {json.dumps(provenance)} -->\n")
     md_path = out / f"{stem}.md"
     md_path.write_text(md)
     return [csv_path, md_path]
-
-
-def paper_crossing() -> float:
-    """Pressure where the seed's two Bauer branches meet (about 320)."""
-    from scipy.optimize import brentq
-
-    low = [PAPER_BAUER[n][0] for n in ("e0", "hs", "ns")]
-    high = [PAPER_BAUER[n][1] for n in ("e0", "hs", "ns")]
-    return float(brentq(lambda x: B.bauer(x, *low) - B.bauer(x, *high), 200.0, 500.0))
 
 
 def paper_rows(f: RunFits) -> list[dict[str, Any]]:
@@ -134,16 +142,15 @@ def paper_rows(f: RunFits) -> list[dict[str, Any]]:
     for name in ("e0", "hs", "ns"):
         row: dict[str, Any] = {"quantity": name, "paper low": PAPER_BAUER[name][0], "paper high": PAPER_BAUER[name][1]}
         for tag, x in (("low", two.low if two else None), ("high", two.high if two else None)):
-            if x is not None:
+            if x is not None and x.undetermined():
+                row[f"run {tag}"] = "n.d."
+            elif x is not None:
                 v, err = x.param(name)
                 row[f"run {tag}"], row[f"run {tag} err"] = v, err
                 row[f"{tag} diff/err"] = (v - PAPER_BAUER[name][0 if tag == "low" else 1]) / err if err else None
         rows.append(row)
     p = np.array(FIXED_PRESSURES)
-    pl = B.bauer(p, *(PAPER_BAUER[n][0] for n in ("e0", "hs", "ns")))
-    ph = B.bauer(p, *(PAPER_BAUER[n][1] for n in ("e0", "hs", "ns")))
-    # the paper's composite: low branch below the meeting point of its branches (about p = 320)
-    paper_e = np.where(p <= paper_crossing(), pl, ph)
+    pl, ph, paper_e = B.bauer(p, *B.paper_branch(0)), B.bauer(p, *B.paper_branch(1)), B.paper_curve(p)
     for i, pr in enumerate(FIXED_PRESSURES):
         rows.append({"quantity": f"e({pr:g})", "paper low": pl[i], "paper high": ph[i], "paper": paper_e[i],
                      "run data": f.e_data[i], "run fit": two.e_fixed[i] if two else None,
