@@ -839,7 +839,43 @@ def run_all(rs: list[Spec], jobs: int, force: bool = False, progress_every: floa
 
 # ------------------------------------------------------------------ --check
 
-def check(r: Spec, numax: float, tol: float, workdir: Path | None = None) -> int:
+def window_means(nu, p, phase, edges) -> list[float]:
+    """Mean p of the loading lines in each nu window [edges[k], edges[k+1]) (NaN with < 3 lines)."""
+    import numpy as np
+    load = np.asarray(phase) == 1
+    out = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        m = load & (nu >= a) & (nu < b)
+        out.append(float(np.mean(p[m])) if m.sum() >= 3 else float("nan"))
+    return out
+
+
+def scatter_tolerance(r: Spec, edges) -> tuple[float, str]:
+    """1.5 times the largest relative difference of windowed p(nu) between r's committed result
+    and those of the same knobs with another seed or number of ranks (what chaos alone moves)."""
+    import numpy as np
+    base = {k: v for k, v in r.k.items() if k != "seed"}
+    siblings = []
+    for rj in RESULTS.glob("*/run.json"):
+        key = json.loads(rj.read_text())["key"]
+        knobs = {**DEFAULTS, **key.get("knobs", {})}
+        if rj.parent != result_dir(r) and {k: v for k, v in knobs.items() if k != "seed"} == base:
+            siblings.append(rj.parent)
+    if not siblings:
+        return 0.1, "no committed result with other seeds or ranks to measure the scatter: 0.1"
+
+    def means(d: Path) -> np.ndarray:
+        c = read_csv(d / "p_nu.csv")
+        return np.array(window_means(c["nu"], c["p"], c["phase"], edges))
+
+    ref = means(result_dir(r))
+    dev = [np.abs(means(d) / ref - 1)[ref > 1] for d in siblings]
+    worst = max((float(np.nanmax(x)) for x in dev if np.isfinite(x).any()), default=0.1)
+    return 1.5 * worst, (f"1.5 x the largest windowed difference ({worst:.3g}) to {len(siblings)} committed "
+                         f"result(s) with other seeds or ranks ({', '.join(d.name for d in sorted(siblings))})")
+
+
+def check(r: Spec, numax: float, tol: float | None, workdir: Path | None = None) -> int:
     """Rerun r up to nu = numax (same knobs and seed) and compare nu(step), and p(nu) where the
     packing is loaded, with the committed results/<id>/p_nu.csv."""
     import numpy as np
@@ -876,32 +912,35 @@ def check(r: Spec, numax: float, tol: float, workdir: Path | None = None) -> int
     print(f"[check] nu at {int(grow.sum())} common steps: max relative difference {dnu:.2g}")
     same = np.isclose(p_ref[ia], pn[ib], rtol=1e-8, atol=1e-12)
     first = int(np.argmin(same)) if not same.all() else len(same)
-    print(f"[check] p identical (to 1e-8) on the first {first} of {len(same)} common lines"
-          + ("" if first == len(same) else f" (first difference at step {int(common[first])}, nu = {nu[ib][first]:.4f})"))
+    if first == len(same):
+        print(f"[check] p identical (to 1e-8) on all {len(same)} common lines")
+    else:
+        print(f"[check] p differs from step {int(common[first])} on (nu = {nu[ib][first]:.4f}); equal (to 1e-8) "
+              f"on the first {first} of {len(same)} common lines")
     if not (grow.sum() > 10 and dnu < 1e-6):
         ok = False
     # 2. p(nu) on loading, where the rerun is loaded: windowed means (chaotic details differ
     #    with summation order, so compare windows, as the deck tests do)
-    load_ref = ph_ref == 1
-    load = ph == 1
-    lo = max(0.3, float(nu[load].min()) if load.any() else 1.0)
+    lo = max(0.3, float(nu[ph == 1].min()) if (ph == 1).any() else 1.0)
     edges = np.linspace(lo, numax, 6)
-    worst = 0.0
-    for a, b in zip(edges[:-1], edges[1:]):
-        mr = load_ref & (nu_ref >= a) & (nu_ref < b)
-        mc = load & (nu >= a) & (nu < b)
-        if mr.sum() < 3 or mc.sum() < 3:
-            continue
-        pr, pc = p_ref[mr].mean(), pn[mc].mean()
-        if abs(pr) < 1e-3 and abs(pc) < 1e-3:
-            continue  # gas: no load to compare
+    if tol is None:
+        tol, how = scatter_tolerance(r, edges)
+        print(f"[check] tolerance {tol:.3g}: {how}")
+    worst, compared = 0.0, 0
+    for (a, b), pr, pc in zip(zip(edges[:-1], edges[1:]), window_means(nu_ref, p_ref, ph_ref, edges),
+                              window_means(nu, pn, ph, edges)):
+        if not (pr == pr and pc == pc) or (abs(pr) < 1e-3 and abs(pc) < 1e-3):
+            continue  # too few lines, or gas: no load to compare
         rel = abs(pc / pr - 1) if pr else float("inf")
-        worst = max(worst, rel if pr > 1 else 0.0)
+        if pr > 1:
+            worst, compared = max(worst, rel), compared + 1
         print(f"[check] nu in [{a:.3f}, {b:.3f}): p committed {pr:.4g}, rerun {pc:.4g}, rel diff {rel:.2g}")
     print(f"[check] worst relative p difference (windows with p > 1): {worst:.2g} (tolerance {tol:g});"
           f" wall {time.time() - t0:.0f} s")
-    if worst > tol:
+    if worst > tol or not compared:
         ok = False
+    if not compared:
+        print(f"[check] no window up to nu = {numax} carries load (p > 1): nothing compared; raise --check-numax")
     print(f"[check] {r.id}: {'OK' if ok else 'DIFFERS'}")
     return 0 if ok else 1
 
@@ -1069,7 +1108,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--list", action="store_true", help="list the runs of the targets (default all) and their state")
     ap.add_argument("--check", metavar="RUN", help="rerun a prefix of RUN and compare with results/RUN")
     ap.add_argument("--check-numax", type=float, default=0.55, help="nu up to which --check reruns (default 0.55)")
-    ap.add_argument("--check-tol", type=float, default=0.25, help="largest relative difference of windowed p")
+    ap.add_argument("--check-tol", type=float, help="largest relative difference of windowed p (default: 1.5 x "
+                    "the scatter between the committed result and those with other seeds or ranks)")
     ap.add_argument("--slurm", metavar="FILE", help="write an sbatch --array script for the targets")
     ap.add_argument("--time", default="24:00:00", help="Slurm time limit per task")
     ap.add_argument("--launcher", default="srun", help="MPI launcher inside the Slurm script (srun or mpirun)")

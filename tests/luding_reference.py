@@ -36,17 +36,21 @@ class Model:
     # the Coulomb limit takes the net normal force max(0, f_n) (pair_style luding
     # coulomb net) instead of max(0, f_n + kc delta) (the page)
     coulomb_net: bool = False
+    # constant pull-off force while in contact (pair_coeff ... pulloff f0; Table 2: none)
+    f0: float = 0.0
 
     def pair_style(self) -> str:
         return ("pair_style luding" + (" spring_update before" if self.spring_first else "")
                 + (" coulomb net" if self.coulomb_net else ""))
 
-    def pair_coeff(self) -> str:
+    def pair_coeff(self, types: str = "* *") -> str:
         words = ["normal", self.k1, self.k2, self.kc, self.phi_f, self.gamma_n]
+        if self.f0:
+            words += ["pulloff", self.f0]
         for name, mode in (("tangential", self.slide), ("rolling", self.roll), ("twisting", self.twist)):
             if mode is not None:
                 words += [name, mode.k, mode.gamma, mode.mu_s, mode.mu_d]
-        return "pair_coeff * * " + " ".join(str(w) for w in words)
+        return f"pair_coeff {types} " + " ".join(str(w) for w in words)
 
 
 @dataclass
@@ -119,11 +123,12 @@ def contact(m: Model, c: Contact, xi_pos, xj_pos, vi, vj, wi, wj, ai, aj, dt) ->
     f_hys, k2 = normal_force(m, delta, a12, c)
     energy = f_hys**2 / (2 * k2)
     v_n = -np.dot(np.asarray(vi) - np.asarray(vj), n)
-    f_n = f_hys + m.gamma_n * v_n
+    # the pull-off force attracts; like adhesion it does not reduce friction in the page's reading
+    f_n = f_hys + m.gamma_n * v_n - m.f0
     force = f_n * n
     torque_i = np.zeros(3)
     torque_j = np.zeros(3)
-    f_coulomb = max(0.0, f_n if m.coulomb_net else f_n + m.kc * delta)
+    f_coulomb = max(0.0, f_n if m.coulomb_net else f_n + m.kc * delta + m.f0)
     api, apj = ai - delta / 2, aj - delta / 2
     apij = 2 * api * apj / (api + apj)
     wi, wj = np.asarray(wi), np.asarray(wj)
@@ -153,6 +158,16 @@ def contact(m: Model, c: Contact, xi_pos, xj_pos, vi, vj, wi, wj, ai, aj, dt) ->
         torque_j -= apij * f_o
         energy += 0.5 * m.twist.k * np.dot(c.xi_o, c.xi_o)
     return Result(force, torque_i, torque_j, f_hys, f_n, sliding, energy)
+
+
+def mixed(a: Model, b: Model) -> Model:
+    """Coefficients of an unlike pair given only its like pairs: the geometric mean of each."""
+    g = lambda x, y: float(np.sqrt(x * y))  # noqa: E731
+    mode = lambda x, y: None if x is None else Mode(g(x.k, y.k), g(x.gamma, y.gamma), g(x.mu_s, y.mu_s),  # noqa: E731
+                                                     g(x.mu_d, y.mu_d))
+    return Model(g(a.k1, b.k1), g(a.k2, b.k2), g(a.kc, b.kc), g(a.phi_f, b.phi_f), g(a.gamma_n, b.gamma_n),
+                 mode(a.slide, b.slide), mode(a.roll, b.roll), mode(a.twist, b.twist), a.spring_first,
+                 a.coulomb_net, g(a.f0, b.f0))
 
 
 def restitution_and_duration(k: float, gamma: float, m12: float) -> tuple[float, float]:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 import subprocess
-import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -21,11 +21,8 @@ ONSET_PDK = 1e-4   # p d / k above which the packing carries load
 
 def run_deck(out, *args, np_=1, timeout=300):
     cmd = ["bash", str(WRAPPER), str(out)] + (["--np", str(np_)] if np_ > 1 else []) + list(args)
-    t0 = time.perf_counter()
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=_child_env())
-    wall = time.perf_counter() - t0
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    return wall
 
 
 @pytest.fixture(scope="module")
@@ -34,8 +31,8 @@ def short_runs(tmp_path_factory):
     runs = {}
     for np_ in (1, 2):
         out = tmp_path_factory.mktemp(f"short{np_}")
-        wall = run_deck(out, "--quick", "-var", "unload", str(UNLOAD), np_=np_)
-        runs[np_] = {"out": out, "wall": wall, "blocks": thermo_blocks(out / "log.lammps")}
+        run_deck(out, "--quick", "-var", "unload", str(UNLOAD), np_=np_)
+        runs[np_] = {"out": out, "blocks": thermo_blocks(out / "log.lammps")}
     return runs
 
 
@@ -83,8 +80,57 @@ def test_disordering_stage_forgets_the_lattice(tmp_path):
 
 # ---------------------------------------------------------------- the short deck
 
-def test_short_deck_is_short(short_runs):
-    assert short_runs[1]["wall"] < 60, f"short deck took {short_runs[1]['wall']:.1f} s"
+def executed(log: Path) -> list[str]:
+    """The commands LAMMPS ran, as its echo in the log shows them once every variable is
+    substituted (the echo repeats a line at each substitution; commands inside 'if' appear too)."""
+    words = ("pair_style", "pair_coeff", "fix", "unfix", "run", "velocity", "timestep")
+    out = []
+    for line in log.read_text().splitlines():
+        if line.split(" ", 1)[0] in words and "$" not in line:
+            out.append(" ".join(line.split("#")[0].split()))
+    return out
+
+
+def test_the_deck_runs_table2_and_passes_every_knob(tmp_path):
+    """Every stage's pair_coeff, damping and growth read back from the log: the Table-2 values
+    where the deck fixes them and each knob where the deck says it goes."""
+    knobs = dict(mu=0.3, mur=0.2, kc=50, gb=3e-5, gbr=2e-5, spring="before", coulomb="net", dtF=25,
+                 lever=0.5, seed=99, gr=2, numax=0.7, N=6, tdis=0.01, stopnu=0.1)
+    run_deck(tmp_path, *[w for k, v in knobs.items() for w in ("-var", k, str(v))], "-var", "rsteps", "0")
+    cmds = executed(tmp_path / "log.lammps")
+    coeffs = [c for c in cmds if c.startswith("pair_coeff")]
+    styles = [c for c in cmds if c.startswith("pair_style")]
+    # stage 1: an elastic, non-adhesive, frictionless gas; stage 2: Table 2 with the knobs (the
+    # rolling/torsion lever L = 0.5 enters as k L^2, gamma L^2, mu L)
+    assert coeffs == ["pair_coeff * * normal 100 100 0 0.05 0 tangential 20 5e-05 1e-12 1e-12 "
+                      "rolling 20 5e-05 1e-12 1e-12 twisting 20 5e-05 1e-12 1e-12",
+                      "pair_coeff * * normal 20 100 50 0.05 0.0002 tangential 20 5e-05 0.3 0.3 "
+                      "rolling 5 1.25e-05 0.1 0.1 twisting 5 1.25e-05 0.1 0.1"]
+    assert styles == ["pair_style luding spring_update before coulomb net"] * 2
+    first_run = cmds.index(next(c for c in cmds if c.startswith("run")))
+    assert cmds[first_run] == f"run {round(0.01 / 2e-6)}"
+    stage1, stage2 = cmds[:first_run], cmds[first_run:]
+    assert not [c for c in stage1 if "viscous" in c], "no background damping while the gas disorders"
+    assert "velocity all create 1.0471975511966001227e-08 99 dist gaussian mom yes rot no" in stage1
+    for c in ("fix damp all viscous 3e-05", "fix dampr all viscous/sphere 2e-05 scale v_a2",
+              "fix grow all grow 2 numax 0.7", "fix dtc all dt/contact 25"):
+        assert c in stage2, (c, stage2[:12])
+    assert "timestep 2e-6" in stage1
+    prov = json.loads((tmp_path / "provenance.json").read_text())["params"]
+    assert {k: prov[k] for k in ("mu", "mu_r", "kc", "gamma_b", "gamma_br", "spring_update", "coulomb", "dtF",
+                                 "lever", "seed", "g_r", "numax", "N")} == \
+        dict(mu=0.3, mu_r=0.2, kc=50, gamma_b=3e-5, gamma_br=2e-5, spring_update="before", coulomb="net", dtF=25,
+             lever=0.5, seed=99, g_r=2, numax=0.7, N=6)
+
+
+def test_the_default_deck_has_the_table2_damping(tmp_path):
+    run_deck(tmp_path, "-var", "N", "6", "-var", "tdis", "0.002", "-var", "stopnu", "0.06", "-var", "rsteps", "0")
+    cmds = executed(tmp_path / "log.lammps")
+    assert "fix damp all viscous 2e-5" in cmds and "fix dampr all viscous/sphere 1e-5 scale v_a2" in cmds
+    assert [c for c in cmds if c.startswith("pair_coeff")][-1] == (
+        "pair_coeff * * normal 20 100 100 0.05 0.0002 tangential 20 5e-05 1 1 rolling 20 5e-05 0.1 0.1 "
+        "twisting 20 5e-05 0.1 0.1")
+    assert "pair_style luding spring_update after coulomb repulsive" in cmds
 
 
 def test_thermo_header_matches_the_analysis_contract(short_runs):

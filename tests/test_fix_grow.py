@@ -176,6 +176,11 @@ def test_restart_after_numax_stays_stopped(tmp_path):
     lmp.command(f"fix g all grow 0.5 numax {numax!r}")
     lmp.command("run 4000")
     assert vec(lmp, "g", 3) == 0.0
+    # a second fix shrinks the packing below numax: only the saved state keeps g from growing back
+    lmp.command(f"fix s all grow -0.5 numin {0.99 * numax!r}")
+    lmp.command("run 200")
+    lmp.command("unfix s")
+    assert nu_of(lmp) == pytest.approx(0.99 * numax, rel=1e-9)
     before = atoms(lmp)
     lmp.command(f"write_restart {restart}")
     lmp.close()
@@ -187,6 +192,7 @@ def test_restart_after_numax_stays_stopped(tmp_path):
     lmp.command("run 500")
     assert vec(lmp, "g", 3) == 0.0
     assert relerr(atoms(lmp)["radius"], before["radius"]) < 1e-15
+    assert nu_of(lmp) == pytest.approx(0.99 * numax, rel=1e-9)
     lmp.close()
 
 
@@ -261,6 +267,59 @@ def test_no_contact_missed_with_lazy_neighbor_lists(tmp_path, np_):
     # the scene must really form new contacts, and the fix must not just rebuild every step
     assert counts[-1][1] > 100 and counts[0][1] < counts[-1][1] / 5
     assert 5 < builds < 1000
+
+
+# Two spheres head-on, not in the list at the build (gap 1.5 skins), the list never rebuilt but
+# when fix grow asks (check no, every 1e8): each step's overlap from the positions against the
+# pair's force (elastic law: a force exactly when they overlap).  Motion-led (each at 0.3, three
+# times the deck's disordering rms) and growth-led (g_r = 100); with numax sizing the cutoff, and
+# without, where a larger sphere of type 2 sets it.  With the rule relaxed from skin/2 to skin (or
+# further) the contact is first seen steps after it began.
+HEADON = """
+units lj
+atom_style sphere 1
+atom_modify map array
+boundary p p p
+comm_modify vel yes
+region box block 0 0.01 0 0.01 0 0.01 units box
+create_box 2 box
+create_atoms 1 single $(0.005-5e-4-1.5e-4) 0.005 0.005 units box
+create_atoms 1 single $(0.005+5e-4+1.5e-4) 0.005 0.005 units box
+create_atoms 2 single 0.001 0.001 0.001 units box
+set type 1 diameter 1e-3 density 2000
+set type 2 diameter {d2} density 2000
+group g1 type 1
+{pair}
+neighbor 2e-4 bin
+neigh_modify delay 0 every 100000000 check no
+timestep 2e-6
+set atom 1 vx {v}
+set atom 2 vx -{v}
+fix nve g1 nve/sphere
+fix g g1 grow {gr} {numax}
+variable rad atom radius
+compute rmax g1 reduce max v_rad
+variable delta equal 2*c_rmax-(x[2]-x[1])
+fix out all print 1 "HEADON $(step) $(v_delta:%.17g) $(fx[1]:%.17g)" screen no file headon.txt
+run 3000
+"""
+
+
+@pytest.mark.parametrize("np_", [1, 2])
+@pytest.mark.parametrize("numax, d2", [("numax 0.0066", 1e-3), ("", 4e-3)], ids=["numax", "no-numax"])
+@pytest.mark.parametrize("v, gr", [(0.3, 2), (0.05, 100)], ids=["motion", "growth"])
+def test_a_head_on_contact_is_seen_on_the_step_it_starts(tmp_path, np_, numax, d2, v, gr):
+    proc = run_lmp(HEADON.format(pair=ELASTIC, d2=d2, v=v, gr=gr, numax=numax), tmp_path, np=np_)
+    rows = np.array([[float(x) for x in line.split()[1:]] for line in
+                     (tmp_path / "headon.txt").read_text().splitlines() if line.startswith("HEADON")])
+    step, delta, fx = rows.T
+    touching = delta > 0
+    assert touching.sum() > 20, "the spheres never met: the scene tests nothing"
+    # the overlap starts on the very step the pair first pushes, and never without it
+    assert step[np.argmax(touching)] == step[np.argmax(fx != 0)]
+    assert np.all(fx[touching] < 0), f"contact missed at steps {step[touching & (fx >= 0)][:5]}"
+    builds = int(proc.stdout.split("Neighbor list builds =")[1].split()[0])
+    assert 3 <= builds < 100   # rebuilt on demand, not every step
 
 
 # ---------------------------------------------------------------- ghosts under MPI

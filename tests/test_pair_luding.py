@@ -11,7 +11,7 @@ import pytest
 
 from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR, LMP_TYPE_VECTOR
 from lammps_helpers import new_lammps, run_lmp
-from luding_reference import Contact, Mode, Model, contact, restitution_and_duration
+from luding_reference import Contact, Mode, Model, contact, mixed, restitution_and_duration
 
 RHO = 2000.0
 BOX = 0.02  # the periodic box of two_spheres()
@@ -228,6 +228,58 @@ def test_all_modes_against_reference(spring_first, coulomb_net):
     assert worst < 1e-9
     slipped = {k for _, r, _ in records for k, v in r.sliding.items() if v}
     assert {"slide", "roll", "twist"} <= slipped, slipped
+
+
+# Every coefficient of type 1 differs from type 2's; the 1-2 contact takes the geometric mean of
+# each (written independently in luding_reference.mixed), through loading, shear and spin, and a
+# retreat that reaches the adhesive branch while the springs slip; with a pull-off force f0.
+LIKE_1 = Model(20, 100, 100, 0.05, 2e-4, Mode(20, 5e-5, 1.0, 0.8), Mode(20, 5e-5, 0.1, 0.08),
+               Mode(20, 5e-5, 0.1, 0.08), f0=2e-4)
+LIKE_2 = Model(40, 160, 50, 0.02, 1e-4, Mode(10, 1e-4, 0.5, 0.4), Mode(30, 8e-5, 0.2, 0.15),
+               Mode(15, 8e-5, 0.05, 0.04), f0=5e-5)
+
+
+@pytest.mark.parametrize("coulomb_net", [False, True])
+def test_unlike_types_mix_every_coefficient(coulomb_net):
+    a1, a2, dt, steps = 5e-4, 6e-4, 2e-6, 200
+    like = [dataclasses.replace(m, coulomb_net=coulomb_net) for m in (LIKE_1, LIKE_2)]
+    model = mixed(*like)
+    a12 = a1 * a2 / (a1 + a2)
+    dstar = model.k2 / (model.k2 - model.k1) * model.phi_f * 2 * a12
+    pair = "\n".join([model.pair_style(), like[0].pair_coeff("1 1"), like[1].pair_coeff("2 2")])
+    lmp = two_spheres(model, a1, a2, a1 + a2, dt, pair=pair)
+    x2 = a1 + a2 - 0.7 * dstar
+    segments = [
+        move(f"linear {-0.7 * dstar / (steps * dt)} 0 0", first=True),
+        move("linear 0 3e-3 1e-3") + ["fix spin one move rotate 0 0 0 0.3 0.5 1 2e-2"],
+        # back out to 0.05 delta* while shearing: below k2 delta0 / (k2 + kc) the adhesive branch holds
+        move(f"linear {0.65 * dstar / (steps * dt)} -2e-3 0") + ["unfix spin"],
+    ]
+    worst, records = replay(model, lmp, steps, a1, a2, dt, segments)
+    lmp.close()
+    assert worst < 1e-9
+    deltas = np.array([a1 + a2 - r for r, _, _ in records])
+    adhesive = [abs(res.f_hys + model.kc * d) < 1e-12 * model.kc * d for d, (_, res, _) in zip(deltas, records)]
+    assert sum(adhesive) > 10, "the retreat never reached the adhesive branch"
+    slipped = {k for _, res, _ in records for k, v in res.sliding.items() if v}
+    assert {"slide", "roll", "twist"} <= slipped, slipped
+    # the mean of unlike coefficients is geometric: a wrong rule (arithmetic, or type 1's) is far off
+    assert model.kc == pytest.approx(math.sqrt(100 * 50)) and model.f0 == pytest.approx(1e-4)
+
+
+def test_pulloff_force_against_the_reference_in_both_readings():
+    """f0 attracts (f_n = f_hys + gamma v - f0) and, like adhesion, does not reduce friction in the
+    default reading: sliding under a pull-off force against the reference, both readings."""
+    for coulomb_net in (False, True):
+        a, dt, steps = 5e-4, 2e-6, 150
+        model = dataclasses.replace(TABLE2, f0=3e-4, coulomb_net=coulomb_net, slide=Mode(20, 5e-5, 0.1, 0.1))
+        dstar = 100 / 80 * 0.05 * 2 * (a / 2)
+        lmp = two_spheres(model, a, a, 2 * a, dt)
+        segments = [move(f"linear {-0.3 * dstar / (steps * dt)} 0 0", first=True), move("linear 0 5e-2 0")]
+        worst, records = replay(model, lmp, steps, a, a, dt, segments)
+        lmp.close()
+        assert worst < 1e-9
+        assert any(res.sliding.get("slide") for _, res, _ in records)
 
 
 # ----------------------------------------------------------------- objectivity

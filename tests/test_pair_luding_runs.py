@@ -196,6 +196,7 @@ BAD = [
     ({"coeff": "normal 20 100 100 0.05 2e-4 twisting 20 -1 0.1 0.1"}, "twisting viscosity must be >= 0, got -1"),
     ({"coeff": "normal 20 100 100 0.05 2e-4 tangential 20 5e-5 -1 -1"}, "tangential coefficients must be >= 0"),
     ({"coeff": "normal 20 100 100 0.05 2e-4 tangential 20 5e-5 0.5 1"}, "tangential dynamic coefficient 1 exceeds the static one 0.5"),
+    ({"coeff": "normal 20 100 100 0.05 2e-4 pulloff -1e-4"}, "pulloff f0 must be >= 0, got -0.0001"),
     ({"coeff": "normal 20 100 100 0.05 2e-4 cutoff -1"}, "cutoff must be > 0, got -1"),
     ({"coeff": "normal 20 100 100 0.05 2e-4 cutoff"}, "block 'cutoff' needs 1 numbers"),
     ({"style_args": "0.1"}, "Illegal pair_style luding command: unexpected argument 0.1"),

@@ -109,7 +109,7 @@ def test_check_reproduces_the_committed_curve_and_catches_a_changed_one(main_job
     (results / MAIN[0] / "p_nu.csv").write_text(ref.read_text())
     p = repro(tmp_path, "--check", MAIN[0], "--check-numax", "0.45")
     assert p.returncode == 0, p.stdout + p.stderr
-    assert "OK" in p.stdout and "p identical" in p.stdout
+    assert "OK" in p.stdout and "p identical (to 1e-8) on all" in p.stdout
 
     # a committed curve with 40 % more pressure above nu = 0.35 is not reproduced
     lines = ref.read_text().splitlines()
@@ -123,7 +123,25 @@ def test_check_reproduces_the_committed_curve_and_catches_a_changed_one(main_job
         bad.append(",".join(v))
     (results / MAIN[0] / "p_nu.csv").write_text("\n".join(bad) + "\n")
     p = repro(tmp_path, "--check", MAIN[0], "--check-numax", "0.45")
-    assert p.returncode == 1 and "DIFFERS" in p.stdout
+    assert p.returncode == 1 and "DIFFERS" in p.stdout and "p identical" not in p.stdout
+
+
+def test_check_reruns_the_committed_default_case_within_its_measured_scatter(tmp_path):
+    """make run's case (committed with two more seeds and on 2 ranks) rerun to nu = 0.7 against its
+    committed curve: the tolerance is 1.5 x the windowed p(nu) scatter of those siblings."""
+    rid = R.studies()["default"][0].id
+    env = _child_env()
+    env.update(LUDING_RUNS=str(tmp_path / "runs"))   # the committed results/ are the reference
+    p = subprocess.run([PY, str(ROOT / "inputs" / "reproduce.py"), "--check", rid, "--check-numax", "0.7"],
+                       cwd=ROOT, capture_output=True, text=True, timeout=600, env=env)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    tol = re.search(r"\[check\] tolerance ([\d.e-]+): 1.5 x the largest windowed difference .* to 3 committed", p.stdout)
+    assert tol and 0.01 < float(tol.group(1)) < 0.25, p.stdout
+    assert len(re.findall(r"\[check\] nu in .* p committed ([\d.e+]+)", p.stdout)) >= 2
+    # 'identical' is said only when every common line is
+    same = re.search(r"p identical \(to 1e-8\) on all (\d+) common lines", p.stdout)
+    assert same or re.search(r"p differs from step \d+", p.stdout)
+    assert "OK" in p.stdout
 
 
 def test_a_killed_run_resumes_from_its_last_restart_file(tmp_path):
