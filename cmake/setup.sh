@@ -171,7 +171,7 @@ build_plugin() {
     say "configuring the plugin in $bld"
     rm -rf "$bld"
     cmake -S "$ROOT/plugin" -B "$bld" -DCMAKE_BUILD_TYPE=Release -DLAMMPS_SOURCE_DIR="$LAMMPS_SRC" \
-      -DLAMMPS_BINARY="$LMP" -DLUDING_PYTHON="$PYTHON" "${launcher[@]}" >"$BUILD_DIR/plugin-configure.log" 2>&1 ||
+      -DLUDING_TESTS=on -DLAMMPS_BINARY="$LMP" -DLUDING_PYTHON="$PYTHON" "${launcher[@]}" >"$BUILD_DIR/plugin-configure.log" 2>&1 ||
       die "plugin configuration failed, see $BUILD_DIR/plugin-configure.log"
   fi
   say "building the plugin"

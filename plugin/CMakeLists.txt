@@ -45,10 +45,16 @@ endif()
 
 install(TARGETS ludingplugin LIBRARY DESTINATION lib/lammps/plugins)
 
-# Tests (CTest) need a LAMMPS executable built with the PLUGIN package.
+# Tests (CTest, with -DLUDING_TESTS=on as the project's set-up configures them) need a LAMMPS
+# executable built with the PLUGIN package; asked for without one, configuring stops.
+option(LUDING_TESTS "build the CTest tests (needs LAMMPS_BINARY)" OFF)
 set(LAMMPS_BINARY "" CACHE FILEPATH "lmp executable used by the tests")
 set(LUDING_PYTHON "" CACHE FILEPATH "Python with LAMMPS' module, used by the tests")
-if(LAMMPS_BINARY)
+if(LUDING_TESTS)
+  if(NOT LAMMPS_BINARY OR NOT EXISTS "${LAMMPS_BINARY}")
+    message(FATAL_ERROR "LUDING_TESTS=on needs LAMMPS_BINARY, the lmp executable the tests run "
+                        "(got '${LAMMPS_BINARY}')")
+  endif()
   enable_testing()
   add_subdirectory(../tests tests)
 endif()

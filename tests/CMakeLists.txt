@@ -1,31 +1,35 @@
-# CTest: the plugin loads both ways, the smoke deck runs serial and under MPI,
-# and the set-up refuses bad tarballs.  Physics tests are pytest (tests/*.py).
+# CTest: the plugin loads both ways, the smoke deck runs serial and under MPI, and the set-up
+# refuses bad tarballs.  Each LAMMPS case goes through check_run.cmake: lmp's exit code, no
+# ERROR or NaN, and the numbers the deck prints.  Physics tests are pytest (tests/*.py).
 set(DECKS ${CMAKE_CURRENT_SOURCE_DIR}/decks)
+set(CHECK_RUN ${CMAKE_CURRENT_SOURCE_DIR}/check_run.cmake)
 set(PLUGIN_DIR $<TARGET_FILE_DIR:ludingplugin>)
 set(MPI_ROOT_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
                  OMPI_MCA_rmaps_base_oversubscribe=1 OMP_NUM_THREADS=1)
 set(STYLES_LISTED "pair style plugin luding.*pair style plugin luding/omp.*fix style plugin grow.*fix style plugin dt/contact")
+# after 1000 steps: total momentum zero to round-off, the adhesive lattice still holds its 6 contacts per sphere
+set(SMOKE_CHECKS "momentum:0:1e-12|contacts_per_sphere:5:7|steps:1000:1000")
 
-add_test(NAME plugin_from_path
-         COMMAND ${LAMMPS_BINARY} -log none -in ${DECKS}/in.plugin_list)
-set_tests_properties(plugin_from_path PROPERTIES
-  ENVIRONMENT "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR};${MPI_ROOT_ENV}"
-  PASS_REGULAR_EXPRESSION "${STYLES_LISTED}")
+# run_check(NAME COMMAND-WORDS ... [EXPECT regex] [CHECKS list] [ENV list])
+function(run_check name)
+  cmake_parse_arguments(RC "" "EXPECT;CHECKS" "COMMAND;ENV" ${ARGN})
+  string(REPLACE ";" "|" words "${RC_COMMAND}")
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${words}" "-DEXPECT=${RC_EXPECT}"
+                                "-DCHECKS=${RC_CHECKS}" -P ${CHECK_RUN})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${RC_ENV};${MPI_ROOT_ENV}")
+endfunction()
 
-add_test(NAME plugin_load_command
-         COMMAND ${LAMMPS_BINARY} -log none -in ${DECKS}/in.plugin_load
-                 -var plugin $<TARGET_FILE:ludingplugin>)
-set_tests_properties(plugin_load_command PROPERTIES
-  ENVIRONMENT "LAMMPS_PLUGIN_PATH=;${MPI_ROOT_ENV}"
-  PASS_REGULAR_EXPRESSION "${STYLES_LISTED}")
-
-add_test(NAME smoke_serial COMMAND ${LAMMPS_BINARY} -log none -in ${DECKS}/in.smoke)
-add_test(NAME smoke_mpi2
-         COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY} -log none -in ${DECKS}/in.smoke)
-set_tests_properties(smoke_serial smoke_mpi2 PROPERTIES
-  ENVIRONMENT "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR};${MPI_ROOT_ENV}"
-  PASS_REGULAR_EXPRESSION "Loop time of .* for 1000 steps with 343 atoms"
-  FAIL_REGULAR_EXPRESSION "ERROR|nan|NaN")
+run_check(plugin_from_path COMMAND ${LAMMPS_BINARY} -log none -in ${DECKS}/in.plugin_list
+          EXPECT "${STYLES_LISTED}" ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")
+run_check(plugin_load_command COMMAND ${LAMMPS_BINARY} -log none -in ${DECKS}/in.plugin_load
+                                      -var plugin $<TARGET_FILE:ludingplugin>
+          EXPECT "${STYLES_LISTED}" ENV "LAMMPS_PLUGIN_PATH=")
+run_check(smoke_serial COMMAND ${LAMMPS_BINARY} -log none -in ${DECKS}/in.smoke
+          EXPECT "Loop time of .* for 1000 steps with 343 atoms" CHECKS "${SMOKE_CHECKS}"
+          ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")
+run_check(smoke_mpi2 COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY} -log none -in ${DECKS}/in.smoke
+          EXPECT "Loop time of .* on 2 procs for 1000 steps with 343 atoms" CHECKS "${SMOKE_CHECKS}"
+          ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")
 
 add_test(NAME setup_refuses_bad_tarball
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_tarball_refusal.sh)

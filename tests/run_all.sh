@@ -24,6 +24,12 @@ py_skipped=$(count skipped)
 
 passed=$(( ${ctest_total:-0} - ${ctest_failed:-0} + ${py_passed:-0} ))
 failed=$(( ${ctest_failed:-0} + ${py_failed:-0} ))
+# a build configured without its tests must not pass as an empty CTest run
+if [ "${ctest_total:-0}" -eq 0 ]; then
+  echo "run_all: CTest ran no test in $BUILD_DIR/plugin (configure it with -DLUDING_TESTS=on -DLAMMPS_BINARY=...)" >&2
+  failed=$(( failed + 1 ))
+  ctest_rc=1
+fi
 echo
 echo "summary: $passed passed, $failed failed, ${py_skipped:-0} skipped"
 rm -f "$ctest_log" "$pytest_log"

@@ -255,7 +255,10 @@ def safety_run(tmp_path, np_):
         listed = int(np.count_nonzero(contacts[fr["step"]][:, 0] > 0))
         counts.append((fr["step"], brute, listed))
     builds = int((tmp_path / "log.lammps").read_text().split("Neighbor list builds =")[1].split()[0])
-    assert nu0 > 0 and proc.returncode == 0
+    # the scene really grew for the whole run: nu follows exp(3 g_r t) from the first dump to the last
+    nu = [np.sum(4 / 3 * np.pi * fr["radius"] ** 3) / np.prod(fr["box"]) for fr in (frames[0], frames[-1])]
+    t = (frames[-1]["step"] - frames[0]["step"]) * 2e-5
+    assert nu[1] / nu[0] == pytest.approx(math.exp(3 * 10 * t), rel=1e-9) and nu0 < 0.6
     return counts, builds
 
 

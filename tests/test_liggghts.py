@@ -13,6 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -126,3 +127,13 @@ def test_short_scene_is_read_by_the_analysis_package(tmp_path):
     assert len(curve) > 50
     assert curve.nu.max() == pytest.approx(0.75, abs=1e-5)
     assert curve.p.max() > 100
+    # the columns mean what the analysis reads them as: e = 1/nu - 1, p d/k with d = 2a(nu) at
+    # fixed particle number (a = a0 (nu/nu0)^(1/3)), E_k/E_p the ratio of its columns
+    rows = run.log.concatenated()
+    ok = rows["Ep"] > 0
+    np.testing.assert_allclose(rows["e"], 1 / rows["nu"] - 1, rtol=1e-6)
+    nu0 = 216 * 4 / 3 * np.pi * 5e-4 ** 3 / (6 * 0.025 / 12) ** 3
+    d = 2 * 5e-4 * (rows["nu"] / nu0) ** (1 / 3)
+    loaded = rows["p"] > 1
+    np.testing.assert_allclose(rows["pdk"][loaded], rows["p"][loaded] * d[loaded] / 100, rtol=1e-5)
+    np.testing.assert_allclose(rows["Ek_Ep"][ok], rows["Ek"][ok] / rows["Ep"][ok], rtol=1e-5)

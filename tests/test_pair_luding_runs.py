@@ -238,14 +238,35 @@ def test_atom_style_without_rotation_is_refused():
 
 def test_changing_blocks_between_runs_resets_the_history(tmp_path):
     """A new set of blocks needs a new history layout: the pair says so and goes on."""
-    deck = PACKING.format(newton="on", pair="luding", coeff=FULL, every=100) + """
+    # delta and delta_max (pair/local p1, p2) of every contact after a set-up that leaves the history
+    # alone: given again unchanged the blocks keep it (unloaded contacts remember a deeper delta_max),
+    # changed blocks clear it (every contact is on first loading again: delta_max = min(delta, delta*))
+    # overlaps of 3e-5, below delta* = 3.4e-5: delta_max is not capped, so it tells memory from none
+    deck = PACKING.format(newton="on", pair="luding", coeff=FULL, every=100).replace(
+        "diameter 1.1e-3", "diameter 1.03e-3") + """
+compute pl all pair/local p1 p2
 run 100
+run 0 post no
+write_dump all local kept.txt c_pl[1] c_pl[2] modify format float %.17g
+pair_coeff * * {same}
+run 0 post no
+write_dump all local same.txt c_pl[1] c_pl[2] modify format float %.17g
 pair_coeff * * normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1
+run 0 post no
+write_dump all local changed.txt c_pl[1] c_pl[2] modify format float %.17g
 run 100
 """
-    proc = run_lmp(deck, tmp_path)
+    proc = run_lmp(deck.format(same=FULL), tmp_path)
     assert "WARNING: Pair luding: the blocks changed between runs (now 'normal tangential')" in proc.stdout
-    assert proc.stdout.count("Loop time") == 2
+    read = lambda name: np.loadtxt(tmp_path / name, skiprows=9)  # noqa: E731
+    kept, same, changed = read("kept.txt"), read("same.txt"), read("changed.txt")
+    contact = kept[:, 0] > 0
+    assert contact.sum() > 100 and np.any(kept[contact, 1] > kept[contact, 0] * (1 + 1e-6))
+    assert np.array_equal(same, kept)
+    touching = changed[:, 0] > 0
+    dstar = 100 / 80 * 0.05 * 2 * (1.03e-3 / 4)   # k2/(k2 - k1) phi_f 2 a12
+    np.testing.assert_allclose(changed[touching, 1], np.minimum(changed[touching, 0], dstar), rtol=1e-12)
+    assert proc.stdout.count("Loop time") == 5
 
 
 def test_user_cutoff_sets_the_neighbor_cutoff(tmp_path):

@@ -14,10 +14,15 @@ HIGH = tuple(v[1] for v in PAPER_BAUER.values())   # (0.505, 4750, 0.823)
 SIGMA = 1e-3
 
 
+def law(p: np.ndarray, e0: float, hs: float, ns: float) -> np.ndarray:
+    """Bauer's law written out here, independently of the module under test: the tests' truth."""
+    return e0 * np.exp(-(np.asarray(p, dtype=float) / hs) ** ns)
+
+
 def crossing() -> float:
     """Pressure where the paper's two branches meet (about 320): the planted crossover."""
     from scipy.optimize import brentq
-    return brentq(lambda p: B.bauer(p, *LOW) - B.bauer(p, *HIGH), 250, 450)
+    return brentq(lambda p: law(p, *LOW) - law(p, *HIGH), 250, 450)
 
 
 def synthetic(seed: int = 1, n: int = 600, sigma: float = SIGMA, rho: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -25,7 +30,7 @@ def synthetic(seed: int = 1, n: int = 600, sigma: float = SIGMA, rho: float = 0.
     rng = np.random.default_rng(seed)
     p = np.geomspace(10, 3000, n)
     px = crossing()
-    e = np.where(p <= px, B.bauer(p, *LOW), B.bauer(p, *HIGH))
+    e = np.where(p <= px, law(p, *LOW), law(p, *HIGH))
     noise = rng.normal(0, sigma, n)
     if rho:
         for i in range(1, n):
@@ -56,8 +61,8 @@ def test_two_windows_recover_both_branches_with_bootstrap() -> None:
         # e at fixed pressures is much better determined than the parameters
         truth = fit.predict(fit.pressures)
         assert np.all(np.abs(fit.e_fixed - truth) < 1e-12)
-    exact = np.where(np.array(two.pressures) <= two.crossover, B.bauer(np.array(two.pressures), *LOW),
-                     B.bauer(np.array(two.pressures), *HIGH))
+    exact = np.where(np.array(two.pressures) <= two.crossover, law(np.array(two.pressures), *LOW),
+                     law(np.array(two.pressures), *HIGH))
     assert np.all(np.abs(two.e_fixed - exact) < 3 * two.e_fixed_err)
     assert np.all(two.e_fixed_err < 2e-3)
 
@@ -96,7 +101,7 @@ def test_crossover_search_finds_a_jump() -> None:
     """A discontinuous crossover (jump in e at p = 700) is located to the nearest data points."""
     rng = np.random.default_rng(5)
     p = np.geomspace(20, 2000, 400)
-    e = np.where(p <= 700, B.bauer(p, *LOW), B.bauer(p, *HIGH) - 0.02) + rng.normal(0, SIGMA, p.size)
+    e = np.where(p <= 700, law(p, *LOW), law(p, *HIGH) - 0.02) + rng.normal(0, SIGMA, p.size)
     two = B.search_crossover(p, e, (20, 2000))
     assert abs(np.log(two.crossover / 700)) < 0.02
     lo, hi = two.crossover_interval
@@ -112,7 +117,7 @@ def test_information_criteria_pick_the_true_model() -> None:
     assert cmp_.rows["single Bauer"]["delta_bic"] > 100
     # one pure Bauer branch: the single law wins over two branches by BIC, and over the power law
     rng = np.random.default_rng(7)
-    e1 = B.bauer(p, *LOW) + rng.normal(0, SIGMA, p.size)
+    e1 = law(p, *LOW) + rng.normal(0, SIGMA, p.size)
     cmp1 = B.compare_models(p, e1, B.fit_two_windows(p, e1))
     assert cmp1.best("bic") == "single Bauer"
     assert cmp1.rows["power law"]["delta_bic"] > 100
@@ -144,10 +149,6 @@ def test_ensemble_over_seeds() -> None:
 
 
 # ---- fits a run does not determine (make run's report shows them as such, never as numbers)
-
-def law(p: np.ndarray, e0: float, hs: float, ns: float) -> np.ndarray:
-    """Bauer's law written out here, independently of the module under test."""
-    return e0 * np.exp(-(p / hs) ** ns)
 
 
 def test_a_full_window_is_determined() -> None:

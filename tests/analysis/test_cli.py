@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 import shutil
 from pathlib import Path
@@ -146,7 +147,13 @@ def test_figures_and_compare(big_run: Path, run_dir: Path, tmp_path: Path, capsy
     assert code == 0, err
     assert "run_two_b" in out_text and (cmp_out / "ensembles.md").exists()
     assert "| e0 | mean" not in (cmp_out / "ensembles.md").read_text()
-    assert "n_runs" in (cmp_out / "ensembles.md").read_text()
+    # two runs equal but for their seed: the ensemble mean is their common value, the spread zero
+    rows = list(csv.DictReader(open(cmp_out / "ensembles.csv")))
+    e0_low = next(r for r in rows if r["branch"] == "low" and r["quantity"] == "e0")
+    assert int(e0_low["n_runs"]) == 2 and float(e0_low["std"]) == 0.0
+    low = [r for r in csv.DictReader(open(cmp_out / "results.csv")) if r["fit"] == "window low"]
+    assert len(low) == 2 and float(low[0]["e0"]) == float(low[1]["e0"]) == float(e0_low["mean"])
+    assert abs(float(e0_low["mean"]) - 0.605) < 0.05   # the synthetic run's planted low branch
 
 
 def test_figures_skip_a_run_without_fit(run_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
