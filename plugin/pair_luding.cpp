@@ -18,6 +18,7 @@
 #include "neighbor.h"
 #include "update.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -640,19 +641,43 @@ void PairLuding::transfer_history(double *source, double *target, int, int)
 
 /* ---------------------------------------------------------------------- */
 
+/* ----------------------------------------------------------------------
+   Restart layout, version RESTART_FORMAT: the format word, one int of settings
+   (bit 0 guard error, bit 1 spring_update before, bit 2 coulomb net), the
+   number of coefficients per type pair, then per type pair i <= j its setflag
+   and, where set, the coefficients in the order of coeff_values() and its mode
+   bits.  A new coefficient raises RESTART_FORMAT; files of another layout are
+   refused instead of misread.
+------------------------------------------------------------------------- */
+
+namespace {
+constexpr int RESTART_FORMAT = 20261215;
+constexpr int NCOEFF = 19;
+
+// the documented order of the coefficients in a restart file
+std::array<double *, NCOEFF> coeff_values(Coeffs &c)
+{
+  return {&c.k1,          &c.k2,          &c.kc,           &c.phi_f,        &c.gamma_n,
+          &c.f0,          &c.slide.k,     &c.slide.gamma,  &c.slide.mu_s,   &c.slide.mu_d,
+          &c.roll.k,      &c.roll.gamma,  &c.roll.mu_s,    &c.roll.mu_d,    &c.twist.k,
+          &c.twist.gamma, &c.twist.mu_s,  &c.twist.mu_d,   &c.cutoff};
+}
+}    // namespace
+
 void PairLuding::write_restart(FILE *fp)
 {
-  // one int of settings: bit 0 guard error, bit 1 spring_update before, bit 2
-  // coulomb net (restart files written before these keywords existed hold 0 or 1)
-  const int settings_bits = (guard_stops ? 1 : 0) | (spring_first ? 2 : 0) | (coulomb_net ? 4 : 0);
-  fwrite(&settings_bits, sizeof(int), 1, fp);
+  const int head[3] = {RESTART_FORMAT,
+                       (guard_stops ? 1 : 0) | (spring_first ? 2 : 0) | (coulomb_net ? 4 : 0), NCOEFF};
+  fwrite(head, sizeof(int), 3, fp);
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
-      if (setflag[i][j]) {
-        fwrite(&coeff_of(i, j), sizeof(Coeffs), 1, fp);
-        fwrite(&pair_modes[i * (atom->ntypes + 1) + j], sizeof(int), 1, fp);
-      }
+      if (!setflag[i][j]) continue;
+      double values[NCOEFF];
+      const auto fields = coeff_values(coeff_of(i, j));
+      for (int k = 0; k < NCOEFF; k++) values[k] = *fields[k];
+      fwrite(values, sizeof(double), NCOEFF, fp);
+      fwrite(&pair_modes[i * (atom->ntypes + 1) + j], sizeof(int), 1, fp);
     }
 }
 
@@ -661,24 +686,32 @@ void PairLuding::read_restart(FILE *fp)
   allocate();
   const int me = comm->me;
   const int n = atom->ntypes + 1;
-  int settings_bits = 1;
-  if (me == 0) utils::sfread(FLERR, &settings_bits, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&settings_bits, 1, MPI_INT, 0, world);
-  guard_stops = (settings_bits & 1) != 0;
-  spring_first = (settings_bits & 2) != 0;
-  coulomb_net = (settings_bits & 4) != 0;
+  int head[3] = {0, 0, 0};
+  if (me == 0) utils::sfread(FLERR, head, sizeof(int), 3, fp, nullptr, error);
+  MPI_Bcast(head, 3, MPI_INT, 0, world);
+  if (head[0] != RESTART_FORMAT || head[2] != NCOEFF)
+    error->all(FLERR, "Pair luding: the restart file holds its coefficients in another layout (format "
+               "word {}, {} coefficients; this plugin writes {} with {}): write it again with this "
+               "plugin, or read it with the plugin that wrote it", head[0], head[2], RESTART_FORMAT, NCOEFF);
+  guard_stops = (head[1] & 1) != 0;
+  spring_first = (head[1] & 2) != 0;
+  coulomb_net = (head[1] & 4) != 0;
   for (int i = 1; i < n; i++)
     for (int j = i; j < n; j++) {
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
       if (!setflag[i][j]) continue;
-      Coeffs &c = coeff_of(i, j);
+      double values[NCOEFF];
       if (me == 0) {
-        utils::sfread(FLERR, &c, sizeof(Coeffs), 1, fp, nullptr, error);
+        utils::sfread(FLERR, values, sizeof(double), NCOEFF, fp, nullptr, error);
         utils::sfread(FLERR, &pair_modes[i * n + j], sizeof(int), 1, fp, nullptr, error);
       }
-      MPI_Bcast(&c, sizeof(Coeffs), MPI_BYTE, 0, world);
+      MPI_Bcast(values, NCOEFF, MPI_DOUBLE, 0, world);
       MPI_Bcast(&pair_modes[i * n + j], 1, MPI_INT, 0, world);
+      Coeffs &c = coeff_of(i, j);
+      const auto fields = coeff_values(c);
+      for (int k = 0; k < NCOEFF; k++) *fields[k] = values[k];
+      set_derived(c);
       coeff_of(j, i) = c;
       pair_modes[j * n + i] = pair_modes[i * n + j];
     }

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lammps_helpers import new_lammps, run_lmp
+from lammps_helpers import ROOT, new_lammps, run_lmp
 
 FULL = ("normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 "
         "rolling 20 5e-5 0.1 0.1 twisting 20 5e-5 0.1 0.1")
@@ -144,6 +144,38 @@ write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz modify s
     assert np.abs(restarted - continued).max(axis=0)[:3].max() < 1e-12
     ta, tb = thermo_rows(a / "log.lammps"), thermo_rows(b / "log.lammps")
     np.testing.assert_allclose(tb[-1][1:], ta[-1][1:], rtol=1e-10)
+
+
+def test_restart_keeps_every_coefficient_and_refuses_another_layout(tmp_path):
+    """All blocks, pulloff and cutoff through write_restart/read_restart (the same forces after
+    it, the same neighbor cutoff); a file written before the layout had a format word
+    (tests/fixtures/, by the plugin at commit 0d0d6a3: raw bytes of the coefficient struct) is
+    refused with a message, not misread."""
+    coeff = FULL + " pulloff 3e-4 cutoff 0.0025"
+    deck = PACKING.format(newton="on", pair="luding coulomb net", coeff=coeff, every=100) + """
+run 100
+write_restart state.restart
+run 0 post no
+write_dump all custom before.dump id fx fy fz tqx tqy tqz modify sort id format float %.17g
+"""
+    first = run_lmp(deck, tmp_path)
+    second = run_lmp("""
+read_restart state.restart
+neighbor     1e-4 bin
+comm_modify  vel yes
+fix          integrate all nve/sphere
+run 0 post no
+write_dump all custom after.dump id fx fy fz tqx tqy tqz modify sort id format float %.17g
+""", tmp_path)
+    before, after = (np.loadtxt(tmp_path / name, skiprows=9) for name in ("before.dump", "after.dump"))
+    assert np.abs(before).max() > 0 and np.array_equal(before, after)
+    assert "master list distance cutoff = 0.0026" in first.stdout and "master list distance cutoff = 0.0026" in second.stdout
+    old = ROOT / "tests" / "fixtures" / "pair_luding_before_format_1.restart"
+    (tmp_path / "old.restart").write_bytes(old.read_bytes())
+    proc = run_lmp("read_restart old.restart\n", tmp_path, check=False)
+    assert proc.returncode != 0
+    assert re.search(r"ERROR: Pair luding: the restart file holds its coefficients in another layout \(format "
+                     r"word \d+, \d+ coefficients; this plugin writes 20261215 with 19\)", proc.stdout), proc.stdout[-1500:]
 
 
 def test_normal_law_matches_granular_hooke(tmp_path):
