@@ -6,7 +6,7 @@ wall time of each method against the error of its e(p), read against seed-to-see
 
 Reads the committed results of the `speed` study of inputs/reproduce.py (run them with
 `inputs/reproduce.py speed`): the reference (the paper's dt = 2e-6 = t_c/409 of the final size,
-spring update as on the model page) with three seeds, fixed larger time steps and dt = t_c/F
+default spring update) with three seeds, fixed larger time steps and dt = t_c/F
 (fix dt/contact) with the friction springs advanced before the force (`spring_update before`,
 the only order stable above dt = 2.5e-6 with Table 2), and faster growth rates.
 
@@ -14,7 +14,7 @@ For each run: wall time (run.json, as measured by the run's wrapper; the referen
 over its seeds), steps, the error of
 e(p) = max |e(p) - e_ref(p)| over p in [20, 2000] (both curves interpolated in log p; the
 reference is seed 4711), and the relative change of the Bauer parameters of both windows.
-The seed scatter is the same error between the reference's seeds.  Writes table.md,
+The random-seed scatter is the same error between the reference's seeds.  Writes table.md,
 speed_accuracy.csv, speed_accuracy.png with a caption naming runs, commit and command.
 """
 
@@ -169,7 +169,7 @@ def main() -> int:
     front = pareto(methods)
     # a method must also give a quasi-static e(p) as low in pressure as the reference does
     covers = lambda p: p.p_low <= 1.5 * ref.p_low  # noqa: E731
-    # and simulate the reference's system: a smaller one has its own, larger seed scatter
+    # and simulate the reference's system: a smaller one has its own, larger random-seed scatter
     within = [p for p in methods if p.error <= scatter and covers(p) and p.knobs["N"] == ref.knobs["N"]]
     recommended = min(within, key=lambda p: p.wall_s) if within else ref
 
@@ -194,7 +194,7 @@ def main() -> int:
         "simulation used the other core (run.json); error = max |e(p) - e_ref(p)| over p in [20, 2000]",
         f"against `{REFERENCE}`; Bauer parameters of the windows [20, 200] and [500, 2000] relative",
         "to the reference's. System-size points (N = 512, 13 824) are shown but not candidates for the",
-        "recommendation: a single run of another size is read against another seed scatter.",
+        "recommendation: a single run of another size is read against another random-seed scatter.",
         "",
         f"Seed scatter at the reference settings ({len(seeds)} seeds): max |Δe| = {scatter:.4f}; "
         "parameter scatter (std/value): " + ", ".join(f"{w} {n} {param_scatter[(w, n)]:.1%}" for w, n in PARAMS),
@@ -208,7 +208,7 @@ def main() -> int:
         lines.append(f"| {p.run}{mark} | {p.method} | {p.wall_s:.0f} | {p.steps} | {ref.wall_s / p.wall_s:.2f} | "
                      f"{p.error:.4f} | {p.p_low:.3g} | " + " | ".join(f"{p.param_change[k]:+.1%}" for k in PARAMS) + " |")
     lines += ["", f"Recommended default: `{recommended.run}` ({recommended.method}, {label_of(recommended.knobs)}): "
-              f"the fastest run whose e(p) error ({recommended.error:.4f}) is within the seed scatter "
+              f"the fastest run whose e(p) error ({recommended.error:.4f}) is within the random-seed scatter "
               f"({scatter:.4f}) and which is quasi-static from p = {recommended.p_low:.3g} (reference: "
               f"{ref.p_low:.3g}); {ref.wall_s / recommended.wall_s:.2f}x faster than the reference."]
     # with seeds of the recommended method too, compare the two ensembles' mean curves: a bias of
@@ -219,7 +219,7 @@ def main() -> int:
         bias = ensemble_gap(args.results, rec_seeds, seeds)
         lines += ["", f"Ensembles: the recommended method's {len(rec_seeds)} seeds against the reference's "
                   f"{len(seeds)}: max |mean e - mean e_ref| over p in [20, 2000] = {bias:.4f} (single-run "
-                  f"seed scatter {scatter:.4f})."]
+                  f"random-seed scatter {scatter:.4f})."]
     if missing:
         lines += ["", "Not run yet: " + ", ".join(f"`{m}`" for m in missing)]
     (args.out / "table.md").write_text("\n".join(lines) + "\n")
@@ -233,7 +233,7 @@ def main() -> int:
             ax.annotate(label_of(p.knobs), (p.wall_s, p.error), fontsize=7,
                         xytext=(3, 3), textcoords="offset points")
     ax.plot([p.wall_s for p in front], [p.error for p in front], "k--", lw=0.8, label="Pareto front")
-    ax.axhline(scatter, color="gray", ls=":", label=f"seed scatter ({len(seeds)} seeds)")
+    ax.axhline(scatter, color="gray", ls=":", label=f"random-seed scatter ({len(seeds)} seeds)")
     ax.plot([recommended.wall_s], [recommended.error], "*", ms=16, mfc="none", mec="k",
             label=f"recommended: {recommended.method}")
     ax.set_xscale("log")

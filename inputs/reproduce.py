@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reproduce the seed paper's runs: run any subset, skip what is current, resume what was killed,
+"""Reproduce the paper's runs: run any subset, skip what is current, resume what was killed,
 reduce each run into results/<run>/, check a committed result, write a Slurm job array.
 
     inputs/reproduce.py --list [TARGET ...]          runs and their state
@@ -129,7 +129,7 @@ METHOD = dict(spring="before", dtF=25)
 def studies() -> dict[str, list[Spec]]:
     s: dict[str, list[Spec]] = {}
     # the recommended method of results/speed_accuracy (bench/speed_accuracy.py): e(p) within the
-    # seed scatter of the paper's dt, 6x cheaper; the paper's dt and spring order: study fig3
+    # random-seed scatter of the paper's dt, 6x cheaper; the paper's dt and spring order: study fig3
     # in both Coulomb readings: the pair style's default and the net one the paper's numbers follow
     s["default"] = [spec(mu=0.01, mur=0.1, gr=0.2, **METHOD, coulomb=c,
                          note=f"make run: Fig. 3 parameters at fast growth, dt = t_c/25, coulomb {c}")
@@ -156,13 +156,13 @@ def studies() -> dict[str, list[Spec]]:
         for seed in (SEEDS3 if mur >= 0.5 or mur == 0.1 else SEEDS3[:1]):
             bottom.append(spec(mu=1, mur=mur, gr=0.2, seed=seed, note="Fig. 2 bottom"))
     s["fig2mu"], s["fig2mur"] = top, bottom
-    # dt/contact (dtF) needs spring=before: with the page's order (after) the sliding, rolling and
+    # dt/contact (dtF) needs spring=before: with the default order (after) the sliding, rolling and
     # torsion springs of Table 2 are stable only for dt < gamma/k = 2.5e-6 (the pair's guard stops a
     # dtF = 113 run at nu = 0.09, where t_c/113 passes 2.5e-6)
     fig3_fast = dict(mu=0.01, mur=0.1, gr=0.2)
-    s["speed"] = ([spec(**fig3_fast, seed=seed, note="speed/accuracy: reference (paper's dt), seed scatter")
+    s["speed"] = ([spec(**fig3_fast, seed=seed, note="speed/accuracy: reference (paper's dt), random-seed scatter")
                    for seed in SEEDS3]
-                  + [spec(**fig3_fast, dt=1e-6, note="speed/accuracy: convergence in dt, the page's spring update")]
+                  + [spec(**fig3_fast, dt=1e-6, note="speed/accuracy: convergence in dt, the default spring update")]
                   + [spec(**fig3_fast, spring="before", dt=dt, note="speed/accuracy: fixed dt, spring update before")
                      for dt in (1e-6, 2e-6, 4e-6, 8e-6)]
                   + [spec(**fig3_fast, spring="before", dtF=F, note="speed/accuracy: dt = t_c/F (dt/contact)")
@@ -177,7 +177,7 @@ def studies() -> dict[str, list[Spec]]:
     # the same check with make run's method: 6x cheaper
     s["size"] += ([spec(N=24, np=2, **fig3_fast, **METHOD, note="size check, fast method: 8 x 1728 on 2 ranks"),
                    spec(np=2, **fig3_fast, **METHOD, note="size check, fast method: 1728 on 2 ranks")]
-                  + [spec(**fig3_fast, **METHOD, seed=seed, note="size check, fast method: seed scatter of 1728")
+                  + [spec(**fig3_fast, **METHOD, seed=seed, note="size check, fast method: random-seed scatter of 1728")
                      for seed in SEEDS3[1:]])
     s["details"] = [spec(mu=0.01, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
                     spec(mu=1, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
@@ -189,7 +189,7 @@ def studies() -> dict[str, list[Spec]]:
                          spec(mu=mu, mur=0.1, gr=0.2, lever=0.5,
                               note="one detail: rolling/torsion lever arm a/2 (granular, LIGGGHTS)")]
     # the same switches with make run's method (6x cheaper), three seeds each, so that a detail's
-    # effect is read off ensemble means against the seed scatter; and the mu_r saturation of Fig. 2
+    # effect is read off ensemble means against the random-seed scatter; and the mu_r saturation of Fig. 2
     switches = [(dict(gbr=0), "no rotational background damping"),
                 (dict(coulomb="net"), "adhesion reduces friction (f_N = max(0, f_n))"),
                 (dict(lever=0.5), "rolling/torsion lever arm a/2"),

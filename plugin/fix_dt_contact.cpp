@@ -26,7 +26,7 @@ FixDtContact::FixDtContact(LAMMPS *lmp, int narg, char **arg) :
   fraction = utils::numeric(FLERR, arg[3], false, lmp);
   if (fraction < 10.0)
     error->all(FLERR, "Fix dt/contact: F = {} is too small: dt = t_c/F must resolve a contact, use "
-               "F >= 10 (the seed's fixed dt is t_c/113 at the start)", arg[3]);
+               "F >= 10 (the paper's fixed dt is t_c/113 at the start)", arg[3]);
   nevery = 100;
   int iarg = 4;
   while (iarg < narg) {

@@ -9,6 +9,7 @@
 
 #include "atom.h"
 #include "atom_vec.h"
+#include "citeme.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -47,12 +48,20 @@ bool has_field(const std::vector<std::string> &fields, const char *name)
 
 /* ---------------------------------------------------------------------- */
 
+static const char cite_fix_grow[] =
+    "fix grow: S. Luding, isotropic compression by particle growth\n\n"
+    "@Misc{LudingIsotropic,\n"
+    " author = {S. Luding},\n"
+    " title = {Isotropic compression of cohesive-frictional particles with rolling resistance}\n"
+    "}\n\n";
+
 FixGrow::FixGrow(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), rate(0.0), target(0.0), growing(1), rho(nullptr), aref(nullptr),
     xbuild(nullptr), nmax_build(0), have_build(false), dlog(0.0), nevents(0), lnscale(0.0),
     volref(0.0), sumref(0.0), amaxref(0.0), aother(0.0), mminref(0.0), count(0),
     amax_build(0.0), mmin_check(0.0), extract_radius(0.0)
 {
+  if (lmp->citeme) lmp->citeme->add(cite_fix_grow);
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix grow", error);
 
   rate = utils::numeric(FLERR, arg[3], false, lmp);

@@ -94,7 +94,7 @@ namespace Luding {
   // whether the friction springs take this step's increment before the force
   // (as LAMMPS' granular) or after it (step 3 of the model; a lag that acts as
   // a viscosity -k dt, see the time-step guard), and whether the Coulomb limit
-  // takes the net normal force max(0, f_n) or, as the model page, its
+  // takes the net normal force max(0, f_n) or, as Luding 2008, its
   // repulsive part max(0, f_n + kc delta + f0) (adhesion does not reduce friction)
   struct Scheme {
     double dt;

@@ -6,6 +6,7 @@
 #include "pair_luding.h"
 
 #include "atom.h"
+#include "citeme.h"
 #include "comm.h"
 #include "error.h"
 #include "fix.h"
@@ -58,12 +59,24 @@ std::string modes_text(int modes)
 }
 }    // namespace
 
+static const char cite_pair_luding[] =
+    "pair_style luding: S. Luding, Granular Matter 10, 235 (2008)\n\n"
+    "@Article{Luding08,\n"
+    " author = {S. Luding},\n"
+    " title = {Cohesive, frictional powders: contact models for tension},\n"
+    " journal = {Granular Matter},\n"
+    " year = 2008,\n"
+    " volume = 10,\n"
+    " pages = {235--246}\n"
+    "}\n\n";
+
 /* ---------------------------------------------------------------------- */
 
 PairLuding::PairLuding(LAMMPS *lmp) :
     Pair(lmp), modes(-1), guard_stops(true), spring_first(false), coulomb_net(false), maxrad(nullptr), fix_history(nullptr),
     overlap_count(0), overlap_worst(0.0)
 {
+  if (lmp->citeme) lmp->citeme->add(cite_pair_luding);
   single_enable = 1;
   no_virial_fdotr_compute = 1;
   finitecutflag = 1;

@@ -42,7 +42,7 @@ class PairLuding : public Pair {
   // re-check the time step against the current particle masses; fixes that
   // change sizes or masses call this (collective)
   void check_timestep();
-  // shortest duration of a normal contact (Eq. 3 of the seed with k2 and the
+  // shortest duration of a normal contact (Eq. 3 of the paper with k2 and the
   // smallest masses present), for time steps that follow the particle sizes
   double contact_time();
 

@@ -1,6 +1,6 @@
-"""An independent implementation of the contact law of shared/contact-model.md.
+"""An independent implementation of the contact law of docs/pair_luding.md.
 
-Written from the model page, not from the plugin, in plain Python and numpy:
+Written from docs/pair_luding.md, not from the plugin, in plain Python and numpy:
 the tests drive two spheres through prescribed motions in LAMMPS and replay
 the recorded states through this model, step by step.
 """
@@ -31,10 +31,10 @@ class Model:
     roll: Mode | None = None
     twist: Mode | None = None
     # the friction springs take this step's increment before the force
-    # (pair_style luding spring_update before) instead of after it (the page)
+    # (pair_style luding spring_update before) instead of after it (Luding 2008, the default)
     spring_first: bool = False
     # the Coulomb limit takes the net normal force max(0, f_n) (pair_style luding
-    # coulomb net) instead of max(0, f_n + kc delta) (the page)
+    # coulomb net) instead of max(0, f_n + kc delta) (Luding 2008, the default)
     coulomb_net: bool = False
     # constant pull-off force while in contact (pair_coeff ... pulloff f0; Table 2: none)
     f0: float = 0.0
@@ -55,7 +55,7 @@ class Model:
 
 @dataclass
 class Contact:
-    """History of one contact, as the model page defines it."""
+    """History of one contact, as docs/pair_luding.md defines it."""
     delta_max: float = 0.0
     xi_t: np.ndarray = field(default_factory=lambda: np.zeros(3))
     xi_r: np.ndarray = field(default_factory=lambda: np.zeros(3))
@@ -123,7 +123,7 @@ def contact(m: Model, c: Contact, xi_pos, xj_pos, vi, vj, wi, wj, ai, aj, dt) ->
     f_hys, k2 = normal_force(m, delta, a12, c)
     energy = f_hys**2 / (2 * k2)
     v_n = -np.dot(np.asarray(vi) - np.asarray(vj), n)
-    # the pull-off force attracts; like adhesion it does not reduce friction in the page's reading
+    # the pull-off force attracts; like adhesion it does not reduce friction in the default reading
     f_n = f_hys + m.gamma_n * v_n - m.f0
     force = f_n * n
     torque_i = np.zeros(3)
@@ -171,7 +171,7 @@ def mixed(a: Model, b: Model) -> Model:
 
 
 def restitution_and_duration(k: float, gamma: float, m12: float) -> tuple[float, float]:
-    """Eqs. (3) and (4) of the seed: coefficient of restitution and contact duration."""
+    """Eqs. (3) and (4) of the paper: coefficient of restitution and contact duration."""
     eta = gamma / (2 * m12)
     omega = np.sqrt(k / m12 - eta**2)
     t_c = np.pi / omega

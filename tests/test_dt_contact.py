@@ -15,7 +15,7 @@ PAIR = f"pair_style luding\npair_coeff * * normal 20 {K2} 100 0.05 {GAMMA}"
 
 
 def contact_time(m_min: float) -> float:
-    """Eq. (3) of the seed for two of the lightest particles."""
+    """Eq. (3) of the paper for two of the lightest particles."""
     m12 = m_min / 2
     eta = GAMMA / (2 * m12)
     return math.pi / math.sqrt(K2 / m12 - eta**2)

@@ -108,7 +108,7 @@ def move(how: str, first: bool = False, group: str = "two", fix: str = "move") -
 # --------------------------------------------------------------------- normal law
 
 def test_restitution_and_contact_duration():
-    """Head-on collision with k1 = k2, kc = 0: Eqs. (3)-(4) of the seed to 0.5%."""
+    """Head-on collision with k1 = k2, kc = 0: Eqs. (3)-(4) of the paper to 0.5%."""
     a, k, gamma = 5e-4, 100.0, 2e-3
     m = RHO * 4 / 3 * math.pi * a**3
     r_theory, tc_theory = restitution_and_duration(k, gamma, m / 2)
@@ -430,7 +430,7 @@ def test_deep_overlap_is_reported(tmp_path):
 def test_sliding_matches_granular_linear_history(spring_first):
     """granular linear_history adds v_t dt to the spring before it takes the force.
     With spring_update before ours does too, and the forces agree at every step;
-    with the page's order (after) granular's force at step n is ours at step n + 1
+    with the default order (after) granular's force at step n is ours at step n + 1
     in a steady tangential ramp.  Slip forces (mu f_n) agree at the same step."""
     a, dt, steps, mu = 5e-4, 1e-6, 150, 0.1
     dstar = 100 / 80 * 0.05 * 2 * (a / 2)
@@ -510,7 +510,7 @@ def test_guard_limit_of_damped_friction_springs(tmp_path, block, inv_mass_factor
 @pytest.mark.parametrize("spring_update, dt, fails", [
     ("after", 2.6e-6, True), ("before", 2.6e-6, False), ("before", 8e-6, False)])
 def test_table2_time_step_limit_depends_on_the_spring_update(tmp_path, spring_update, dt, fails):
-    """Table 2 with the page's order is unstable above dt = gamma_t / k_t = 2.5e-6
+    """Table 2 with the default order is unstable above dt = gamma_t / k_t = 2.5e-6
     whatever the size; with spring_update before the normal law sets the limit."""
     coeff = TABLE2.pair_coeff().replace("pair_coeff * * ", "")
     deck = GUARD.format(coeff=coeff, dt=dt, x2=0.005).replace(

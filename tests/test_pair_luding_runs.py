@@ -354,3 +354,20 @@ def test_unlike_types_errors(coeffs, message):
     with pytest.raises(Exception, match=message):
         lmp.commands_string(TWO_TYPES.format(coeffs=coeffs))
     lmp.close()
+
+
+def test_the_styles_register_their_citations(tmp_path):
+    """As LAMMPS styles do: pair luding cites Luding 2008, fix grow the isotropic-compression paper."""
+    import subprocess
+
+    from lammps_helpers import _child_env
+
+    (tmp_path / "in.cite").write_text(TWO.format(vel="yes", style_args="", coeff="normal 20 100 100 0.05 2e-4",
+                                                 dt="2e-6").replace("run", "fix g all grow 1 numax 0.01\nrun")
+                                    .replace("atom_style sphere", "atom_style sphere 1"))
+    proc = subprocess.run(["lmp", "-in", "in.cite", "-log", "none", "-cite", "cite.txt"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=60, env=_child_env())
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    cites = (tmp_path / "cite.txt").read_text()
+    assert "title = {Cohesive, frictional powders: contact models for tension}" in cites
+    assert "title = {Isotropic compression of cohesive-frictional particles with rolling resistance}" in cites

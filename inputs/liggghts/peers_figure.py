@@ -4,7 +4,7 @@
     peers_figure.py --out results/peers LABEL=RUN_DIR [LABEL=RUN_DIR ...] [--ekep-max 0.1]
 
 Reads each RUN_DIR with the analysis package (luding_analysis: log.lammps or log.liggghts,
-provenance.json), fits the seed's two windows (p in [20, 200] and [500, 2000]) on the
+provenance.json), fits the paper's two windows (p in [20, 200] and [500, 2000]) on the
 quasi-static loading branch, and writes:
   curves_<label>.csv   nu, p, e, pdk, Ek_Ep of the loading branch (every line, few kB)
   bauer.csv / bauer.md e0, h_s, n_s per window and code, e at p = 20 ... 1500 (fit and data)

@@ -38,7 +38,7 @@ class FitError(AnalysisError):
 
 
 def bauer(p: np.ndarray, e0: float, hs: float, ns: float) -> np.ndarray:
-    """Bauer's compression law (with the minus sign the seed's Eq. 10 lacks)."""
+    """Bauer's compression law (with the minus sign the paper's Eq. 10 lacks)."""
     return e0 * np.exp(-np.power(np.asarray(p, dtype=float) / hs, ns))
 
 
@@ -446,7 +446,7 @@ class TwoBranch:
 
 def fit_two_windows(p: np.ndarray, e: np.ndarray, windows: Sequence[tuple[float, float]] = PAPER_WINDOWS,
                     min_points: int = MIN_POINTS, n_boot: int = 0, seed: int = 12345) -> TwoBranch:
-    """The seed's procedure: one Bauer fit per fixed window (default [20, 200] and [500, 2000]).
+    """The paper's procedure: one Bauer fit per fixed window (default [20, 200] and [500, 2000]).
 
     Composite predictions switch branch at the geometric mean of the gap between the windows.
     """

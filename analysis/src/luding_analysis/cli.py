@@ -339,7 +339,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_inspect)
 
     p = sub.add_parser("fit", help="Bauer fits of one run (two windows, crossover search, model comparison)",
-                       description="Fit Bauer's law to the e(p) curve of one run: the seed's two windows, a "
+                       description="Fit Bauer's law to the e(p) curve of one run: the paper's two windows, a "
                                    "crossover search, single-branch and power-law alternatives; writes fit.json, "
                                    "results.csv/.md and paper_comparison.csv/.md.")
     p.add_argument("run_dir", metavar="RUN_DIR")
@@ -361,7 +361,7 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
     p.set_defaults(func=cmd_structure)
 
-    p = sub.add_parser("figures", help="the seed's Figs. 1-3 and g(r) for one or more runs",
+    p = sub.add_parser("figures", help="the paper's Figs. 1-3 and g(r) for one or more runs",
                        description="Fig. 1 (p d/k against nu), Fig. 2 (e against p, all runs), Fig. 3 (two Bauer "
                                    "branches, per run) and g(r) at several pressures; PNG + PDF + caption file.")
     p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")

@@ -69,7 +69,7 @@ class EpCurve:
 
 def ep_curve(log: ThermoLog, branch: str = "loading", quasistatic: bool = True,
              ekep_max: float = EKEP_MAX) -> EpCurve:
-    """e(p) of one branch; by default only quasi-static states (E_k/E_p < 0.1, as in the seed)."""
+    """e(p) of one branch; by default only quasi-static states (E_k/E_p < 0.1, as in the paper)."""
     if branch not in BRANCHES:
         raise ValueError(f"branch must be one of {', '.join(BRANCHES)}, not {branch!r}")
     needed = ["p", "e"] + (["Ek_Ep"] if quasistatic else [])

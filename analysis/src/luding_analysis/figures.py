@@ -51,7 +51,7 @@ def _colors(n: int) -> list[Any]:
 
 
 def pressure_density(runs: Sequence[Run], out: Path, provenance: dict[str, Any]) -> list[Path]:
-    """Fig. 1 of the seed: p d/k against nu, loading solid, unloading dashed, one colour per run."""
+    """Fig. 1 of the paper: p d/k against nu, loading solid, unloading dashed, one colour per run."""
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for run, color in zip(runs, _colors(len(runs))):
         run.log.require(["nu", "pdk"], "the p d/k against nu figure")
@@ -73,7 +73,7 @@ def pressure_density(runs: Sequence[Run], out: Path, provenance: dict[str, Any])
 
 def pore_number_sweep(runs: Sequence[Run], out: Path, provenance: dict[str, Any], quasistatic: bool = True,
                       ekep_max: float = 0.1) -> list[Path]:
-    """Fig. 2 of the seed: e against p (log p) for a set of runs, loading branch."""
+    """Fig. 2 of the paper: e against p (log p) for a set of runs, loading branch."""
     fig, ax = plt.subplots(figsize=(6, 4.5))
     removed = []
     for run, color in zip(runs, _colors(len(runs))):
@@ -99,7 +99,7 @@ def _legend(tag: str, x: B.Fit) -> str:
 
 def bauer_branches(f: RunFits, out: Path, provenance: dict[str, Any], paper: bool = True,
                    stem: str = "fig3_bauer") -> list[Path]:
-    """Fig. 3 of the seed: e(p) with the two Bauer branches, their parameters in the legend."""
+    """Fig. 3 of the paper: e(p) with the two Bauer branches, their parameters in the legend."""
     fig, ax = plt.subplots(figsize=(6.5, 4.8))
     c = f.curve
     ax.plot(c.p, c.e, ".", ms=2.5, color="0.55", label=f"{f.run.label} (E_k/E_p filter removed {c.n_removed_qs})")
@@ -119,7 +119,7 @@ def bauer_branches(f: RunFits, out: Path, provenance: dict[str, Any], paper: boo
         for i, ls in ((0, (0, (5, 3))), (1, (0, (1, 2)))):
             args = B.paper_branch(i)
             ax.plot(pp, B.bauer(pp, *args), color="0.2", lw=0.8, ls=ls,
-                    label=f"seed paper {'low' if i == 0 else 'high'}: " + ", ".join(f"{a:g}" for a in args))
+                    label=f"paper {'low' if i == 0 else 'high'}: " + ", ".join(f"{a:g}" for a in args))
     ax.set_xscale("log")
     ax.set_xlabel("pressure p [paper units = 1e8 Pa]")
     ax.set_ylabel("pore number e")
@@ -127,7 +127,7 @@ def bauer_branches(f: RunFits, out: Path, provenance: dict[str, Any], paper: boo
     ax.grid(alpha=0.3, which="both")
     caption = ("Pore number against pressure (loading, quasi-static states) with Bauer fits "
                "e = e0 exp(-(p/h_s)^n_s) over two fixed windows (thick inside the window, dotted outside); "
-               "errors from a block bootstrap; a branch the run does not determine is not drawn. Thin grey lines: the seed paper's two branches for comparison.")
+               "errors from a block bootstrap; a branch the run does not determine is not drawn. Thin grey lines: the paper's two branches for comparison.")
     return save(fig, out, stem, caption, provenance)
 
 

@@ -21,8 +21,14 @@ _KEYS = {
     "command": ("command", "cmd", "command_line"),
     "deck": ("deck", "input", "input_file", "script"),
 }
+#: The one table of parameter aliases (docs/scene.md): deck knob and run-id spellings -> the
+#: provenance's names, which the analysis uses.  Provenance params are read through it.
+PARAM_ALIASES: dict[str, str] = {
+    "gr": "g_r", "mur": "mu_r", "gb": "gamma_b", "gbr": "gamma_br", "spring": "spring_update",
+    "gru": "g_r_unload", "tdis": "disorder_time",
+}
 #: Parameters shown in run labels, in this order, when the provenance has them.
-LABEL_KEYS: tuple[str, ...] = ("g_r", "gr", "mu", "mu_r", "mur", "seed")
+LABEL_KEYS: tuple[str, ...] = ("g_r", "mu", "mu_r", "seed")
 #: Parameters that only tell repetitions apart (ignored when grouping runs into ensembles).
 SEED_KEYS: tuple[str, ...] = ("seed", "rng_seed", "random_seed", "vseed")
 
@@ -75,6 +81,7 @@ def read_provenance(path: Path | None) -> Provenance:
     params = _pick(raw, _KEYS["params"]) or {}
     if not isinstance(params, dict):
         params = {}
+    params = {PARAM_ALIASES.get(k, k): v for k, v in params.items()}
     return Provenance(
         source=str(path), params=dict(params),
         lammps_version=str(_pick(raw, _KEYS["lammps_version"]) or ""),

@@ -43,7 +43,7 @@ def load_run(path: str | Path, log: str | None = None, provenance: str | None = 
 
 @dataclass
 class FitSettings:
-    """Choices of the fit command (defaults: the seed's procedure)."""
+    """Choices of the fit command (defaults: the paper's procedure)."""
 
     windows: tuple[tuple[float, float], tuple[float, float]] = PAPER_WINDOWS
     search_range: tuple[float, float] = (20.0, 2000.0)
@@ -92,9 +92,9 @@ class RunFits:
 
 
 def fit_run(run: Run, settings: FitSettings | None = None) -> RunFits:
-    """The seed's two fixed windows, the crossover search and the model comparison.
+    """The paper's two fixed windows, the crossover search and the model comparison.
 
-    A window with too few points is an error (the seed's procedure must be possible);
+    A window with too few points is an error (the paper's procedure must be possible);
     a fit that does not converge, the search and the comparison only record their failure.
     """
     s = settings or FitSettings()
@@ -149,7 +149,7 @@ def format_report(f: RunFits) -> str:
         return out
 
     if f.windows:
-        lines.append("  two fixed windows (the seed's procedure):")
+        lines.append("  two fixed windows (the paper's procedure):")
         lines += fit_line("low", f.windows.low) + fit_line("high", f.windows.high)
     if f.low_joined:
         lines.append(f"  low branch with e0 held so that it meets the high branch at p = {f.windows.crossover:.4g}"

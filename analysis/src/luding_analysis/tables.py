@@ -136,7 +136,7 @@ def write_results(fits: Sequence[RunFits], out: Path, provenance: dict[str, Any]
 
 
 def paper_rows(f: RunFits) -> list[dict[str, Any]]:
-    """The seed's two-branch parameters and e(p) beside this run's fixed-window fit."""
+    """The paper's two-branch parameters and e(p) beside this run's fixed-window fit."""
     rows = []
     two = f.windows
     for name in ("e0", "hs", "ns"):
@@ -164,9 +164,9 @@ PAPER_COLUMNS = ["quantity", "paper low", "run low", "run low err", "low diff/er
 
 
 def write_paper_comparison(fits: Sequence[RunFits], out: Path, provenance: dict[str, Any]) -> list[Path]:
-    """paper_comparison.csv/.md: per run, the seed's numbers beside the run's."""
+    """paper_comparison.csv/.md: per run, the paper's numbers beside the run's."""
     out.mkdir(parents=True, exist_ok=True)
-    all_rows, md = [], ["# Against the seed paper (g_r = 0.02, mu = 0.01, mu_r = 0.1; windows [20, 200], [500, 2000])\n",
+    all_rows, md = [], ["# Against the paper (g_r = 0.02, mu = 0.01, mu_r = 0.1; windows [20, 200], [500, 2000])\n",
                         "Parameters of the two Bauer branches, then e at fixed pressures: the paper's branches, "
                         "the run's curve read directly ('run data') and the run's fit. Parameter sets can differ "
                         "while e(p) agrees: compare e first.\n"]
