@@ -123,6 +123,25 @@ def test_the_deck_runs_table2_and_passes_every_knob(tmp_path):
              lever=0.5, seed=99, g_r=2, numax=0.7, N=6)
 
 
+def test_both_contact_models_run_the_same_scene(tmp_path):
+    """inputs/in.compress with pair_style luding and with LAMMPS' granular peer: every stage's
+    commands are the same but the contact model's own (pair_style, pair_coeff), and so are the
+    thermo header and the steps; only the included contact file differs."""
+    short = ["-var", "N", "6", "-var", "gr", "2", "-var", "tdis", "0.01", "-var", "stopnu", "0.12", "-var", "rsteps", "0"]
+    runs = {}
+    for model in ("luding", "granular"):
+        run_deck(tmp_path / model, *short, "-var", "model", model)
+        cmds = executed(tmp_path / model / "log.lammps")
+        runs[model] = (cmds, thermo_blocks(tmp_path / model / "log.lammps"))
+        assert json.loads((tmp_path / model / "provenance.json").read_text())["params"]["model"] == model
+    scene = {m: [c for c in cmds if not c.startswith(("pair_style", "pair_coeff"))] for m, (cmds, _) in runs.items()}
+    assert scene["luding"] == scene["granular"] and len(scene["luding"]) > 10
+    assert [c for c in runs["granular"][0] if c.startswith("pair_style")] == ["pair_style granular"] * 2
+    (hl, rl), (hg, rg) = (runs[m][1][-1] for m in ("luding", "granular"))
+    assert hl == hg and np.array_equal(rl[:, 0], rg[:, 0])   # the same thermo steps
+    assert (rg[:, hg.index("Nslide")] == 0).all()
+
+
 def test_the_default_deck_has_the_table2_damping(tmp_path):
     run_deck(tmp_path, "-var", "N", "6", "-var", "tdis", "0.002", "-var", "stopnu", "0.06", "-var", "rsteps", "0")
     cmds = executed(tmp_path / "log.lammps")
