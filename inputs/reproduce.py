@@ -23,7 +23,6 @@ Also: `make reproduce ARGS="fig2mu --jobs 2"`.
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import math
 import os
@@ -36,7 +35,7 @@ import sys
 import threading
 import time
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from luding_analysis.tables import read_csv

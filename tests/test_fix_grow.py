@@ -245,7 +245,7 @@ def safety_run(tmp_path, np_):
     nu0 = 216 * 4 / 3 * math.pi * (2.5e-3) ** 3 / 0.06 ** 3  # about; radii are random
     # numax is not reached: the whole run grows (once growth has stopped, motion
     # alone is the user's business again, as with any `check no` run)
-    proc = run_lmp(SAFETY_DECK.format(scene=scene, numax=0.6, steps=3000), tmp_path, np=np_)
+    run_lmp(SAFETY_DECK.format(scene=scene, numax=0.6, steps=3000), tmp_path, np=np_)
     frames = read_dump(tmp_path / "atoms.dump")
     contacts = read_local_dump(tmp_path / "contacts.dump")
     counts = []

@@ -248,7 +248,6 @@ def test_unlike_types_mix_every_coefficient(coulomb_net):
     dstar = model.k2 / (model.k2 - model.k1) * model.phi_f * 2 * a12
     pair = "\n".join([model.pair_style(), like[0].pair_coeff("1 1"), like[1].pair_coeff("2 2")])
     lmp = two_spheres(model, a1, a2, a1 + a2, dt, pair=pair)
-    x2 = a1 + a2 - 0.7 * dstar
     segments = [
         move(f"linear {-0.7 * dstar / (steps * dt)} 0 0", first=True),
         move("linear 0 3e-3 1e-3") + ["fix spin one move rotate 0 0 0 0.3 0.5 1 2e-2"],

@@ -12,7 +12,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import __version__
-from .errors import AnalysisError, DumpError
+from .errors import AnalysisError
 from .logs import parse_aliases
 from .paper import EKEP_MAX, PAPER_WINDOWS
 from .provenance import product_provenance
@@ -153,66 +153,15 @@ def cmd_fit(args: argparse.Namespace) -> int:
     return 0
 
 
-def _pick_steps(available: list[int], wanted: Sequence[int] | None, count: int) -> list[int]:
-    if wanted:
-        missing = sorted(set(wanted) - set(available))
-        if missing:
-            raise DumpError(f"no dump frame at step(s) {', '.join(map(str, missing))} "
-                            f"(frames at {', '.join(map(str, available[:12]))}{' ...' if len(available) > 12 else ''})")
-        return sorted(wanted)
-    if len(available) <= count:
-        return available
-    idx = np.unique(np.linspace(0, len(available) - 1, count).round().astype(int))
-    return [available[i] for i in idx]
-
-
-def _structure(run: Run, steps: Sequence[int] | None, count: int, r_max: float, bins: int,
-               rattler: int) -> tuple[list[dict[str, Any]], list[tuple[str, Any]], list[tuple[int, Any]]]:
-    from .dumps import list_frames, load_frames
-    from .structure import coordination, pair_correlation
-
-    if not run.files.dumps:
-        raise DumpError(f"no dump files in {run.files.root} (looked for dump.*.lammpstrj, *.lammpstrj, dump.*; "
-                        "use --dumps GLOB)")
-    available = sorted({s for s, _ in list_frames(run.files.dumps)})
-    chosen = _pick_steps(available, steps, count)
-    frames = load_frames(run.files.dumps, chosen)
-    rows_log = run.log.concatenated()
-    out_rows, grs, coords = [], [], []
-    for fr in frames:
-        row: dict[str, Any] = {"step": fr.step, "file": fr.source.name, "N": fr.n}
-        if "Step" in rows_log and len(rows_log["Step"]):
-            i = int(np.argmin(np.abs(rows_log["Step"] - fr.step)))
-            row["log_step"] = int(rows_log["Step"][i])
-            for name in ("p", "nu", "C"):
-                if name in rows_log:
-                    row[f"log_{name}"] = float(rows_log[name][i])
-        if fr.radii is None:
-            raise DumpError(f"{fr.source}: no radius column (dump custom ... radius) for contacts and g(r) units")
-        row["nu"] = fr.volume_fraction
-        pc = pair_correlation(fr.positions, fr.box, fr.mean_diameter, r_max=min(r_max, 0.5 * fr.box.min() / fr.mean_diameter),
-                              n_bins=bins)
-        co = coordination(fr.positions, fr.radii, fr.box, rattler)
-        i_peak = int(np.argmax(pc.g))
-        row.update({"C": co.mean, "C_no_rattlers": co.mean_without_rattlers, "rattler_fraction": co.rattler_fraction,
-                    "g_peak_r": float(pc.r[i_peak]), "g_peak": float(pc.g[i_peak])})
-        out_rows.append(row)
-        p_label = f"p = {row['log_p']:.3g}" if "log_p" in row else f"step {fr.step}"
-        grs.append((f"{p_label} (step {fr.step}, nu = {row['nu']:.3f})", pc))
-        coords.append((fr.step, co))
-    # how much the structure still changes: rms difference of g(r) to the last frame
-    last = grs[-1][1].g
-    for row, (_, pc) in zip(out_rows, grs):
-        row["g_rms_diff_to_last"] = float(np.sqrt(np.mean((pc.g - last) ** 2)))
-    return out_rows, grs, coords
-
-
 def cmd_structure(args: argparse.Namespace) -> int:
     from .figures import pair_correlations
     from .tables import markdown, write_csv
 
+    from .structure import StructureAnalysis
+
     run = _load(args, args.run_dir)
-    rows, grs, coords = _structure(run, args.steps, args.count, args.rmax, args.bins, args.rattler)
+    sa = StructureAnalysis(run, args.steps, args.count, args.rmax, args.bins, args.rattler).run()
+    rows, grs, coords = sa.rows, sa.grs, sa.coords
     out = _out(args, args.run_dir)
     out.mkdir(parents=True, exist_ok=True)
     prov = product_provenance([(run.name, run.prov)], {"r_max": args.rmax, "bins": args.bins,
@@ -257,7 +206,9 @@ def cmd_figures(args: argparse.Namespace) -> int:
             written += F.bauer_branches(fits, out, product_provenance([(run.name, run.prov)],
                                                                       {"settings": _settings_dict(settings)}), stem=stem)
         if run.files.dumps and not args.no_gr:
-            _, grs, _ = _structure(run, args.gr_steps, args.gr_count, 5.0, 200, 2)
+            from .structure import StructureAnalysis
+
+            grs = StructureAnalysis(run, args.gr_steps, args.gr_count, 5.0, 200, 2).run().grs
             written += F.pair_correlations(grs, out, product_provenance([(run.name, run.prov)]),
                                            stem="fig4_gr" if len(runs) == 1 else f"fig4_gr_{run.name}")
     print("wrote " + ", ".join(p.name for p in written) + f" in {out}")

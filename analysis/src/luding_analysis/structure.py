@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any, Sequence
 
 import numpy as np
 from MDAnalysis.lib.distances import self_capped_distance
+
+from .errors import DumpError
 
 
 @dataclass
@@ -115,3 +118,81 @@ def coordination(positions: np.ndarray, radii: np.ndarray, box: np.ndarray,
     pairs, _ = contacts(positions, radii, box)
     per = np.bincount(pairs.ravel(), minlength=len(positions))
     return Coordination(per, len(pairs), rattler_threshold)
+
+
+def pick_steps(available: list[int], wanted: Sequence[int] | None, count: int) -> list[int]:
+    """The dump steps to analyse: those asked for (all must exist), else `count` spread over all."""
+    if wanted:
+        missing = sorted(set(wanted) - set(available))
+        if missing:
+            raise DumpError(f"no dump frame at step(s) {', '.join(map(str, missing))} "
+                            f"(frames at {', '.join(map(str, available[:12]))}{' ...' if len(available) > 12 else ''})")
+        return sorted(wanted)
+    if len(available) <= count:
+        return available
+    idx = np.unique(np.linspace(0, len(available) - 1, count).round().astype(int))
+    return [available[i] for i in idx]
+
+
+@dataclass
+class StructureAnalysis:
+    """g(r), coordination and rattlers at chosen dumps of one run, in the shape of MDAnalysis'
+    analysis classes: prepare (pick the frames), one call per frame, conclude (compare the frames).
+    After run(): rows (one dict per frame), grs ((label, g(r)) per frame), coords ((step, C))."""
+
+    run_: Any                       # a runs.Run (its dumps and log)
+    steps: Sequence[int] | None = None
+    count: int = 6
+    r_max: float = 5.0
+    bins: int = 200
+    rattler: int = 2
+    rows: list[dict[str, Any]] = field(default_factory=list)
+    grs: list[tuple[str, PairCorrelation]] = field(default_factory=list)
+    coords: list[tuple[int, Coordination]] = field(default_factory=list)
+
+    def run(self) -> "StructureAnalysis":
+        frames = self._prepare()
+        for fr in frames:
+            self._single_frame(fr)
+        self._conclude()
+        return self
+
+    def _prepare(self) -> list[Any]:
+        from .dumps import list_frames, load_frames
+
+        files = self.run_.files
+        if not files.dumps:
+            raise DumpError(f"no dump files in {files.root} (looked for dump.*.lammpstrj, *.lammpstrj, dump.*; "
+                            "use --dumps GLOB)")
+        available = sorted({s for s, _ in list_frames(files.dumps)})
+        self._log = self.run_.log.concatenated()
+        return load_frames(files.dumps, pick_steps(available, self.steps, self.count))
+
+    def _single_frame(self, fr: Any) -> None:
+        row: dict[str, Any] = {"step": fr.step, "file": fr.source.name, "N": fr.n}
+        log = self._log
+        if "Step" in log and len(log["Step"]):
+            i = int(np.argmin(np.abs(log["Step"] - fr.step)))
+            row["log_step"] = int(log["Step"][i])
+            for name in ("p", "nu", "C"):
+                if name in log:
+                    row[f"log_{name}"] = float(log[name][i])
+        if fr.radii is None:
+            raise DumpError(f"{fr.source}: no radius column (dump custom ... radius) for contacts and g(r) units")
+        row["nu"] = fr.volume_fraction
+        pc = pair_correlation(fr.positions, fr.box, fr.mean_diameter,
+                              r_max=min(self.r_max, 0.5 * fr.box.min() / fr.mean_diameter), n_bins=self.bins)
+        co = coordination(fr.positions, fr.radii, fr.box, self.rattler)
+        i_peak = int(np.argmax(pc.g))
+        row.update({"C": co.mean, "C_no_rattlers": co.mean_without_rattlers, "rattler_fraction": co.rattler_fraction,
+                    "g_peak_r": float(pc.r[i_peak]), "g_peak": float(pc.g[i_peak])})
+        self.rows.append(row)
+        p_label = f"p = {row['log_p']:.3g}" if "log_p" in row else f"step {fr.step}"
+        self.grs.append((f"{p_label} (step {fr.step}, nu = {row['nu']:.3f})", pc))
+        self.coords.append((fr.step, co))
+
+    def _conclude(self) -> None:
+        # how much the structure still changes: rms difference of g(r) to the last frame
+        last = self.grs[-1][1].g
+        for row, (_, pc) in zip(self.rows, self.grs):
+            row["g_rms_diff_to_last"] = float(np.sqrt(np.mean((pc.g - last) ** 2)))
