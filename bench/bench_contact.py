@@ -18,9 +18,6 @@ full Luding model.  This is a benchmark, not a test: nothing asserts on time.
 from __future__ import annotations
 
 import argparse
-import os
-import platform
-import re
 import shutil
 import statistics
 import subprocess
@@ -28,9 +25,10 @@ import sys
 import tempfile
 from pathlib import Path
 
+from luding_analysis import machine
+from luding_analysis.launch import run_deck
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
-from lammps_helpers import _child_env  # noqa: E402  (also applies build/env.sh)
 
 TABLE2 = {
     "normal": "normal 20 100 100 0.05 2e-4",
@@ -155,41 +153,25 @@ run          {steps}
 """
 
 
-def lmp(script: str, workdir: Path, ranks: int = 1, extra: list[str] | None = None) -> str:
-    deck = workdir / "in.bench"
-    deck.write_text(script)
-    cmd = ["lmp", "-in", str(deck), "-log", "none", "-nocite"] + (extra or [])
-    if ranks > 1:
-        cmd = ["mpirun", "-np", str(ranks)] + cmd
-    env = _child_env()
-    env.setdefault("OMP_NUM_THREADS", "1")
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, env=env)
-    if proc.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
-    return proc.stdout
+def lmp(script: str, workdir: Path, ranks: int = 1, extra: list[str] | None = None):
+    """Run a LAMMPS deck; its output and its log (loop time, timing breakdown) as the analysis reads them."""
+    return run_deck(script, workdir, ranks=ranks, extra=extra or [])
 
 
-def liggghts(script: str, workdir: Path) -> str:
-    deck = workdir / "in.liggghts"
-    deck.write_text(script)
-    # LIGGGHTS may print stray non-UTF-8 bytes
-    proc = subprocess.run(["liggghts", "-in", str(deck), "-log", "none"], cwd=workdir,
-                          capture_output=True, text=True, errors="replace", env=_child_env())
-    if proc.returncode != 0 or "Loop time of" not in proc.stdout:
-        raise RuntimeError(f"liggghts failed:\n{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
-    return proc.stdout
+def liggghts(script: str, workdir: Path):
+    return run_deck(script, workdir, program="liggghts")
 
 
 def prepare(workdir: Path) -> tuple[Path, str]:
     data = workdir / "dense.data"
     dump = workdir / "dense.dump"
-    out = lmp(PREPARE.format(coeff=LUDING_FULL, data=data, dump=dump), workdir)
+    _, log = lmp(PREPARE.format(coeff=LUDING_FULL, data=data, dump=dump), workdir)
     if shutil.which("liggghts"):
         subprocess.run([sys.executable, str(ROOT / "inputs" / "liggghts" / "write_data.py"),
                         str(workdir / "dense_liggghts.data"), "--from-dump", str(dump)],
                        check=True, capture_output=True)
-    last = [line.split() for line in out.splitlines() if re.match(r"\s+3000\s", line)][-1]
-    return data, f"pressure {float(last[1]):.4g}, {float(last[2]):.2f} contacts per particle"
+    last = log.runs[-1]   # the run 0 after relaxing: pressure and contacts of the state
+    return data, f"pressure {last['Press'][-1]:.4g}, {last['v_contacts_per_particle'][-1]:.2f} contacts per particle"
 
 
 def pair_commands(name: str) -> tuple[str, list[str], int]:
@@ -203,14 +185,12 @@ def time_variant(name: str, data: Path, steps: int, workdir: Path, natoms: int) 
     style, coeff, _, _ = VARIANTS[name]
     if style == "liggghts":
         model, torsion = coeff.split()
-        out = liggghts(LIGGGHTS_RUN.format(data=workdir / "dense_liggghts.data", root=ROOT, model=model,
-                                           torsion=torsion, steps=steps), workdir)
-        loop = float(re.search(r"Loop time of ([0-9.eE+-]+) on", out).group(1))
-        return loop / (natoms * steps) * 1e9
-    pair, extra, ranks = pair_commands(name)
-    out = lmp(RUN.format(data=data, pair=pair, steps=steps), workdir, ranks, extra)
-    loop = float(re.search(r"Loop time of ([0-9.eE+-]+) on", out).group(1))
-    return loop / (natoms * steps) * 1e9
+        _, log = liggghts(LIGGGHTS_RUN.format(data=workdir / "dense_liggghts.data", root=ROOT, model=model,
+                                              torsion=torsion, steps=steps), workdir)
+    else:
+        pair, extra, ranks = pair_commands(name)
+        _, log = lmp(RUN.format(data=data, pair=pair, steps=steps), workdir, ranks, extra)
+    return log.loop_seconds / (natoms * steps) * 1e9
 
 
 def report(lines: list[str], out: Path | None, command: str) -> None:
@@ -219,18 +199,6 @@ def report(lines: list[str], out: Path | None, command: str) -> None:
     print(table)
     if out:
         out.write_text(f"Command: {command}\n\n{table}\n")
-
-
-def machine() -> str:
-    cpu = "unknown CPU"
-    try:
-        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo")
-                   if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
-    return f"{platform.node()}: {cpu}, {os.cpu_count()} cores; commit {commit or 'unknown'}"
 
 
 def main() -> int:
@@ -259,7 +227,7 @@ def main() -> int:
                 samples[name].append(time_variant(name, data, args.steps, workdir, natoms))
 
     reference = statistics.median(samples["luding full"])
-    lines = [f"Machine: {machine()}",
+    lines = [f"Machine: {machine.describe()}",
              f"State: 1728 spheres, nu = 0.62, {state}; {args.steps} steps, "
              f"{args.repeats} alternated repeats; loop time per particle-step",
              "", "| variant | ns per particle-step (median) | spread (min-max) | ratio to luding full |",

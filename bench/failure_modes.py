@@ -24,36 +24,26 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "analysis" / "src"))
-from luding_analysis.logs import read_log  # noqa: E402
+from luding_analysis.dumps import read_frames
+from luding_analysis.logs import read_log
+from luding_analysis.provenance import analysis_commit, read_provenance
+from luding_analysis.structure import contacts
 
-K1, K2, PHI_F = 20.0, 100.0, 0.05
+ROOT = Path(__file__).resolve().parents[1]
 # (what is swept, deck knobs)
 CASES = ([("g_r", {"gr": g}) for g in (0.2, 2, 20, 200, 2000)]
          + [("k_c", {"gr": 2, "kc": kc}) for kc in (400, 1600, 6400, 25600)])
 
 
-def final_overlaps(dump: Path) -> tuple[float, float, float]:
-    """(max delta/a, max delta/delta*, fraction of contacts with delta > delta*) of a dump."""
-    lines = dump.read_text().splitlines()
-    n = int(lines[lines.index("ITEM: NUMBER OF ATOMS") + 1])
-    b = next(i for i, line in enumerate(lines) if line.startswith("ITEM: BOX BOUNDS"))
-    box = np.array([float(lines[b + 1 + d].split()[1]) - float(lines[b + 1 + d].split()[0]) for d in range(3)])
-    h = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    cols = lines[h].split()[2:]
-    data = np.array([[float(t) for t in line.split()] for line in lines[h + 1:h + 1 + n]])
-    x = data[:, [cols.index(c) for c in ("x", "y", "z")]]
-    a = data[:, cols.index("radius")]
-    d = x[:, None, :] - x[None, :, :]
-    d -= box * np.round(d / box)
-    r = np.sqrt((d ** 2).sum(axis=2))
-    i, j = np.triu_indices(n, 1)
-    delta = a[i] + a[j] - r[i, j]
-    touch = delta > 0
-    delta, ai, aj = delta[touch], a[i][touch], a[j][touch]
+def final_overlaps(out: Path) -> tuple[float, float, float]:
+    """(max delta/a, max delta/delta*, fraction of contacts with delta > delta*) of the run's dump at
+    numax, with the run's own k1, k2 and phi_f (its provenance)."""
+    params = read_provenance(out / "provenance.json").params
+    frame = next(read_frames(out / "dump.load_numax.lammpstrj"))
+    pairs, delta = contacts(frame.positions, frame.radii, frame.box)
+    ai, aj = frame.radii[pairs[:, 0]], frame.radii[pairs[:, 1]]
     a12 = ai * aj / (ai + aj)
-    dstar = K2 / (K2 - K1) * PHI_F * 2 * a12
+    dstar = params["k2"] / (params["k2"] - params["k1"]) * params["phi_f"] * 2 * a12
     return float((delta / np.minimum(ai, aj)).max()), float((delta / dstar).max()), float((delta > dstar).mean())
 
 
@@ -77,9 +67,8 @@ def run_case(knobs: dict, n: int, out: Path) -> dict:
     row["nan_in_log"] = bool(np.isnan(th["p"]).any())
     row["e_final"] = float(th["e"][-1])
     row["p_final"] = float(th["p"][-1])
-    dump = out / "dump.load_numax.lammpstrj"
-    if dump.exists():
-        row["max_delta_over_a"], row["max_delta_over_dstar"], row["frac_beyond_dstar"] = final_overlaps(dump)
+    if (out / "dump.load_numax.lammpstrj").exists():
+        row["max_delta_over_a"], row["max_delta_over_dstar"], row["frac_beyond_dstar"] = final_overlaps(out)
     return row
 
 
@@ -88,8 +77,7 @@ def main() -> int:
     parser.add_argument("--out", type=Path, default=ROOT / "results" / "stability")
     parser.add_argument("--N", type=int, default=6)
     args = parser.parse_args()
-    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short=12", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
+    commit = analysis_commit()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for swept, knobs in CASES:

@@ -15,15 +15,14 @@ and 6 (f, torque) back.  Nothing asserts on time: this is a benchmark.
 from __future__ import annotations
 
 import argparse
-import re
 import statistics
 import sys
 import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "bench"))
-from bench_contact import LUDING_FULL, RUN, lmp, machine, prepare, report  # noqa: E402
+from bench_contact import LUDING_FULL, RUN, lmp, prepare, report  # noqa: E402  (beside this script)
+from luding_analysis import machine  # noqa: E402
 
 PAIR = f"pair_style luding\npair_coeff * * {LUDING_FULL}"
 # name -> (replicas along x, MPI ranks, OpenMP threads)
@@ -44,13 +43,9 @@ def run_case(name: str, data: Path, steps: int, workdir: Path) -> tuple[float, f
     if replicas > 1:
         script = script.replace(f"read_data    {data}", f"read_data    {data}\nreplicate    {replicas} 1 1")
     extra = ["-sf", "omp", "-pk", "omp", str(threads)] if threads else []
-    out = lmp(script, workdir, ranks, extra)
-    loop = float(re.search(r"Loop time of ([0-9.eE+-]+) on", out).group(1))
-    natoms = int(re.search(r"Loop time of .* steps with (\d+) atoms", out).group(1))
-    comm = float(re.search(r"^Comm\s*\|[^|]*\|[^|]*\|[^|]*\|[^|]*\|\s*([0-9.]+)", out, re.M).group(1)) / 100
-    nlocal = float(re.search(r"^Nlocal:\s+([0-9.]+)", out, re.M).group(1))
-    nghost = float(re.search(r"^Nghost:\s+([0-9.]+)", out, re.M).group(1))
-    return loop / (natoms * steps) * 1e9, comm, nghost / nlocal
+    _, log = lmp(script, workdir, ranks, extra)
+    return (log.loop_seconds / (log.atoms * steps) * 1e9, log.timing["Comm"] / 100,
+            log.per_rank["Nghost"] / log.per_rank["Nlocal"])
 
 
 def main() -> int:
@@ -69,7 +64,7 @@ def main() -> int:
                 samples[name].append(run_case(name, data, args.steps, workdir))
 
     med = {n: statistics.median(s[0] for s in v) for n, v in samples.items()}
-    lines = [f"Machine: {machine()}",
+    lines = [f"Machine: {machine.describe()}",
              f"State: dense packing of bench_contact.py ({state}); full Table-2 model; "
              f"{args.steps} steps, {args.repeats} alternated repeats",
              "", "| case | ns per particle-step (median) | spread | comm share | ghosts per owned atom |",

@@ -34,25 +34,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from luding_analysis.provenance import analysis_commit  # noqa: E402
+from luding_analysis.accuracy import P_RANGE, Point, curve, curve_error, ensemble_gap, pareto  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = "mu0.01_mur0.1_gr0.2_N12_s4711"
 SEEDS = [REFERENCE, "mu0.01_mur0.1_gr0.2_N12_s4712", "mu0.01_mur0.1_gr0.2_N12_s4713"]
-P_RANGE = (20.0, 2000.0)
-MAX_LN_GAP = 0.3   # quasi-static points further apart in ln p than this leave a gap
 PARAMS = [(window, name) for window in ("low", "high") for name in ("e0", "hs", "ns")]
-
-
-@dataclass
-class Point:
-    run: str
-    method: str
-    wall_s: float
-    steps: int
-    error: float            # max |e - e_ref| over P_RANGE (where both are quasi-static)
-    p_low: float            # lowest quasi-static pressure of the run
-    param_change: dict      # (window, name) -> relative change against the reference
-    knobs: dict             # the run's deck knobs (inputs/reproduce.py)
 
 
 def method_of(knobs: dict) -> str:
@@ -74,62 +62,22 @@ def label_of(knobs: dict) -> str:
     return f"dt={knobs['dt']:g}"
 
 
-def curve(results: Path, run: str) -> tuple[np.ndarray, np.ndarray]:
-    """The quasi-static e(p) of a run from its continuous stretch up to the highest pressure:
-    isolated quasi-static states far below it (a gas, a passing lull) are left out, so that no
-    comparison interpolates across a gap."""
-    rows = list(csv.DictReader(open(results / run / "e_p_loading.csv")))
-    p = np.array([float(r["p"]) for r in rows])
-    e = np.array([float(r["e"]) for r in rows])
-    keep = p > 0
-    order = np.argsort(p[keep])
-    p, e = p[keep][order], e[keep][order]
-    gaps = np.flatnonzero(np.diff(np.log(p)) > MAX_LN_GAP)
-    start = gaps[-1] + 1 if len(gaps) else 0
-    return p[start:], e[start:]
-
-
-def curve_error(results: Path, run: str, reference: str) -> float:
-    """max |e - e_ref| on a log-p grid inside P_RANGE covered by both curves."""
-    p1, e1 = curve(results, run)
-    p0, e0 = curve(results, reference)
-    lo, hi = max(P_RANGE[0], p0[0], p1[0]), min(P_RANGE[1], p0[-1], p1[-1])
-    if hi <= lo:
-        return float("nan")
-    grid = np.geomspace(lo, hi, 200)
-    return float(np.max(np.abs(np.interp(np.log(grid), np.log(p1), e1)
-                               - np.interp(np.log(grid), np.log(p0), e0))))
-
-
-def ensemble_gap(results: Path, runs: list[str], reference: list[str]) -> float:
-    """max |mean e(p) of runs - mean e(p) of reference| on a common log-p grid in P_RANGE."""
-    curves = {r: curve(results, r) for r in runs + reference}
-    lo = max([P_RANGE[0]] + [c[0][0] for c in curves.values()])
-    hi = min([P_RANGE[1]] + [c[0][-1] for c in curves.values()])
-    grid = np.log(np.geomspace(lo, hi, 200))
-    mean = lambda rs: np.mean([np.interp(grid, np.log(curves[r][0]), curves[r][1]) for r in rs], axis=0)  # noqa: E731
-    return float(np.max(np.abs(mean(runs) - mean(reference))))
-
-
 def bauer(results: Path, run: str) -> dict:
     fit = json.loads((results / run / "fit" / "fit.json").read_text())["two_windows"]
     return {(w, n): fit[w]["params"][n] for w, n in PARAMS}
 
 
-def git_commit() -> str:
-    try:
-        return subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short=12", "HEAD"],
-                              capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
+@dataclass(frozen=True)
+class Run:
+    id: str
+    k: dict
 
 
-def pareto(points: list[Point]) -> list[Point]:
-    """Points no other point beats in both wall time and error."""
-    return sorted((p for p in points
-                   if not any(q.wall_s <= p.wall_s and q.error <= p.error and
-                              (q.wall_s < p.wall_s or q.error < p.error) for q in points)),
-                  key=lambda p: p.wall_s)
+def speed_study() -> list[Run]:
+    """The runs of the study, as the driver lists them (its command line, not its module)."""
+    out = subprocess.run([sys.executable, str(ROOT / "inputs" / "reproduce.py"), "--list", "speed", "--json"],
+                         capture_output=True, text=True, check=True).stdout
+    return [Run(r["id"], r["knobs"]) for r in json.loads(out)]
 
 
 def main() -> int:
@@ -138,11 +86,8 @@ def main() -> int:
     parser.add_argument("--out", type=Path, default=ROOT / "results" / "speed_accuracy")
     args = parser.parse_args()
 
-    sys.path.insert(0, str(ROOT / "inputs"))
-    import reproduce  # the study's run list
-
-    runs = [r for r in reproduce.studies()["speed"] if (args.results / r.id / "run.json").is_file()]
-    missing = [r.id for r in reproduce.studies()["speed"] if r not in runs]
+    runs = [r for r in speed_study() if (args.results / r.id / "run.json").is_file()]
+    missing = [r.id for r in speed_study() if r not in runs]
     if REFERENCE not in {r.id for r in runs}:
         sys.exit(f"speed_accuracy: the reference {REFERENCE} has no result in {args.results}")
 
@@ -183,7 +128,7 @@ def main() -> int:
                         f"{p.p_low:.3g}"] +
                        [f"{p.param_change[k]:+.4f}" for k in PARAMS])
 
-    commit = git_commit()
+    commit = analysis_commit()
     command = "python bench/speed_accuracy.py" + ("" if args.out == ROOT / "results" / "speed_accuracy"
                                                   else f" --out {args.out}")
     lines = [

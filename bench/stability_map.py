@@ -28,9 +28,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from luding_analysis.stability import INV_M12, MODES, STIFF, blows_up, limit  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
-from test_stability import INV_M12, MODES, STIFF, blows_up, limit  # noqa: E402
 
 
 def scan(mode: str, zetas: np.ndarray, ratios: np.ndarray) -> list[tuple[float, float, bool]]:

@@ -38,6 +38,7 @@ import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
+from luding_analysis import machine
 from luding_analysis.tables import read_csv
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -596,7 +597,7 @@ def reduce(r: Spec, fit: bool = True) -> Path:
             "steps": lammps_steps(d / "log.lammps"),
             "wall_s": round(sum(s.get("wall_s", 0) for s in segs), 1) if segs else lammps_wall(d / "log.lammps"),
             "segments": segs,
-            "machine": {"host": platform.node(), "cpu": cpu_model(), "cores": os.cpu_count()},
+            "machine": {"host": platform.node(), "cpu": machine.cpu_model(), "cores": os.cpu_count()},
             "reduced": time.strftime("%Y-%m-%dT%H:%M:%S")}
     if fit:
         fitdir = out / "fit"
@@ -777,16 +778,6 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
                    ylabel="e (mean over seeds, band: ±1 std)", fontsize=9)
         save(fig, f"{study}_e_p.png")
     return made
-
-
-def cpu_model() -> str:
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def run_all(rs: list[Spec], jobs: int, force: bool = False, progress_every: float = 10.0) -> int:
@@ -1105,6 +1096,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=int(os.environ.get("JOBS", os.cpu_count() or 1)),
                     help="cores to use at once (a run on n ranks takes n)")
     ap.add_argument("--list", action="store_true", help="list the runs of the targets (default all) and their state")
+    ap.add_argument("--json", action="store_true", help="with --list: as JSON (id, knobs, np, note, state)")
     ap.add_argument("--check", metavar="RUN", help="rerun a prefix of RUN and compare with results/RUN")
     ap.add_argument("--check-numax", type=float, default=0.55, help="nu up to which --check reruns (default 0.55)")
     ap.add_argument("--check-tol", type=float, help="largest relative difference of windowed p (default: 1.5 x "
@@ -1150,6 +1142,9 @@ def main(argv: list[str] | None = None) -> int:
     if a.check:
         return check(resolve_targets([a.check])[0], a.check_numax, a.check_tol)
     rs = resolve_targets(a.targets or (["all"] if a.list else []))
+    if a.list and a.json:
+        print(json.dumps([{"id": r.id, "knobs": r.k, "np": r.np, "note": r.note, "state": state(r)} for r in rs]))
+        return 0
     if a.list:
         for r in rs:
             print(f"{r.id:<48} {state(r):<36} {r.note}")

@@ -61,15 +61,7 @@ def close_all() -> None:
             instance.close()
 
 
-_MPI_SETTINGS = {"OMPI_ALLOW_RUN_AS_ROOT", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM",
-                 "OMPI_MCA_rmaps_base_oversubscribe"}
-
-
-def _child_env() -> dict[str, str]:
-    """The environment without what MPI set up for this (singleton) process:
-    a child mpirun would take it for its own and fail without a word."""
-    return {k: v for k, v in os.environ.items()
-            if k in _MPI_SETTINGS or not k.startswith(("OMPI_", "PMIX_", "OPAL_", "PRTE_"))}
+from luding_analysis.launch import child_env as _child_env  # noqa: E402,F401  (the tests' name for it)
 
 
 def run_lmp(script: str, tmp_path: Path, *, np: int = 1, extra: list[str] | None = None,

@@ -1,15 +1,14 @@
-"""The helpers of bench/speed_accuracy.py on hand-made curves (the study itself is a benchmark)."""
+"""The speed/accuracy helpers (luding_analysis.accuracy, used by bench/speed_accuracy.py) on
+hand-made curves (the study itself is a benchmark)."""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
-import speed_accuracy as sa  # noqa: E402
+from luding_analysis import accuracy as sa
 
 
 def write_curve(root: Path, run: str, p: np.ndarray, e: np.ndarray) -> None:

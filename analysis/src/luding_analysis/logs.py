@@ -40,7 +40,11 @@ DEFAULT_ALIASES: dict[str, str] = {
 
 _PREFIXES = ("v_", "c_", "f_")
 _VERSION_RE = re.compile(r"^\s*(LAMMPS|LIGGGHTS)\s*\((.*)\)\s*$")
-_LOOP_RE = re.compile(r"^Loop time of ([-+.\deE]+) on (\d+) procs for (\d+) steps")
+_LOOP_RE = re.compile(r"^Loop time of ([-+.\deE]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+# the timing breakdown after a run ("Comm    | min | avg | max | %varavg | %total") and the
+# per-rank statistics ("Nghost:    1234 ave ...")
+_TIMING_RE = re.compile(r"^(\w+)\s*\|[^|]*\|[^|]*\|[^|]*\|[^|]*\|\s*([-+.\deE]+)\s*$")
+_PER_RANK_RE = re.compile(r"^(Nlocal|Nghost|Neighs|FullNghs):\s+([-+.\deE]+) ave")
 
 
 @dataclass
@@ -84,6 +88,9 @@ class ThermoLog:
     loop_steps: int = 0          # steps integrated, summed over the 'Loop time' lines
     loop_seconds: float = 0.0    # their wall time
     procs: int = 0               # MPI ranks of the last 'Loop time' line
+    atoms: int = 0               # atoms of the last 'Loop time' line
+    timing: dict[str, float] = field(default_factory=dict)      # section -> % of the last loop
+    per_rank: dict[str, float] = field(default_factory=dict)    # Nlocal, Nghost, ...: average per rank
 
     @property
     def names(self) -> list[str]:
@@ -260,6 +267,10 @@ def read_log(path: str | os.PathLike[str], aliases: Mapping[str, str] | None = N
             raw_names, rows, first_line, skipped = tokens, [], lineno, 0
             continue
         if raw_names is None:
+            if m := _TIMING_RE.match(stripped):
+                log.timing[m.group(1)] = float(m.group(2))
+            elif m := _PER_RANK_RE.match(stripped):
+                log.per_rank[m.group(1)] = float(m.group(2))
             if stripped.startswith("---------------- Step"):
                 unsupported_style = "multi"
             elif stripped.startswith("keywords: ["):
@@ -270,6 +281,7 @@ def read_log(path: str | os.PathLike[str], aliases: Mapping[str, str] | None = N
             if m:
                 log.loop_seconds += float(m.group(1))
                 log.procs, log.loop_steps = int(m.group(2)), log.loop_steps + int(m.group(3))
+                log.atoms = int(m.group(4))
             close(True)
             continue
         if len(tokens) == len(raw_names):
