@@ -548,75 +548,20 @@ def seed_unloading(r: Spec) -> bool:
     return True
 
 
-def lammps_steps(log: Path) -> int:
-    """Steps LAMMPS integrated (sum over 'Loop time of ... for N steps' of all segments)."""
-    n = 0
-    for m in re.finditer(r"Loop time of [\d.e+-]+ on \d+ procs for (\d+) steps", log.read_text(errors="replace")):
-        n += int(m.group(1))
-    return n
-
-
-def lammps_wall(log: Path) -> float:
-    """Wall time LAMMPS reports ('Total wall time', summed over resumed segments)."""
-    t = 0.0
-    for m in re.finditer(r"Total wall time: (\d+):(\d+):(\d+)", log.read_text(errors="replace")):
-        t += int(m[1]) * 3600 + int(m[2]) * 60 + int(m[3])
-    return t
-
-
 def reduce(r: Spec, fit: bool = True) -> Path:
-    """runs/<id> -> results/<id>: curves (CSV), fit, provenance, log (thermo), run.json."""
-    from luding_analysis.curves import ep_curve, phases
-    from luding_analysis.logs import read_log
+    """runs/<id> -> results/<id> (luding_analysis.results owns the layout), with run.json naming
+    the run's knobs, deck version, segments and machine."""
+    from luding_analysis.results import reduce_run
 
-    d, out = run_dir(r), result_dir(r)
-    out.mkdir(parents=True, exist_ok=True)
+    d = run_dir(r)
     prune_restarts(d)
-    log = read_log(d / "log.lammps")
-    rows = phases(log)
-    cols = ["Step", "Time", "nu", "e", "p", "pdk", "C", "Ek_Ep", "Ncontact", "Nslide", "phase"]
-    with open(out / "p_nu.csv", "w") as f:
-        f.write(",".join(cols) + "\n")
-        for i in range(len(rows["phase"])):
-            f.write(",".join(f"{rows[c][i]:.10g}" for c in cols) + "\n")
-    for branch in ("loading", "unloading"):
-        c = ep_curve(log, branch)
-        if branch == "unloading" and not len(c):
-            continue
-        with open(out / f"e_p_{branch}.csv", "w") as f:
-            f.write("Step,nu,p,e\n")
-            for i in range(len(c)):
-                f.write(f"{c.step[i]:.0f},{c.nu[i]:.10g},{c.p[i]:.10g},{c.e[i]:.10g}\n")
-    # the thermo log itself (the analysis reads it), without the LAMMPS banner noise
-    shutil.copy(d / "log.lammps", out / "log.lammps")
-    shutil.copy(d / "provenance.json", out / "provenance.json")
-    if (d / "in.compress").is_file():   # the exact deck the run read
-        shutil.copy(d / "in.compress", out / "in.compress")
     segs = json.loads((d / "segments.json").read_text()) if (d / "segments.json").is_file() else []
-    info = {"id": r.id, "note": r.note, "key": r.key(), "np": r.np,
-            "steps": lammps_steps(d / "log.lammps"),
-            "wall_s": round(sum(s.get("wall_s", 0) for s in segs), 1) if segs else lammps_wall(d / "log.lammps"),
-            "segments": segs,
+    info = {"id": r.id, "note": r.note, "key": r.key(), "np": r.np, "segments": segs,
             "machine": {"host": platform.node(), "cpu": machine.cpu_model(), "cores": os.cpu_count()},
             "reduced": time.strftime("%Y-%m-%dT%H:%M:%S")}
-    if fit:
-        fitdir = out / "fit"
-        p = subprocess.run([sys.executable, "-m", "luding_analysis.cli", "fit", str(out), "--out", str(fitdir)],
-                           capture_output=True, text=True)
-        if p.returncode != 0:
-            p = subprocess.run(["luding-analysis", "fit", str(out), "--out", str(fitdir)], capture_output=True, text=True)
-        (out / "fit.txt").write_text(p.stdout + p.stderr)
-        info["fit_rc"] = p.returncode
-        # g(r), coordination and rattlers at the dumps (the dumps stay in runs/)
-        if list(d.glob("dump.load_*.lammpstrj")):
-            p = subprocess.run([sys.executable, "-m", "luding_analysis.cli", "structure", str(d),
-                                "--out", str(out / "structure")], capture_output=True, text=True)
-            (out / "structure.txt").write_text(p.stdout + p.stderr)
-            for f in (out / "structure").glob("*.pdf"):
-                f.unlink()
-            info["structure_rc"] = p.returncode
-    (out / "run.json").write_text(json.dumps(info, indent=1) + "\n")
-    return out
+    if segs:   # else the wall time LAMMPS reports
+        info["wall_s"] = round(sum(s.get("wall_s", 0) for s in segs), 1)
+    return reduce_run(d, result_dir(r), info, fit)
 
 
 def figures(extra: list[Spec] = ()) -> list[Path]:
@@ -990,100 +935,9 @@ def task(index: int, tasks: Path, dry: bool) -> int:
 # ------------------------------------------------------------------ table of all results
 
 def table(out: Path | None = None) -> Path:
-    """results/table.md: one row per committed result (read from run.json and fit/fit.json)."""
-    from luding_analysis.paper import FIXED_PRESSURES
-    rows = []
-    for rj in sorted(RESULTS.glob("*/run.json")):
-        info = json.loads(rj.read_text())
-        k = info["key"]["knobs"]
-        fj = rj.parent / "fit" / "fit.json"
-        fit = json.loads(fj.read_text()) if fj.is_file() else {}
-        runs = fit.get("runs", [fit]) if isinstance(fit, dict) else fit
-        f0 = runs[0] if runs else {}
-        ef = e_fixed(rj.parent)
-        tw = f0.get("two_windows") or {}
-        par = []
-        for br in ("low", "high"):
-            b = tw.get(br) or {}
-            pp = b.get("params") or {}
-            if not b.get("determined", True):
-                par.append("n.d.")
-            elif isinstance(pp, dict):
-                par.append("/".join(f"{pp.get(n, float('nan')):.3g}" for n in ("e0", "hs", "ns")))
-            elif isinstance(pp, list):
-                par.append("/".join(f"{v:.3g}" for v in pp))
-        rows.append([info["id"], fmt(k["mu"]), fmt(k["mur"]), fmt(k["gr"]), str(k["N"] ** 3), str(k["seed"]),
-                     fmt(k["dtF"]) if k["dtF"] else "fixed", str(info.get("np", 1)), str(info.get("steps", "")),
-                     f"{info.get('wall_s', 0) / 60:.1f}"]
-                    + [("" if not math.isfinite(v) else f"{'~' if w else ''}{v:.4f}") for v, w in ef]
-                    + [" ; ".join(par), first_stable(rj.parent)])
-    head = (["run", "mu", "mu_r", "g_r", "n", "seed", "dt", "ranks", "steps", "wall [min]"]
-            + [f"e({p:g})" for p in FIXED_PRESSURES] + ["e0/hs/ns low ; high", "nu, p at first stable state"])
-    text = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    text += ["| " + " | ".join(r) + " |" for r in rows]
-    # against the paper's fitted curve (its two branches, switching at the geometric mean of the gap),
-    # per run and per seed ensemble (runs equal but for the seed)
-    paper = paper_curve()
-    cmp_head = ["run", "seeds"] + [f"e({p:g}) [%]" for p in FIXED_PRESSURES]
-    cmp = ["| " + " | ".join(cmp_head) + " |", "|" + "---|" * len(cmp_head),
-           "| paper (fitted) | | " + " | ".join(f"{e:.4f}" for e in paper) + " |"]
-    groups: dict[str, list[list[float]]] = {}
-    for rj in sorted(RESULTS.glob("*/run.json")):
-        info = json.loads(rj.read_text())
-        e = [v for v, _ in e_fixed(rj.parent)]
-        groups.setdefault(re.sub(r"_s\d+", "_s*", info["id"]), []).append(e)
-    import statistics
-    for gid, es in groups.items():
-        cells = []
-        for i, ep in enumerate(paper):
-            vals = [x[i] for x in es if math.isfinite(x[i])]
-            if not vals:
-                cells.append("")
-            elif len(vals) == 1:
-                cells.append(f"{vals[0]:.4f} ({100 * (vals[0] / ep - 1):+.1f})")
-            else:
-                m, sd = statistics.mean(vals), statistics.stdev(vals)
-                cells.append(f"{m:.4f}±{sd:.4f} ({100 * (m / ep - 1):+.1f}±{100 * sd / ep:.1f})")
-        cmp.append(f"| {gid} | {len(es)} | " + " | ".join(cells) + " |")
-    out = out or RESULTS / "table.md"
-    out.write_text("# All committed results (written by `inputs/reproduce.py --table`)\n\n"
-                   "e(p): model-free, read off the quasi-static loading data (E_k/E_p < 0.1), local straight "
-                   "line in ln p within ±5 % (~: within ±15 %, where the thermo output is sparse); empty where "
-                   "the run has no such points. Wall time: all segments. Bauer parameters of the two windows "
-                   "[20, 200] ; [500, 2000]: n.d. where the run does not determine them (fewer than 20 "
-                   "quasi-static points in the window, or an error above half a parameter's value; "
-                   "results/<run>/fit.txt gives the reason).\n\n"
-                   + "\n".join(text) + "\n\n"
-                   "## e(p) against the paper's fitted curve\n\n"
-                   "The paper's two Bauer branches (g_r = 0.02, mu = 0.01, mu_r = 0.1; low below p = 321, where "
-                   "they meet, high above); in brackets the difference in %. Seed ensembles: mean ± standard deviation over seeds.\n\n"
-                   + "\n".join(cmp) + "\n")
-    return out
-
-
-def first_stable(res: Path, pmin: float = 1.0) -> str:
-    """nu and p of the first quasi-static loading state (E_k/E_p < 0.1) with p >= pmin: the loosest
-    stable packing the run reaches."""
-    c = read_csv(res / "e_p_loading.csv")
-    for nu, p in zip(c["nu"], c["p"]):
-        if p >= pmin:
-            return f"{nu:.4f}, {p:.3g}"
-    return ""
-
-
-def e_fixed(res: Path) -> list[tuple[float, bool]]:
-    """e at the fixed pressures read off results/<run>/e_p_loading.csv, and whether the wider
-    window was needed (the analysis' e_at_fixed)."""
-    from luding_analysis.curves import e_at_fixed
-    c = read_csv(res / "e_p_loading.csv")
-    values, wide = e_at_fixed(c["p"], c["e"])
-    return [(float(v), bool(w)) for v, w in zip(values, wide)]
-
-
-def paper_curve() -> list[float]:
-    from luding_analysis.bauer import paper_curve as curve
-    from luding_analysis.paper import FIXED_PRESSURES
-    return [float(v) for v in curve(FIXED_PRESSURES)]
+    """results/table.md from every committed result (luding_analysis.results)."""
+    from luding_analysis.results import write_table
+    return write_table(RESULTS, out)
 
 
 # ------------------------------------------------------------------ main

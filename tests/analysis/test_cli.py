@@ -7,6 +7,7 @@ import json
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from luding_analysis.cli import main
@@ -164,3 +165,28 @@ def test_figures_skip_a_run_without_fit(run_dir: Path, tmp_path: Path, capsys: p
     for stem in ("fig1_pdk_nu", "fig2_e_p_sweep", "fig4_gr"):
         assert (out / f"{stem}.png").exists() and (out / f"{stem}.caption.md").exists()
     assert not (out / "fig3_bauer.png").exists()
+
+
+def test_reduce_and_table(big_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A run folder into the results layout, and the table over it: the curves hold what the log
+    holds, the fit is the fit command's, the table's row the run's e at the fixed pressures."""
+    from luding_analysis.logs import read_log
+    from luding_analysis.results import e_fixed
+    from luding_analysis.tables import read_csv
+
+    out = tmp_path / "results" / "run_two"
+    code, text, err = run_cli(capsys, "reduce", str(big_run), "--out", str(out))
+    assert code == 0, err
+    rows = read_log(big_run / "log.lammps").concatenated()
+    pnu = read_csv(out / "p_nu.csv")
+    assert np.array_equal(pnu["Step"], rows["Step"]) and np.allclose(pnu["p"], rows["p"], rtol=1e-9)
+    fit = json.loads((out / "fit" / "fit.json").read_text())
+    assert fit["curve"]["points"] == len(read_csv(out / "e_p_loading.csv")["p"])
+    info = json.loads((out / "run.json").read_text())
+    assert info["id"] == "run_two" and info["fit_rc"] == 0 and "two fixed windows" in (out / "fit.txt").read_text()
+    code, text, err = run_cli(capsys, "table", str(tmp_path / "results"))
+    assert code == 0, err
+    row = next(line for line in (tmp_path / "results" / "table.md").read_text().splitlines()
+               if line.startswith("| run_two |"))
+    e100 = e_fixed(out)[2][0]
+    assert f"{e100:.4f}" in row and abs(e100 - 0.5374) < 0.01   # the planted curve at p = 100

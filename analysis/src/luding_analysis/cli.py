@@ -1,4 +1,4 @@
-"""Command line: luding-analysis {inspect,fit,structure,figures,compare,report,packing}."""
+"""Command line: luding-analysis {inspect,fit,structure,figures,compare,report,reduce,table,packing}."""
 
 from __future__ import annotations
 
@@ -263,6 +263,22 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_reduce(args: argparse.Namespace) -> int:
+    from .results import reduce_run
+
+    run_dir = Path(args.run_dir)
+    out = reduce_run(run_dir, Path(args.out), {"id": run_dir.resolve().name}, fit=not args.no_fit)
+    print(f"reduced {run_dir} into {out}")
+    return 0
+
+
+def cmd_table(args: argparse.Namespace) -> int:
+    from .results import write_table
+
+    print(write_table(Path(args.results), Path(args.out) if args.out else None))
+    return 0
+
+
 def cmd_packing(args: argparse.Namespace) -> int:
     from . import packing as P
 
@@ -345,6 +361,22 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
     _fit_opts(p)
     p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("reduce", help="a run folder into the results layout (curves, fits, structure, run.json)",
+                       description="Reduce a run folder into the layout of results/<run>/: p_nu.csv, "
+                                   "e_p_loading.csv (and unloading), the thermo log, provenance and deck, fit/ "
+                                   "and fit.txt, structure/ at the dumps, run.json.")
+    p.add_argument("run_dir", metavar="RUN_DIR")
+    p.add_argument("--out", metavar="DIR", required=True, help="the result folder, e.g. results/<run>")
+    p.add_argument("--no-fit", action="store_true", help="curves only: no fit, no structure")
+    p.set_defaults(func=cmd_reduce)
+
+    p = sub.add_parser("table", help="table.md over every reduced run of a results folder",
+                       description="One row per reduced run (e at fixed pressures, both branches, first stable "
+                                   "state), then e against the paper's curve per run and per random-seed ensemble.")
+    p.add_argument("results", metavar="RESULTS_DIR")
+    p.add_argument("--out", metavar="FILE", help="default RESULTS_DIR/table.md")
+    p.set_defaults(func=cmd_table)
 
     p = sub.add_parser("packing", help="pictures of the packing at its loosest stable state and denser",
                        description="Slabs through the box at the loosest quasi-static loading dump, the densest "

@@ -44,6 +44,7 @@ _LOOP_RE = re.compile(r"^Loop time of ([-+.\deE]+) on (\d+) procs for (\d+) step
 # the timing breakdown after a run ("Comm    | min | avg | max | %varavg | %total") and the
 # per-rank statistics ("Nghost:    1234 ave ...")
 _TIMING_RE = re.compile(r"^(\w+)\s*\|[^|]*\|[^|]*\|[^|]*\|[^|]*\|\s*([-+.\deE]+)\s*$")
+_WALL_RE = re.compile(r"^Total wall time: (\d+):(\d+):(\d+)")
 _PER_RANK_RE = re.compile(r"^(Nlocal|Nghost|Neighs|FullNghs):\s+([-+.\deE]+) ave")
 
 
@@ -89,6 +90,7 @@ class ThermoLog:
     loop_seconds: float = 0.0    # their wall time
     procs: int = 0               # MPI ranks of the last 'Loop time' line
     atoms: int = 0               # atoms of the last 'Loop time' line
+    wall_seconds: float = 0.0    # 'Total wall time', summed over the segments of a resumed run
     timing: dict[str, float] = field(default_factory=dict)      # section -> % of the last loop
     per_rank: dict[str, float] = field(default_factory=dict)    # Nlocal, Nghost, ...: average per rank
 
@@ -269,6 +271,8 @@ def read_log(path: str | os.PathLike[str], aliases: Mapping[str, str] | None = N
         if raw_names is None:
             if m := _TIMING_RE.match(stripped):
                 log.timing[m.group(1)] = float(m.group(2))
+            elif m := _WALL_RE.match(stripped):
+                log.wall_seconds += int(m.group(1)) * 3600 + int(m.group(2)) * 60 + int(m.group(3))
             elif m := _PER_RANK_RE.match(stripped):
                 log.per_rank[m.group(1)] = float(m.group(2))
             if stripped.startswith("---------------- Step"):

@@ -1,0 +1,163 @@
+"""The layout of results/: a run folder reduced into results/<run>/ (curves, thermo log, provenance,
+fits, structure, run.json), and results/table.md over every reduced run.  inputs/reproduce.py
+runs the simulations and calls these; `luding-analysis reduce` and `luding-analysis table` too."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import math
+import re
+import shutil
+import statistics
+from pathlib import Path
+from typing import Any
+
+from .bauer import paper_curve
+from .curves import e_at_fixed, ep_curve, phases
+from .logs import read_log
+from .paper import FIXED_PRESSURES
+from .tables import read_csv
+
+P_NU_COLUMNS = ["Step", "Time", "nu", "e", "p", "pdk", "C", "Ek_Ep", "Ncontact", "Nslide", "phase"]
+
+
+def _cli(argv: list[str]) -> tuple[int, str]:
+    """A luding-analysis command run in this process; its exit code and what it printed."""
+    from .cli import main
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
+        rc = main(argv)
+    return rc, buf.getvalue()
+
+
+def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True) -> Path:
+    """run_dir -> out: p_nu.csv (every thermo line with its phase), e_p_loading.csv and
+    e_p_unloading.csv (quasi-static), the thermo log, provenance and deck, fit/ and fit.txt,
+    structure/ and structure.txt at the dumps, and run.json (`info` plus steps and exit codes)."""
+    out.mkdir(parents=True, exist_ok=True)
+    log = read_log(run_dir / "log.lammps")
+    rows = phases(log)
+    with open(out / "p_nu.csv", "w") as f:
+        f.write(",".join(P_NU_COLUMNS) + "\n")
+        for i in range(len(rows["phase"])):
+            f.write(",".join(f"{rows[c][i]:.10g}" for c in P_NU_COLUMNS) + "\n")
+    for branch in ("loading", "unloading"):
+        c = ep_curve(log, branch)
+        if branch == "unloading" and not len(c):
+            continue
+        with open(out / f"e_p_{branch}.csv", "w") as f:
+            f.write("Step,nu,p,e\n")
+            for i in range(len(c)):
+                f.write(f"{c.step[i]:.0f},{c.nu[i]:.10g},{c.p[i]:.10g},{c.e[i]:.10g}\n")
+    for name in ("log.lammps", "provenance.json", "in.compress"):   # in.compress: the exact deck read
+        if (run_dir / name).is_file():
+            shutil.copy(run_dir / name, out / name)
+    info = {**info, "steps": log.loop_steps}
+    info.setdefault("wall_s", log.wall_seconds)
+    if fit:
+        info["fit_rc"], text = _cli(["fit", str(out), "--out", str(out / "fit")])
+        (out / "fit.txt").write_text(text)
+        if list(run_dir.glob("dump.load_*.lammpstrj")):   # the dumps stay in the run folder
+            info["structure_rc"], text = _cli(["structure", str(run_dir), "--out", str(out / "structure")])
+            (out / "structure.txt").write_text(text)
+            for f in (out / "structure").glob("*.pdf"):
+                f.unlink()
+    (out / "run.json").write_text(json.dumps(info, indent=1) + "\n")
+    return out
+
+
+def e_fixed(result: Path) -> list[tuple[float, bool]]:
+    """e at the fixed pressures read off result/e_p_loading.csv, and whether the wider window was needed."""
+    c = read_csv(result / "e_p_loading.csv")
+    values, wide = e_at_fixed(c["p"], c["e"])
+    return [(float(v), bool(w)) for v, w in zip(values, wide)]
+
+
+def first_stable(result: Path, p_min: float = 1.0) -> str:
+    """'nu, p' of the first quasi-static loading state with p >= p_min: the loosest stable packing."""
+    c = read_csv(result / "e_p_loading.csv")
+    for nu, p in zip(c["nu"], c["p"]):
+        if p >= p_min:
+            return f"{nu:.4f}, {p:.3g}"
+    return ""
+
+
+def _fmt(v: float | str) -> str:
+    return v if isinstance(v, str) else f"{v:g}"
+
+
+def _branches(result: Path) -> str:
+    fj = result / "fit" / "fit.json"
+    tw = (json.loads(fj.read_text()).get("two_windows") or {}) if fj.is_file() else {}
+    par = []
+    for br in ("low", "high"):
+        b = tw.get(br) or {}
+        pp = b.get("params") or {}
+        par.append("n.d." if not b.get("determined", True) else
+                   "/".join(f"{pp.get(n, float('nan')):.3g}" for n in ("e0", "hs", "ns")) if pp else "")
+    return " ; ".join(par)
+
+
+def _knobs(result: Path, info: dict[str, Any]) -> dict[str, Any]:
+    """The deck knobs of a reduced run: run.json's key (inputs/reproduce.py), else its provenance
+    through the one alias table."""
+    if "key" in info:
+        return info["key"]["knobs"]
+    from .provenance import PARAM_ALIASES, read_provenance
+
+    params = read_provenance(result / "provenance.json").params
+    back = {v: k for k, v in PARAM_ALIASES.items()}
+    knobs = {back.get(k, k): v for k, v in params.items()}
+    return {"N": 0, "dtF": 0, **knobs}
+
+
+def write_table(results: Path, out: Path | None = None) -> Path:
+    """results/table.md: one row per reduced run (run.json, fit/fit.json), then e at the fixed
+    pressures against the paper's curve per run and per random-seed ensemble."""
+    rows, groups = [], {}
+    for rj in sorted(results.glob("*/run.json")):
+        info = json.loads(rj.read_text())
+        k = _knobs(rj.parent, info)
+        ef = e_fixed(rj.parent)
+        rows.append([info["id"], _fmt(k["mu"]), _fmt(k["mur"]), _fmt(k["gr"]), str(k["N"] ** 3), str(k["seed"]),
+                     _fmt(k["dtF"]) if k["dtF"] else "fixed", str(info.get("np", 1)), str(info.get("steps", "")),
+                     f"{info.get('wall_s', 0) / 60:.1f}"]
+                    + [("" if not math.isfinite(v) else f"{'~' if w else ''}{v:.4f}") for v, w in ef]
+                    + [_branches(rj.parent), first_stable(rj.parent)])
+        groups.setdefault(re.sub(r"_s\d+", "_s*", info["id"]), []).append([v for v, _ in ef])
+    head = (["run", "mu", "mu_r", "g_r", "n", "seed", "dt", "ranks", "steps", "wall [min]"]
+            + [f"e({p:g})" for p in FIXED_PRESSURES] + ["e0/hs/ns low ; high", "nu, p at first stable state"])
+    text = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)] + ["| " + " | ".join(r) + " |" for r in rows]
+    paper = [float(v) for v in paper_curve(FIXED_PRESSURES)]
+    cmp_head = ["run", "seeds"] + [f"e({p:g}) [%]" for p in FIXED_PRESSURES]
+    cmp = ["| " + " | ".join(cmp_head) + " |", "|" + "---|" * len(cmp_head),
+           "| paper (fitted) | | " + " | ".join(f"{e:.4f}" for e in paper) + " |"]
+    for gid, es in groups.items():
+        cells = []
+        for i, ep in enumerate(paper):
+            vals = [x[i] for x in es if math.isfinite(x[i])]
+            if not vals:
+                cells.append("")
+            elif len(vals) == 1:
+                cells.append(f"{vals[0]:.4f} ({100 * (vals[0] / ep - 1):+.1f})")
+            else:
+                m, sd = statistics.mean(vals), statistics.stdev(vals)
+                cells.append(f"{m:.4f}±{sd:.4f} ({100 * (m / ep - 1):+.1f}±{100 * sd / ep:.1f})")
+        cmp.append(f"| {gid} | {len(es)} | " + " | ".join(cells) + " |")
+    out = out or results / "table.md"
+    out.write_text("# All committed results (written by `inputs/reproduce.py --table`)\n\n"
+                   "e(p): model-free, read off the quasi-static loading data (E_k/E_p < 0.1), local straight "
+                   "line in ln p within ±5 % (~: within ±15 %, where the thermo output is sparse); empty where "
+                   "the run has no such points. Wall time: all segments. Bauer parameters of the two windows "
+                   "[20, 200] ; [500, 2000]: n.d. where the run does not determine them (fewer than 20 "
+                   "quasi-static points in the window, or an error above half a parameter's value; "
+                   "results/<run>/fit.txt gives the reason).\n\n"
+                   + "\n".join(text) + "\n\n"
+                   "## e(p) against the paper's fitted curve\n\n"
+                   "The paper's two Bauer branches (g_r = 0.02, mu = 0.01, mu_r = 0.1; low below p = 321, where "
+                   "they meet, high above); in brackets the difference in %. Seed ensembles: mean ± standard deviation over seeds.\n\n"
+                   + "\n".join(cmp) + "\n")
+    return out
