@@ -34,7 +34,6 @@ import subprocess
 import sys
 import threading
 import time
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -565,163 +564,80 @@ def reduce(r: Spec, fit: bool = True) -> Path:
 
 
 def figures(extra: list[Spec] = ()) -> list[Path]:
-    """results/figures/fig{1,2,3}.png from the committed results that exist (p >= 1 on e(p) axes,
-    as in the paper; the quasi-static points only, E_k/E_p < 0.1)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-    from luding_analysis.paper import PAPER_BAUER
+    """results/figures/ (Figs. 1-3 of the paper, the detail and sweep studies) from the committed
+    results that exist: which runs go into which panel is the studies' business (here), drawing,
+    provenance and captions the analysis package's (luding_analysis.study_figures)."""
+    from luding_analysis.study_figures import Panel, Series, study_figure
 
     st = studies()
     have = lambda r: (result_dir(r) / "run.json").is_file()  # noqa: E731
     out = RESULTS / "figures"
-    out.mkdir(parents=True, exist_ok=True)
-    made = []
+    made: list[Path] = []
+    names = {"mu": "μ", "mur": "μ_r"}
 
-    def e_axes(ax, title, ylabel="e", fontsize=None, legend=6.5):
-        """the look of every e(p) panel"""
-        ax.set_xscale("log")
-        ax.set_xlabel("p [paper units]")
-        ax.set_ylabel(ylabel)
-        ax.set_title(title, fontsize=fontsize)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=legend, frameon=False, markerscale=4)
-        ax.grid(alpha=0.3, which="both")
-
-    def save(fig, name):
-        fig.tight_layout()
-        fig.savefig(out / name, dpi=130)
-        plt.close(fig)
-        made.append(out / name)
-
-    def ep(r):
-        c = read_csv(result_dir(r) / "e_p_loading.csv")
-        p, e = np.array(c["p"]), np.array(c["e"])
-        return p[p >= 1], e[p >= 1]
-
-    def label(r, keys=("mu", "mur", "gr")):
-        k = r.k
-        names = {"mu": "μ", "mur": "μ_r", "gr": "g_r", "N": "N"}
-        return ", ".join(f"{names[n]} = {fmt(k[n])}" for n in keys) + ("" if not k["dtF"] else " (dt/contact)")
-
-    def paper(ax, pp):
-        for i, ls in ((0, "--"), (1, ":")):
-            a = [PAPER_BAUER[n][i] for n in ("e0", "hs", "ns")]
-            ax.plot(pp, a[0] * np.exp(-(pp / a[1]) ** a[2]), ls, color="k", lw=1,
-                    label=f"paper {'low' if i == 0 else 'high'} branch (g_r = 0.02)")
+    def draw(panels: list[Panel], stem: str, caption: str, size=(5.5, 4.5)) -> None:
+        if any(s.runs for p in panels for s in p.series):
+            made.extend(study_figure(panels, out, stem, caption, size))
 
     # Fig. 1: p d/k against nu, loading and unloading
     rs = [r for r in st["fig1"] if have(r)]
-    if rs:
-        fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
-        for ax, (mu, mur) in zip(axes, ((0.01, 0.1), (1, 0.01))):
-            for r in rs:
-                if (r.k["mu"], r.k["mur"]) != (mu, mur):
-                    continue
-                c = read_csv(result_dir(r) / "p_nu.csv")
-                nu, pdk, ph = map(np.array, (c["nu"], c["pdk"], c["phase"]))
-                col = ("C1" if r.k["dtF"] else "C3") if r.k["gr"] < 0.1 else "C2"
-                how = " (dt = t_c/25)" if r.k["dtF"] else ""
-                ax.plot(nu[ph == 1], pdk[ph == 1], "-", color=col, label=f"g_r = {fmt(r.k['gr'])}{how}")
-                ax.plot(nu[ph == -1], pdk[ph == -1], "--", color=col, label=f"g_r = -0.2 (unloading){how}")
-            ax.set_title(f"μ = {fmt(mu)}, μ_r = {fmt(mur)}")
-            ax.set_xlabel("ν")
-            ax.set_xlim(0.3, 0.76)
-            if ax.get_legend_handles_labels()[0]:
-                ax.legend(fontsize=8, frameon=False)
-            ax.grid(alpha=0.3)
-        axes[0].set_ylabel("p d / k")
-        save(fig, "fig1_pdk_nu.png")
+    panels = []
+    for mu, mur in ((0.01, 0.1), (1, 0.01)):
+        series = [Series(f"g_r = {fmt(r.k['gr'])}" + (" (dt = t_c/25)" if r.k["dtF"] else ""), [result_dir(r)],
+                         ("C1" if r.k["dtF"] else "C3") if r.k["gr"] < 0.1 else "C2")
+                  for r in rs if (r.k["mu"], r.k["mur"]) == (mu, mur)]
+        panels.append(Panel(f"μ = {fmt(mu)}, μ_r = {fmt(mur)}", series, kind="pdk"))
+    draw(panels, "fig1_pdk_nu", "Fig. 1 of the paper: p d/k against ν on loading (solid) and unloading at "
+         "g_r = −0.2 (dashed).", (5, 4))
 
-    # Fig. 2: e(p) sweeps, all seeds (same colour)
+    # Fig. 2: e(p) sweeps, all seeds of a value in one colour
     for study, key, title in (("fig2mu", "mu", "μ_r = 0.1, g_r = 0.2"), ("fig2mur", "mur", "μ = 1, g_r = 0.2")):
         rs = [r for r in st[study] if have(r)]
-        if not rs:
-            continue
-        vals = sorted({r.k[key] for r in rs})
-        fig, ax = plt.subplots(figsize=(6, 4.5))
-        for i, v in enumerate(vals):
-            for j, r in enumerate(x for x in rs if x.k[key] == v):
-                p, e = ep(r)
-                ax.plot(p, e, ".", ms=2, color=f"C{i}", label=(f"{'μ' if key == 'mu' else 'μ_r'} = {fmt(v)}"
-                        + (f" ({sum(1 for x in rs if x.k[key] == v)} seeds)" if sum(1 for x in rs if x.k[key] == v) > 1 else ""))
-                        if j == 0 else None)
-        e_axes(ax, f"Fig. 2: {title}, E_k/E_p < 0.1", legend=8)
-        save(fig, f"fig2_{'top_mu' if key == 'mu' else 'bottom_mur'}.png")
+        series = []
+        for i, v in enumerate(sorted({r.k[key] for r in rs})):
+            group = [result_dir(r) for r in rs if r.k[key] == v]
+            series.append(Series(f"{names[key]} = {fmt(v)}" + (f" ({len(group)} seeds)" if len(group) > 1 else ""),
+                                 group, f"C{i}"))
+        draw([Panel(f"Fig. 2: {title}, E_k/E_p < 0.1", series)], f"fig2_{'top_mu' if key == 'mu' else 'bottom_mur'}",
+             f"Fig. 2 of the paper: e against p for {names[key]} swept ({title}); quasi-static states only.", (6, 4.5))
 
-    # Fig. 3: e(p) of the Fig.-3 parameters with the two-branch fits and the paper's
-    rs = [r for r in st["fig3"] + st["default"] if have(r)]
-    rs = list({r.id: r for r in rs + [r for r in extra if have(r)]}.values())
-    if rs:
-        fig, ax = plt.subplots(figsize=(6.5, 4.8))
-        pp = np.geomspace(1, 2500, 200)
-        for i, r in enumerate(rs):
-            p, e = ep(r)
-            ax.plot(p, e, ".", ms=2, color=f"C{i}", label=r.id)
-            fj = result_dir(r) / "fit" / "fit.json"
-            if fj.is_file():
-                tw = json.loads(fj.read_text())["two_windows"]
-                for b in (x for x in ("low", "high") if tw[x].get("determined", True)):
-                    x = tw[b]["params"]
-                    lo, hi = tw[b]["window"]
-                    q = np.geomspace(lo, hi, 50)
-                    ax.plot(q, x["e0"] * np.exp(-(q / x["hs"]) ** x["ns"]), "-", color=f"C{i}", lw=1.5)
-        paper(ax, pp)
-        e_axes(ax, "Fig. 3: μ = 0.01, μ_r = 0.1 (lines: two-branch Bauer fits)")
-        save(fig, "fig3_bauer.png")
+    # Fig. 3: the Fig.-3 parameters with their two-branch fits and the paper's
+    rs = list({r.id: r for r in [r for r in st["fig3"] + st["default"] + list(extra) if have(r)]}.values())
+    draw([Panel("Fig. 3: μ = 0.01, μ_r = 0.1 (lines: two-branch Bauer fits)",
+                [Series(r.id, [result_dir(r)], f"C{i}", fits=True) for i, r in enumerate(rs)], paper=True)],
+         "fig3_bauer", "Fig. 3 of the paper: e against p with each run's two-branch Bauer fits (drawn where the "
+         "run determines them) and the paper's branches.", (6.5, 4.8))
 
     # one model detail switched at a time, against the Table-2 runs (all seeds) at the same mu
     rs = [r for r in st["details"] if have(r)]
+    panels = []
+    for mu in (0.01, 1.0):
+        base = [result_dir(r) for r in st["all"] if have(r) and r.np == 1
+                and r.k == {**DEFAULTS, "mu": mu, "mur": 0.1, "seed": r.k["seed"]}]
+        series = [Series(f"Table 2 ({len(base)} seeds)", base, "0.6")]
+        series += [Series(r.note.replace("one detail: ", ""), [result_dir(r)], f"C{i}")
+                   for i, r in enumerate(x for x in rs if x.k["mu"] == mu)]
+        panels.append(Panel(f"μ = {fmt(mu)}, μ_r = 0.1, g_r = 0.2: one model detail at a time", series,
+                            paper=mu == 0.01))
     if rs:
-        fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
-        for ax, mu in zip(axes, (0.01, 1.0)):
-            base = [r for r in st["all"] if have(r) and r.k == {**DEFAULTS, "mu": mu, "mur": 0.1, "seed": r.k["seed"]}
-                    and r.np == 1]
-            for j, r in enumerate(base):
-                p, e = ep(r)
-                ax.plot(p, e, ".", ms=2, color="0.6", label=f"Table 2 ({len(base)} seeds)" if j == 0 else None)
-            for i, r in enumerate(x for x in rs if x.k["mu"] == mu):
-                p, e = ep(r)
-                ax.plot(p, e, ".", ms=2, color=f"C{i}", label=r.note.replace("one detail: ", ""))
-            if mu == 0.01:
-                paper(ax, np.geomspace(1, 2500, 200))
-            e_axes(ax, f"μ = {fmt(mu)}, μ_r = 0.1, g_r = 0.2: one model detail at a time", fontsize=9)
-        save(fig, "details_e_p.png")
+        draw(panels, "details_e_p", "One model detail switched at a time against Table 2 (paper's Δt).")
 
-    # ensemble means (3 seeds) of make run's method with one detail switched, and Fig. 2 bottom
-    def mean_curve(group):
-        grid = np.geomspace(20, 2000, 60)
-        curves = []
-        for r in group:
-            p, e = ep(r)
-            if len(p) > 1:
-                curves.append(np.interp(np.log(grid), np.log(p), e, left=np.nan, right=np.nan))
-        c = np.array(curves)
-        with warnings.catch_warnings():  # pressures no run of the group reached stay NaN
-            warnings.simplefilter("ignore", RuntimeWarning)
-            return grid, np.nanmean(c, axis=0), (np.nanstd(c, axis=0, ddof=1) if len(c) > 1 else 0 * grid), len(c)
-
-    for study, panels, key in (("details_fast", (0.01, 1.0), "mu"), ("fig2mur_fast", (1.0,), "mu"),
-                               ("fig2mu_fast", (0.1,), "mur")):
+    # ensemble means (3 seeds) of make run's method: one detail switched, and the Fig. 2 sweeps
+    for study, values, key, label in (("details_fast", (0.01, 1.0), "mu", lambda r: r.note.split(": ", 1)[-1]),
+                                      ("fig2mur_fast", (1.0,), "mu", lambda r: f"μ_r = {fmt(r.k['mur'])}"),
+                                      ("fig2mu_fast", (0.1,), "mur", lambda r: f"μ = {fmt(r.k['mu'])}")):
         rs = [r for r in st[study] if have(r)]
-        if not rs:
-            continue
-        fig, axes = plt.subplots(1, len(panels), figsize=(5.5 * len(panels), 4.5), squeeze=False)
-        for ax, v in zip(axes[0], panels):
-            groups: dict[str, list] = {}
+        panels = []
+        for v in values:
+            groups: dict[str, list[Path]] = {}
             for r in rs:
                 if r.k[key] == v:
-                    groups.setdefault(r.note.split(": ", 1)[-1] if study == "details_fast"
-                                      else f"μ_r = {fmt(r.k['mur'])}" if study == "fig2mur_fast"
-                                      else f"μ = {fmt(r.k['mu'])}", []).append(r)
-            for i, (name, group) in enumerate(groups.items()):
-                grid, m, sd, n = mean_curve(group)
-                ax.plot(grid, m, "-", color=f"C{i}", label=f"{name} ({n} seeds)")
-                ax.fill_between(grid, m - sd, m + sd, color=f"C{i}", alpha=0.2)
-            e_axes(ax, f"{'μ_r' if key == 'mur' else 'μ'} = {fmt(v)}, g_r = 0.2, dt = t_c/25, springs first",
-                   ylabel="e (mean over seeds, band: ±1 std)", fontsize=9)
-        save(fig, f"{study}_e_p.png")
+                    groups.setdefault(label(r), []).append(result_dir(r))
+            panels.append(Panel(f"{names[key]} = {fmt(v)}, g_r = 0.2, dt = t_c/25, springs first",
+                                [Series(n, g, f"C{i}") for i, (n, g) in enumerate(groups.items())], kind="mean"))
+        if rs:
+            draw(panels, f"{study}_e_p", f"Study {study}: e(p) averaged over random seeds (band: ±1 std), make run's "
+                 "method.")
     return made
 
 

@@ -18,18 +18,22 @@ from .runs import Run, RunFits  # noqa: E402
 from .structure import PairCorrelation  # noqa: E402
 
 
-def save(fig: plt.Figure, out: Path, stem: str, caption: str, provenance: dict[str, Any]) -> list[Path]:
-    """Write stem.png, stem.pdf and stem.caption.md; provenance goes into both files' metadata."""
+def save(fig: plt.Figure, out: Path, stem: str, caption: str, provenance: dict[str, Any],
+         pdf: bool = True) -> list[Path]:
+    """Write stem.png, stem.pdf (unless pdf=False) and stem.caption.md; provenance goes into the
+    files' metadata."""
     out.mkdir(parents=True, exist_ok=True)
     prov = json.dumps(provenance, sort_keys=True)
-    png, pdf, cap = out / f"{stem}.png", out / f"{stem}.pdf", out / f"{stem}.caption.md"
+    png, cap = out / f"{stem}.png", out / f"{stem}.caption.md"
+    pdf_path = out / f"{stem}.pdf" if pdf else None
     fig.savefig(png, dpi=150, bbox_inches="tight",
                 metadata={"Title": stem, "Description": caption, "Software": provenance.get("made_by", ""),
                           "Provenance": prov})
     # PDF info keys are fixed: the caption goes in Subject, provenance JSON in Keywords
-    fig.savefig(pdf, bbox_inches="tight",
-                metadata={"Title": stem, "Subject": caption, "Keywords": prov,
-                          "Creator": provenance.get("made_by", "")})
+    if pdf_path:
+        fig.savefig(pdf_path, bbox_inches="tight",
+                    metadata={"Title": stem, "Subject": caption, "Keywords": prov,
+                              "Creator": provenance.get("made_by", "")})
     plt.close(fig)
     lines = [f"# {stem}", "", caption, "", "## Provenance", ""]
     for r in provenance.get("runs", []):
@@ -42,7 +46,7 @@ def save(fig: plt.Figure, out: Path, stem: str, caption: str, provenance: dict[s
     if extra:
         lines.append(f"- settings: {json.dumps(extra, sort_keys=True)}")
     cap.write_text("\n".join(lines) + "\n")
-    return [png, pdf, cap]
+    return [png] + ([pdf_path] if pdf_path else []) + [cap]
 
 
 def _colors(n: int) -> list[Any]:
