@@ -7,10 +7,13 @@ sourcing it first.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import shlex
 import subprocess
+import sys
 from pathlib import Path
+from types import ModuleType
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = Path(os.environ.get("BUILD_DIR", ROOT / "build"))
@@ -77,3 +80,15 @@ def run_lmp(script: str, tmp_path: Path, *, np: int = 1, extra: list[str] | None
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
     return proc
+
+
+def load_script(path: Path, name: str) -> ModuleType:
+    """A script of the project (inputs/reproduce.py, a helper of inputs/liggghts/) as a module, loaded
+    from its file: the tests need no sys.path edits to reach it."""
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module

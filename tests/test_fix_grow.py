@@ -329,7 +329,6 @@ def test_a_head_on_contact_is_seen_on_the_step_it_starts(tmp_path, np_, numax, d
 
 GHOST_SCRIPT = """
 import json, sys
-sys.path.insert(0, {tests!r})
 import numpy as np
 from lammps_helpers import new_lammps
 from grow_helpers import gas_scene
@@ -353,9 +352,10 @@ lmp.finalize()  # MPI_Finalize: mpirun calls an exit without it abnormal
 
 def test_ghost_radii_and_masses_follow_their_owners_under_mpi(tmp_path):
     script = tmp_path / "ghosts.py"
-    script.write_text(GHOST_SCRIPT.format(tests=str(ROOT / "tests"), pair=ELASTIC))
+    script.write_text(GHOST_SCRIPT.format(pair=ELASTIC))
+    env = {**_child_env(), "PYTHONPATH": str(ROOT / "tests")}   # the script imports the tests' helpers
     proc = subprocess.run(["mpirun", "-np", "2", sys.executable, str(script)], cwd=tmp_path,
-                          capture_output=True, text=True, timeout=300, env=_child_env())
+                          capture_output=True, text=True, timeout=300, env=env)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     ranks = [json.loads((tmp_path / f"rank{r}.json").read_text()) for r in range(2)]
     owner = {}

@@ -10,16 +10,15 @@ import math
 import os
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "inputs" / "liggghts"))
+from lammps_helpers import load_script
 
-import two_particle as tp  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
+tp = load_script(ROOT / "inputs" / "liggghts" / "two_particle.py", "two_particle")
 
 pytestmark = pytest.mark.skipif(shutil.which("liggghts") is None, reason="liggghts not installed")
 

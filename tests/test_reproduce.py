@@ -15,10 +15,9 @@ import time
 import numpy as np
 import pytest
 
-from lammps_helpers import ROOT, _child_env
+from lammps_helpers import ROOT, _child_env, load_script
 
-sys.path.insert(0, str(ROOT / "inputs"))
-import reproduce as R  # noqa: E402
+R = load_script(ROOT / "inputs" / "reproduce.py", "reproduce")   # the catalogue of studies and runs
 
 QUICK = "mu1_mur0.1_gr2_N6_s4711"   # the short deck as a run id
 MAIN = [r.id for r in R.studies()["quick"]]   # QUICK=1 make run: its method, both Coulomb readings

@@ -54,9 +54,11 @@ def run_dir(tmp_path: Path) -> Path:
 @pytest.fixture
 def big_run(tmp_path: Path) -> Path:
     """A RUN_DIR whose log follows the paper's two branches (enough points for every fit)."""
-    import sys
-    sys.path.insert(0, str(FIXTURES))
-    from make_fixtures import two_branch_log
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("make_fixtures", FIXTURES / "make_fixtures.py")
+    make_fixtures = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(make_fixtures)
+    two_branch_log = make_fixtures.two_branch_log
 
     d = tmp_path / "run_two"
     d.mkdir()
