@@ -84,6 +84,11 @@ PairLuding::PairLuding(LAMMPS *lmp) :
   nondefault_history_transfer = 1;
   single_extra = 9;
   svector = new double[single_extra];
+  // compute pair luding: [1] contact evaluations deeper than the smaller radius on this rank
+  // since the style was made (compute pair sums the ranks)
+  nextra = 1;
+  pvector = new double[nextra];
+  pvector[0] = 0.0;
 
   // placeholder so that the history fix keeps its place in the fix list
   // a fixed ID, so that read_restart finds the history whatever pair styles came
@@ -98,6 +103,7 @@ PairLuding::~PairLuding()
 {
   if (copymode) return;
   delete[] svector;
+  delete[] pvector;
   if (modify->get_fix_by_id(history_id)) modify->delete_fix(history_id);
   if (modify->get_fix_by_id(history_id + "_DUMMY")) modify->delete_fix(history_id + "_DUMMY");
   if (allocated) {
@@ -595,6 +601,7 @@ void PairLuding::compute(int eflag, int vflag)
 
 void PairLuding::report_overlap(bigint count, double worst)
 {
+  pvector[0] += static_cast<double>(count);
   overlap_count += count;
   overlap_worst = MAX(overlap_worst, worst);
 }

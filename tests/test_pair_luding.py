@@ -419,10 +419,18 @@ def test_guard_is_quiet_on_table2(tmp_path):
     assert "WARNING" not in proc.stdout
 
 
-def test_deep_overlap_is_reported(tmp_path):
-    proc = run_lmp(GUARD.format(coeff="normal 20 100 100 0.05 2e-4", dt=2e-7, x2=0.0044), tmp_path)
-    assert re.search(r"WARNING: Pair luding: \d+ contact evaluations had an overlap larger than "
-                     r"the smaller radius \(worst overlap 1.2 radii\)", proc.stdout), proc.stdout
+@pytest.mark.parametrize("np_", [1, 2])
+def test_deep_overlap_is_reported(tmp_path, np_):
+    """The end-of-run warning and compute pair luding count the same deep contact evaluations,
+    summed over the ranks, through two runs (the compute's count is not reset between runs)."""
+    deck = GUARD.format(coeff="normal 20 100 100 0.05 2e-4", dt=2e-7, x2=0.0044).replace(
+        "run 10", "compute deep all pair luding\nthermo_style custom step c_deep[1]\nthermo_modify norm no\nrun 10\nrun 10")
+    proc = run_lmp(deck, tmp_path, np=np_)
+    counts = [int(n) for n in re.findall(r"WARNING: Pair luding: (\d+) contact evaluations had an overlap larger "
+                                         r"than the smaller radius \(worst overlap 1.2 radii\)", proc.stdout)]
+    assert len(counts) == 2 and counts[0] > 0, proc.stdout
+    rows = [line.split() for line in proc.stdout.splitlines() if re.fullmatch(r"\s*\d+\s+[\d.e+]+\s*", line)]
+    assert float(rows[-1][1]) == sum(counts)
 
 
 @pytest.mark.parametrize("spring_first", [False, True])
