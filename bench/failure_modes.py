@@ -56,8 +56,8 @@ def run_case(knobs: dict, n: int, out: Path) -> dict:
     log = (out / "log.lammps").read_text() if (out / "log.lammps").exists() else ""
     row = {"command": "inputs/run_compress.sh OUT " + " ".join(args), "finished": "compress: done" in log,
            "rc": proc.returncode}
-    m = re.search(r"(\d+) contact evaluations had an overlap larger than the smaller radius "
-                  r"\(worst overlap ([0-9.e+-]+) radii\)", log)
+    # the plugin's count (compute pair luding), which the deck prints at its end
+    m = re.search(r"^compress: deep overlaps (\d+)", log, re.M)
     row["overlap_warnings"] = int(m.group(1)) if m else 0
     row["error"] = next((line.strip() for line in log.splitlines() if line.startswith("ERROR")), "")
     th = read_log(out / "log.lammps").concatenated(["p", "Ek_Ep", "Ep", "e", "nu"])

@@ -4,6 +4,7 @@ on 1 and 2 MPI ranks, output files and provenance."""
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 from pathlib import Path
 
@@ -134,12 +135,30 @@ def test_both_contact_models_run_the_same_scene(tmp_path):
         cmds = executed(tmp_path / model / "log.lammps")
         runs[model] = (cmds, thermo_blocks(tmp_path / model / "log.lammps"))
         assert json.loads((tmp_path / model / "provenance.json").read_text())["params"]["model"] == model
-    scene = {m: [c for c in cmds if not c.startswith(("pair_style", "pair_coeff"))] for m, (cmds, _) in runs.items()}
+    # the contact model's own: its pair, and the closing deep-overlap count (luding's compute)
+    def own(cmds: list[str]) -> list[str]:
+        if "fix deepnow all ave/time 1 1 1 c_deep[1]" in cmds:
+            i = cmds.index("fix deepnow all ave/time 1 1 1 c_deep[1]")
+            cmds = cmds[:i] + cmds[i + 2:]   # the fix and its run 0
+        return [c for c in cmds if not c.startswith(("pair_style", "pair_coeff"))]
+
+    scene = {m: own(cmds) for m, (cmds, _) in runs.items()}
     assert scene["luding"] == scene["granular"] and len(scene["luding"]) > 10
     assert [c for c in runs["granular"][0] if c.startswith("pair_style")] == ["pair_style granular"] * 2
     (hl, rl), (hg, rg) = (runs[m][1][-1] for m in ("luding", "granular"))
     assert hl == hg and np.array_equal(rl[:, 0], rg[:, 0])   # the same thermo steps
     assert (rg[:, hg.index("Nslide")] == 0).all()
+
+
+def test_the_deck_prints_the_plugins_deep_overlap_count(tmp_path):
+    """Growth so fast that contacts pass the smaller radius: the deck's closing count (compute pair
+    luding) equals the sum of the pair's end-of-run warnings."""
+    run_deck(tmp_path, "-var", "N", "6", "-var", "tdis", "0.01", "-var", "gr", "2000", "-var", "mu", "0.01",
+             "-var", "rsteps", "0")
+    log = (tmp_path / "log.lammps").read_text()
+    warned = sum(int(n) for n in re.findall(r"WARNING: Pair luding: (\d+) contact evaluations had an overlap", log))
+    printed = re.findall(r"^compress: deep overlaps (\d+)$", log, re.M)
+    assert warned > 0 and printed == [str(warned)]
 
 
 def test_the_default_deck_has_the_table2_damping(tmp_path):
