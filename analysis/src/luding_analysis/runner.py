@@ -28,7 +28,9 @@ from types import ModuleType
 from typing import Any
 
 from . import machine
-from .results import write_table
+from .curves import phases
+from .logs import read_log
+from .results import reduce_run, write_table
 from .tables import read_csv
 
 CAT: Any = None          # the catalogue module (configure())
@@ -316,8 +318,6 @@ def seed_unloading(r: Any) -> bool:
 def reduce(r: Any, fit: bool = True) -> Path:
     """runs/<id> -> results/<id> (luding_analysis.results owns the layout), with run.json naming
     the run's knobs, deck version, segments and machine."""
-    from luding_analysis.results import reduce_run
-
     d = run_dir(r)
     prune_restarts(d)
     segs = json.loads((d / "segments.json").read_text()) if (d / "segments.json").is_file() else []
@@ -437,8 +437,6 @@ def check(r: Any, numax: float, tol: float | None, workdir: Path | None = None) 
     if p.returncode != 0:
         print(p.stdout[-2000:] + p.stderr[-2000:], file=sys.stderr)
         return 1
-    from luding_analysis.curves import phases
-    from luding_analysis.logs import read_log
     rows = phases(read_log(work / "log.lammps"))
     ok = True
     step_ref, nu_ref = np.array(c["Step"]), np.array(c["nu"])
