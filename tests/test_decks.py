@@ -161,6 +161,26 @@ def test_the_deck_prints_the_plugins_deep_overlap_count(tmp_path):
     assert warned > 0 and printed == [str(warned)]
 
 
+def test_paired_runs_start_from_the_same_gas(tmp_path):
+    """-var gas save writes the disordered gas; a run of another method started from it
+    (-var gas start -var gasfile ...) begins its growth in exactly that state: the same step,
+    time, nu, kinetic energy and contacts, to the last printed digit, and it runs no disordering."""
+    short = ["-var", "N", "6", "-var", "tdis", "0.01", "-var", "gr", "2", "-var", "stopnu", "0.1", "-var", "rsteps", "0"]
+    run_deck(tmp_path / "a", *short, "-var", "gas", "save")
+    gas = tmp_path / "a" / "restart.gas"
+    assert gas.is_file()
+    run_deck(tmp_path / "b", *short, "-var", "gas", "start", "-var", "gasfile", str(gas),
+             "-var", "spring", "before", "-var", "coulomb", "net", "-var", "dtF", "25")
+    a, b = (thermo_blocks(tmp_path / x / "log.lammps") for x in ("a", "b"))
+    (ha, ra), (hb, rb) = a[1], b[0]   # a: disordering, then growth; b: growth only
+    assert ha == hb and rb[0, 0] == ra[0, 0] == round(0.01 / 2e-6)
+    for name in ("Step", "Time", "nu", "e", "Ek", "C", "Ncontact"):
+        assert rb[0, hb.index(name)] == ra[0, ha.index(name)], name
+    assert not [c for c in executed(tmp_path / "b" / "log.lammps") if c.startswith("velocity")]
+    prov = json.loads((tmp_path / "b" / "provenance.json").read_text())["params"]
+    assert prov["gas"] == "start" and prov["gasfile"] == str(gas)
+
+
 def test_the_default_deck_has_the_table2_damping(tmp_path):
     run_deck(tmp_path, "-var", "N", "6", "-var", "tdis", "0.002", "-var", "stopnu", "0.06", "-var", "rsteps", "0")
     cmds = executed(tmp_path / "log.lammps")
