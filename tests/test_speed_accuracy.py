@@ -43,3 +43,42 @@ def test_curve_starts_after_the_last_gap(tmp_path):
     write_curve(tmp_path, "run", p, np.linspace(3, 0.3, len(p)))
     q, _ = sa.curve(tmp_path, "run")
     assert q[0] == pytest.approx(30) and len(q) == 60
+
+
+def synthetic_seeds(n: int, offset: float, noise: float, shared: float, seed: int = 3):
+    """n seeds of a method and a reference on the same starts: each seed's curve deviates by a
+    shared, seed-dependent amount (what pairing cancels) plus independent noise; the method is
+    shifted by `offset`."""
+    rng = np.random.default_rng(seed)
+    p = np.geomspace(10, 3000, 200)
+    base = 0.6 * np.exp(-(p / 2000) ** 0.8)
+    method, reference = [], []
+    for _ in range(n):
+        common = shared * rng.normal() * np.log(p / 100)   # the seed's own slant
+        reference.append((p, base + common + rng.normal(0, noise, p.size)))
+        method.append((p, base + common + offset + rng.normal(0, noise, p.size)))
+    return method, reference
+
+
+def test_a_method_against_itself_has_no_paired_error():
+    method, _ = synthetic_seeds(5, 0.0, 1e-3, 0.01)
+    pe = sa.paired_error(method, method)
+    assert np.all(pe.mean == 0) and np.all(pe.sem == 0) and pe.worst() == (0.0, 0.0)
+
+
+def test_paired_error_finds_a_known_offset_below_the_seed_scatter():
+    method, reference = synthetic_seeds(6, 0.002, 5e-4, 0.01)
+    pe = sa.paired_error(method, reference, (50, 2000))
+    assert pe.grid[0] == pytest.approx(50) and pe.grid[-1] == pytest.approx(2000)
+    np.testing.assert_allclose(pe.mean, 0.002, atol=4 * pe.sem.max())
+    # the seed-to-seed scatter (0.01 ln(p/100), up to 0.03) hides a 0.002 offset in independent
+    # ensembles; pairing cancels it: the paired standard error is far below the unpaired one
+    assert pe.sem.max() < 1e-3 and pe.sem.max() < pe.sem_unpaired.max() / 10
+    worst, err = pe.worst()
+    assert worst == pytest.approx(0.002, abs=4 * err)
+
+
+def test_paired_error_needs_matching_seeds():
+    method, reference = synthetic_seeds(3, 0.0, 1e-3, 0.0)
+    with pytest.raises(ValueError, match="same seeds"):
+        sa.paired_error(method, reference[:2])

@@ -68,3 +68,42 @@ def pareto(points: list[Point]) -> list[Point]:
                    if not any(q.wall_s <= p.wall_s and q.error <= p.error and
                               (q.wall_s < p.wall_s or q.error < p.error) for q in points)),
                   key=lambda p: p.wall_s)
+
+
+@dataclass
+class PairedError:
+    """A method against a reference on the same seeds (runs started from the same gas)."""
+
+    grid: np.ndarray         # pressures of the comparison (log-spaced, inside both curves' range)
+    mean: np.ndarray         # mean over seeds of e_method - e_ref at each pressure
+    sem: np.ndarray          # its standard error (std over seeds / sqrt(n))
+    sem_unpaired: np.ndarray  # the standard error two independent ensembles of n would have
+    n: int
+
+    def worst(self) -> tuple[float, float]:
+        """max |mean difference| over the grid, and the standard error at that pressure."""
+        i = int(np.argmax(np.abs(self.mean)))
+        return float(abs(self.mean[i])), float(self.sem[i])
+
+
+def paired_error(method: list[tuple[np.ndarray, np.ndarray]], reference: list[tuple[np.ndarray, np.ndarray]],
+                 p_range: tuple[float, float] = P_RANGE, points: int = 100) -> PairedError:
+    """Paired differences of e(p), seed by seed: method[k] and reference[k] are the (p, e) curves of
+    the same seed.  Pairing cancels what the two runs share (the start and, while they stay
+    together, the trajectory), so its standard error is below that of two independent ensembles
+    (returned beside it, from the two ensembles' own scatter)."""
+    if len(method) != len(reference) or len(method) < 2:
+        raise ValueError("paired_error needs the same seeds, at least two, for the method and the reference")
+    curves = method + reference
+    lo = max([p_range[0]] + [float(p[0]) for p, _ in curves])
+    hi = min([p_range[1]] + [float(p[-1]) for p, _ in curves])
+    if not lo < hi:
+        raise ValueError(f"the curves share no pressure in [{p_range[0]:g}, {p_range[1]:g}]")
+    grid = np.geomspace(lo, hi, points)
+    at = lambda c: np.interp(np.log(grid), np.log(c[0]), c[1])  # noqa: E731
+    em, er = np.array([at(c) for c in method]), np.array([at(c) for c in reference])
+    n = len(method)
+    diff = em - er
+    sem = diff.std(axis=0, ddof=1) / np.sqrt(n)
+    unpaired = np.sqrt((em.var(axis=0, ddof=1) + er.var(axis=0, ddof=1)) / n)
+    return PairedError(grid, diff.mean(axis=0), sem, unpaired, n)
