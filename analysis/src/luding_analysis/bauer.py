@@ -204,6 +204,7 @@ class Fit:
 
     def as_dict(self) -> dict[str, object]:
         boot = self.stderr_boot
+        why = self.undetermined()
         d: dict[str, object] = {
             "model": self.model, "window": list(self.window), "n": self.n, "rms": self.rms, "ssr": self.ssr,
             "params": dict(zip(self.names, map(float, self.params))),
@@ -220,7 +221,7 @@ class Fit:
             {f"{p:g}": float(v) for p, v in zip(self.pressures, self.e_fixed_err)},
             "p_range": None if self.p_range is None else list(self.p_range),
             "joined_at": None if self.joined is None else {"p": self.joined[0], "e": self.joined[1]},
-            "determined": self.undetermined() is None, "undetermined_reason": self.undetermined(),
+            "determined": why is None, "undetermined_reason": why,
             **self.ic,
         }
         return d

@@ -75,7 +75,7 @@ def ep_curve(log: ThermoLog, branch: str = "loading", quasistatic: bool = True,
     needed = ["p", "e"] + (["Ek_Ep"] if quasistatic else [])
     log.require(needed, f"the e(p) curve{' with the E_k/E_p filter (use --no-qs-filter to skip it)' if quasistatic else ''}")
     if branch != "all" and "grow" not in log.names:
-        log.require(["nu"], f"telling loading from unloading (or add a 'grow' column)")
+        log.require(["nu"], "telling loading from unloading (or add a 'grow' column)")
     rows = phases(log)
     sel = np.isin(rows["phase"], BRANCHES[branch]) & np.isfinite(rows["p"]) & np.isfinite(rows["e"])
     n_branch = int(sel.sum())
@@ -129,7 +129,8 @@ def e_at_fixed(p: np.ndarray, e: np.ndarray, pressures: tuple[float, ...] = FIXE
     return np.where(flag, widened, narrow), flag
 
 
-def first_stable(c: EpCurve, p_min: float = 1.0) -> tuple[float, float] | None:
-    """(nu, p) of the first quasi-static state with p >= p_min: the loosest stable packing of the run."""
-    ok = np.flatnonzero(c.p >= p_min)
-    return (float(c.nu[ok[0]]), float(c.p[ok[0]])) if len(ok) else None
+def first_stable(nu: np.ndarray, p: np.ndarray, p_min: float = 1.0) -> tuple[float, float] | None:
+    """(nu, p) of the first quasi-static state (in time order) with p >= p_min: the loosest stable
+    packing of the run."""
+    ok = np.flatnonzero(np.asarray(p) >= p_min)
+    return (float(nu[ok[0]]), float(p[ok[0]])) if len(ok) else None

@@ -143,7 +143,7 @@ def text(fits: Sequence[RunFits], peer: Peer | None = None) -> str:
     tags = [f"{chr(65 + i)} {reading(f.run)}" for i, f in enumerate(fits)]
     lines = [INTRO, "", "runs:"]
     for f, t in zip(fits, tags):
-        fs = first_stable(f.curve)
+        fs = first_stable(f.curve.nu, f.curve.p)
         loose = f"; first stable state nu = {fs[0]:.3f} at p = {fs[1]:.3g}" if fs else ""
         lines.append(f"  {t}: {f.run.name}: coulomb {reading(f.run)}; {method(f.run)}{loose}")
     if peer is not None:

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from .bauer import paper_curve
-from .curves import e_at_fixed, ep_curve, phases
+from .curves import e_at_fixed, ep_curve, first_stable, phases
 from .logs import read_log
 from .paper import FIXED_PRESSURES
 from .tables import read_csv
@@ -76,13 +76,11 @@ def e_fixed(result: Path) -> list[tuple[float, bool]]:
     return [(float(v), bool(w)) for v, w in zip(values, wide)]
 
 
-def first_stable(result: Path, p_min: float = 1.0) -> str:
-    """'nu, p' of the first quasi-static loading state with p >= p_min: the loosest stable packing."""
+def first_stable_text(result: Path) -> str:
+    """'nu, p' of the run's loosest stable packing (curves.first_stable), for the table."""
     c = read_csv(result / "e_p_loading.csv")
-    for nu, p in zip(c["nu"], c["p"]):
-        if p >= p_min:
-            return f"{nu:.4f}, {p:.3g}"
-    return ""
+    fs = first_stable(c["nu"], c["p"])
+    return f"{fs[0]:.4f}, {fs[1]:.3g}" if fs else ""
 
 
 def _fmt(v: float | str) -> str:
@@ -126,7 +124,7 @@ def write_table(results: Path, out: Path | None = None) -> Path:
                      _fmt(k["dtF"]) if k["dtF"] else "fixed", str(info.get("np", 1)), str(info.get("steps", "")),
                      f"{info.get('wall_s', 0) / 60:.1f}"]
                     + [("" if not math.isfinite(v) else f"{'~' if w else ''}{v:.4f}") for v, w in ef]
-                    + [_branches(rj.parent), first_stable(rj.parent)])
+                    + [_branches(rj.parent), first_stable_text(rj.parent)])
         groups.setdefault(re.sub(r"_s\d+", "_s*", info["id"]), []).append([v for v, _ in ef])
     head = (["run", "mu", "mu_r", "g_r", "n", "seed", "dt", "ranks", "steps", "wall [min]"]
             + [f"e({p:g})" for p in FIXED_PRESSURES] + ["e0/hs/ns low ; high", "nu, p at first stable state"])
