@@ -14,7 +14,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
                                                       (and RUN in Fig. 3)
 
 TARGET is a run id (see --list all) or a study: default, quick, fig1, fig2mu, fig2mur, fig3, size, details, speed,
-details_fast, fig2mur_fast, fig2mu_fast, fig2_net, all.
+details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_slow, all.
 This file is the catalogue of inputs/in.compress: its knobs and their defaults, the run ids, the
 studies, the deck's cost model and which runs go into which figure.  The driver itself (running,
 resume, progress, --check, Slurm) is luding_analysis.runner, also installed as `luding-run`
@@ -42,12 +42,12 @@ WRAPPER = ROOT / "inputs" / "run_compress.sh"
 # knobs of inputs/in.compress and their deck defaults
 DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 0.0, "gru": 0.0,
             "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5, "spring": "after",
-            "coulomb": "repulsive", "lever": 1.0, "tdis": 0.1}
+            "coulomb": "repulsive", "lever": 1.0, "tdis": 0.1, "model": "luding", "gas": "make"}
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
 
 
 # knobs named in a run id by name and value when they differ from the default, in this order
-SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis")
+SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis", "model", "gas")
 
 
 def fmt(v: float | str) -> str:
@@ -86,6 +86,8 @@ class Spec:
         for name, v in self.knobs:
             if v != DEFAULTS[name]:
                 out += ["-var", name, fmt(v)]
+        if self.k["gas"] == "start":
+            out += ["-var", "gasfile", str(gas_file(self.k))]
         return out
 
     def key(self) -> dict:
@@ -105,6 +107,31 @@ def spec(np: int = 1, note: str = "", **kw) -> Spec:
     return Spec(tuple(sorted(k.items())), np, note)
 
 
+# ------------------------------------------------------------------ paired runs
+
+def gas_dir(k: dict) -> Path:
+    """Where the disordered gas of a paired run lives: one per N, seed and disordering time,
+    made by the deck's stage 1 with its defaults (whatever method the runs that start from it use)."""
+    name = f"gas_N{k['N']}_s{k['seed']}" + (f"_tdis{fmt(k['tdis'])}" if k["tdis"] != DEFAULTS["tdis"] else "")
+    return runner.RUNS / name
+
+
+def gas_file(k: dict) -> Path:
+    return gas_dir(k) / "restart.gas"
+
+
+def prepare(r: Spec) -> None:
+    """A paired run (gas = start) begins its growth from the gas of its N and seed: made once
+    (runner.make_once), so that every method started from it shares the state at step 0."""
+    k = r.k
+    if k["gas"] != "start":
+        return
+    d = gas_dir(k)
+    cmd = ["bash", str(WRAPPER), str(d), "-var", "N", str(k["N"]), "-var", "seed", str(k["seed"]),
+           "-var", "tdis", fmt(k["tdis"]), "-var", "gas", "save", "-var", "stop", "disorder", "-var", "rsteps", "0"]
+    runner.make_once(gas_file(k), cmd, d.parent / f"{d.name}.out")
+
+
 def deck_version() -> int:
     m = re.search(r"^variable deckv\s+equal\s+(\d+)", DECK.read_text(), re.M)
     return int(m.group(1)) if m else 0
@@ -113,6 +140,8 @@ def deck_version() -> int:
 # ------------------------------------------------------------------ the studies
 
 SEEDS3 = (4711, 4712, 4713)
+SEEDS5 = (4711, 4712, 4713, 4714, 4715)
+GRANULAR_DT = 8e-6   # LAMMPS granular's largest stable fixed step on this scene (see results/speed_accuracy)
 # make run's method, the recommendation of results/speed_accuracy: dt = t_c/25 as the particles
 # grow, friction springs advanced before the force (the only order stable at that dt with Table 2)
 METHOD = dict(spring="before", dtF=25)
@@ -200,9 +229,31 @@ def studies() -> dict[str, list[Spec]]:
                       for mu in (0.01, 0.1, 0.3, 1, 3, 10) for seed in (SEEDS3[:2] if mu >= 1 else SEEDS3[:1])]
                      + [spec(mu=1, mur=mur, seed=seed, **net, note="Fig. 2 bottom, coulomb net, fast method")
                         for mur in (0.01, 0.05, 0.2, 0.5, 1) for seed in (SEEDS3[:2] if mur >= 0.5 else SEEDS3[:1])])
+    # speed against accuracy on paired runs (results/speed_accuracy, bench/speed_accuracy.py): for each
+    # seed every method starts from the same disordered gas (gas = start), so a method's paired
+    # difference to the reference measures the method, not the seed
+    paired = dict(mu=0.01, mur=0.1, gas="start")
+    before = dict(paired, spring="before")
+    s["paired"] = ([spec(**before, dtF=F, seed=seed, note=f"paired: dt = t_c/{F:g}" + (
+                        " (the reference)" if F == 100 else " (the reference's halving)" if F == 200 else ""))
+                    for F in (100, 25, 50, 15, 10) for seed in SEEDS5]
+                   + [spec(**before, dtF=25, gr=gr, seed=seed, note=f"paired: growth g_r = {gr:g}, dt = t_c/25")
+                      for gr in (0.5, 1, 2) for seed in SEEDS5]
+                   + [spec(**before, dtF=25, N=8, seed=seed, note="paired: 512 spheres, dt = t_c/25") for seed in SEEDS5]
+                   + [spec(**before, dt=8e-6, seed=seed, note="paired: fixed dt = 8e-06, springs first") for seed in SEEDS5]
+                   + [spec(**before, dtF=200, seed=seed, note="paired: dt = t_c/200 (the reference's halving)")
+                      for seed in SEEDS5]
+                   + [spec(**paired, model="granular", dt=GRANULAR_DT, seed=seed,
+                           note=f"paired: LAMMPS granular (the closest mapping), dt = {GRANULAR_DT:g}")
+                      for seed in SEEDS5]
+                   + [spec(**before, dt=4e-6, seed=seed, note="paired: fixed dt = 4e-06, springs first") for seed in SEEDS5]
+                   + [spec(**paired, seed=seed, note="paired: the paper's dt and spring order") for seed in SEEDS5])
+    # the physical reference for the growth rate: the paper's slow growth, 3 seeds of the same gases
+    s["paired_slow"] = [spec(**before, dtF=25, gr=0.02, seed=seed, note="paired: slow growth g_r = 0.02 (the paper's)")
+                        for seed in SEEDS3]
     seen, every = set(), []
     for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
-                 "fig2mur_fast", "fig2mu_fast", "fig2_net"):
+                 "fig2mur_fast", "fig2mu_fast", "fig2_net", "paired", "paired_slow"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
@@ -247,8 +298,10 @@ def parse_id(rid: str) -> Spec | None:
                 kw["gru"] = float(mm[2])
         elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis)([\d.e+-]+)", part):
             kw[mm[1]] = float(mm[2])
-        elif mm := re.fullmatch(r"(spring)(after|before)|(coulomb)(repulsive|net)", part):
-            kw[mm[1] or mm[3]] = mm[2] or mm[4]
+        elif mm := re.fullmatch(r"(spring)(after|before)|(coulomb)(repulsive|net)|(model)(granular)|(gas)(start)",
+                                part):
+            name = next(g for g in mm.groups()[0::2] if g)
+            kw[name] = next(g for g in mm.groups()[1::2] if g)
         elif mm := re.fullmatch(r"np(\d+)", part):
             np_ = int(mm[1])
         else:

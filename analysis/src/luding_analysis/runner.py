@@ -225,6 +225,31 @@ def lammps_command(r: Any, out: Path, resume: bool, rsteps: int | None = None, e
     return cmd
 
 
+def prepare(r: Any) -> None:
+    """What r needs before it starts (the catalogue's prepare(r), if it has one: e.g. the
+    shared start state of paired runs)."""
+    hook = getattr(CAT, "prepare", None)
+    if hook:
+        hook(r)
+
+
+def make_once(target: Path, cmd: list[str], log: Path) -> None:
+    """Run cmd (which writes target) unless target exists; runs that need the same target at
+    the same time wait for the first one (a lock file next to it), so it is made once."""
+    import fcntl
+
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with open(target.parent / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if target.is_file():
+            return
+        print(f"[reproduce] making {target}: {shlex.join(cmd)}", flush=True)
+        with open(log, "a") as out:
+            rc = subprocess.run(cmd, cwd=CAT.ROOT, stdout=out, stderr=subprocess.STDOUT).returncode
+        if rc != 0 or not target.is_file():
+            raise RuntimeError(f"reproduce: making {target} failed (rc {rc}); see {log}")
+
+
 def default_rsteps(r: Any) -> int:
     # about a minute or two of wall time between restart files on one core (LUDING_RSTEPS overrides)
     if os.environ.get("LUDING_RSTEPS"):
@@ -247,6 +272,7 @@ def execute(r: Any, progress_every: float = 10.0, quiet: bool = False, alone: bo
     if is_done(d):
         return True
     d.mkdir(parents=True, exist_ok=True)
+    prepare(r)
     cmd = lammps_command(r, d, resume, default_rsteps(r))
     seg = {"start": time.strftime("%Y-%m-%dT%H:%M:%S"), "resume": resume, "command": shlex.join(cmd),
            "host": platform.node(), "cores": os.cpu_count(), "np": r.np}
@@ -351,7 +377,11 @@ def run_all(rs: list[Any], jobs: int, force: bool = False, progress_every: float
     def worker(r: Any) -> None:
         nonlocal failed
         try:
-            ok = execute(r, progress_every, quiet=False, alone=limit <= r.np)
+            try:
+                ok = execute(r, progress_every, quiet=False, alone=limit <= r.np)
+            except RuntimeError as err:   # what the run needed could not be made
+                print(f"[reproduce] {r.id}: {err}", flush=True)
+                ok = False
             if ok:
                 print(f"[reproduce] {r.id}: done, reduced into {reduce(r)}", flush=True)
             else:
@@ -428,6 +458,7 @@ def check(r: Any, numax: float, tol: float | None, workdir: Path | None = None) 
     if work.exists():
         shutil.rmtree(work)
     work.mkdir(parents=True)
+    prepare(r)
     # stopnu, not numax: numax sets the pair cutoff (and so the neighbour order); with the
     # same knobs the prefix is the same trajectory, bit for bit on the same build and ranks
     cmd = lammps_command(r, work, False, 0, ["-var", "stopnu", CAT.fmt(numax)])
