@@ -14,7 +14,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
                                                       (and RUN in Fig. 3)
 
 TARGET is a run id (see --list all) or a study: default, quick, fig1, fig2mu, fig2mur, fig3, size, details, speed,
-details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_slow, all.
+details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, all.
 This file is the catalogue of inputs/in.compress: its knobs and their defaults, the run ids, the
 studies, the deck's cost model and which runs go into which figure.  The driver itself (running,
 resume, progress, --check, Slurm) is luding_analysis.runner, also installed as `luding-run`
@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 import re
+import shlex
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -42,12 +43,13 @@ WRAPPER = ROOT / "inputs" / "run_compress.sh"
 # knobs of inputs/in.compress and their deck defaults
 DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 0.0, "gru": 0.0,
             "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5, "spring": "after",
-            "coulomb": "repulsive", "lever": 1.0, "tdis": 0.1, "model": "luding", "gas": "make"}
+            "coulomb": "repulsive", "lever": 1.0, "tdis": 0.1, "model": "luding", "gas": "make",
+            "startnu": 0.0}
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
 
 
 # knobs named in a run id by name and value when they differ from the default, in this order
-SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis", "model", "gas")
+SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis", "model", "gas", "startnu")
 
 
 def fmt(v: float | str) -> str:
@@ -84,10 +86,10 @@ class Spec:
     def vars(self) -> list[str]:
         out = []
         for name, v in self.knobs:
-            if v != DEFAULTS[name]:
+            if v != DEFAULTS[name] and name != "startnu":   # startnu: the catalogue's, it picks the gasfile
                 out += ["-var", name, fmt(v)]
         if self.k["gas"] == "start":
-            out += ["-var", "gasfile", str(gas_file(self.k))]
+            out += ["-var", "gasfile", str(dense_file(self.k) if self.k["startnu"] else gas_file(self.k))]
         return out
 
     def key(self) -> dict:
@@ -120,16 +122,40 @@ def gas_file(k: dict) -> Path:
     return gas_dir(k) / "restart.gas"
 
 
+# the method whose state at nu = startnu is the common dense start of paired runs: the most
+# accurate of the paired study (its run writes a restart file at each dump's nu)
+DENSE_REFERENCE = dict(dtF=200.0, spring="before", dt=2e-6, coulomb="repulsive", model="luding")
+
+
+def dense_reference(k: dict) -> Spec:
+    return spec(**{**k, **DENSE_REFERENCE, "startnu": 0.0, "gas": "start"})
+
+
+def dense_file(k: dict) -> Path:
+    """A paired run with startnu > 0 begins at nu = startnu from the state the dense reference
+    (DENSE_REFERENCE, from the same gas) reached there: its restart file at that nu."""
+    return runner.run_dir(dense_reference(k)) / f"restart.load_nu{k['startnu']:.3f}"
+
+
 def prepare(r: Spec) -> None:
-    """A paired run (gas = start) begins its growth from the gas of its N and seed: made once
-    (runner.make_once), so that every method started from it shares the state at step 0."""
+    """A paired run (gas = start) begins its growth from the gas of its N and seed, or (startnu > 0)
+    from the dense reference's state at nu = startnu: each made once (runner.make_once), so that
+    every method started from it shares the state at its first step."""
     k = r.k
     if k["gas"] != "start":
         return
     d = gas_dir(k)
     cmd = ["bash", str(WRAPPER), str(d), "-var", "N", str(k["N"]), "-var", "seed", str(k["seed"]),
            "-var", "tdis", fmt(k["tdis"]), "-var", "gas", "save", "-var", "stop", "disorder", "-var", "rsteps", "0"]
-    runner.make_once(gas_file(k), cmd, d.parent / f"{d.name}.out")
+    runner.make_once(gas_file(k), runner.make_by_command(cmd, d.parent / f"{d.name}.out"), shlex.join(cmd))
+    if k["startnu"]:
+        ref = dense_reference(k)
+
+        def make() -> None:
+            if not runner.execute(ref, quiet=True):
+                raise RuntimeError(f"reproduce: the dense reference {ref.id} did not finish")
+            runner.reduce(ref)
+        runner.make_once(dense_file(k), make, f"the run {ref.id}")
 
 
 def deck_version() -> int:
@@ -248,12 +274,22 @@ def studies() -> dict[str, list[Spec]]:
                       for seed in SEEDS5]
                    + [spec(**before, dt=4e-6, seed=seed, note="paired: fixed dt = 4e-06, springs first") for seed in SEEDS5]
                    + [spec(**paired, seed=seed, note="paired: the paper's dt and spring order") for seed in SEEDS5])
+    # the same methods from a common dense start: the dense reference's state at nu = 0.5 (p ~ 10),
+    # so that the trajectories, which the gas decorrelates, stay paired over p = 20 ... 2000
+    dense = dict(before, startnu=0.5)
+    s["paired_dense"] = ([spec(**dense, dtF=F, seed=seed, note=f"paired from nu = 0.5: dt = t_c/{F:g}")
+                          for F in (200, 100, 50, 25, 15, 10) for seed in SEEDS5]
+                         + [spec(**dense, dt=8e-6, seed=seed, note="paired from nu = 0.5: fixed dt = 8e-06")
+                            for seed in SEEDS5]
+                         + [spec(**paired, startnu=0.5, seed=seed,
+                                 note="paired from nu = 0.5: the paper's dt and spring order") for seed in SEEDS5])
     # the physical reference for the growth rate: the paper's slow growth, 3 seeds of the same gases
     s["paired_slow"] = [spec(**before, dtF=25, gr=0.02, seed=seed, note="paired: slow growth g_r = 0.02 (the paper's)")
                         for seed in SEEDS3]
     seen, every = set(), []
     for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
-                 "fig2mur_fast", "fig2mu_fast", "fig2_net", "paired", "paired_slow"):
+                 "fig2mur_fast", "fig2mu_fast", "fig2_net", "paired", "paired_slow",
+                 "paired_dense"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
@@ -296,7 +332,7 @@ def parse_id(rid: str) -> Spec | None:
             kw["unload"] = float(mm[1])
             if mm[2]:
                 kw["gru"] = float(mm[2])
-        elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis)([\d.e+-]+)", part):
+        elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis|startnu)([\d.e+-]+)", part):
             kw[mm[1]] = float(mm[2])
         elif mm := re.fullmatch(r"(spring)(after|before)|(coulomb)(repulsive|net)|(model)(granular)|(gas)(start)",
                                 part):

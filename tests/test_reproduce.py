@@ -239,3 +239,26 @@ def test_an_unloading_run_starts_from_its_loading_runs_restart(main_job):
     prov = json.loads((res / "provenance.json").read_text())
     assert prov["params"]["unload"] == 0.5 and prov["seeded_from"]["run"] == MAIN[0]
     assert (res / "e_p_unloading.csv").is_file()
+
+
+def test_paired_runs_make_their_gas_once_and_start_from_it(tmp_path):
+    """Two methods of one seed with gas = start, run side by side: the gas of that N and seed is
+    made once (the second run waits for the first), and both growths begin in the same state."""
+    ids = ["mu0.01_mur0.1_gr2_N6_s4711_dtF25_springbefore_gasstart", "mu0.01_mur0.1_gr2_N6_s4711_gasstart"]
+    for rid in ids:
+        assert R.parse_id(rid) is not None and R.parse_id(rid).id == rid
+    p = repro(tmp_path, *ids, "--jobs", "2", "--progress", "5")
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert p.stdout.count("making ") == 1, p.stdout
+    gas = tmp_path / "runs" / "gas_N6_s4711" / "restart.gas"
+    assert gas.is_file()
+    first = []
+    for rid in ids:
+        prov = json.loads((tmp_path / "results" / rid / "provenance.json").read_text())["params"]
+        assert prov["gas"] == "start" and prov["gasfile"] == str(gas)
+        pnu = np.genfromtxt(tmp_path / "results" / rid / "p_nu.csv", delimiter=",", names=True)
+        first.append([pnu[c][0] for c in ("Step", "Time", "nu", "C", "Ncontact")])
+    assert first[0] == first[1] and first[0][0] == round(R.DEFAULTS["tdis"] / 2e-6)
+    # a method against itself: the same run id, so the same gas and the same result (current)
+    again = repro(tmp_path, ids[0])
+    assert again.returncode == 0 and "current, skipped" in again.stdout

@@ -3,6 +3,7 @@ hand-made curves (the study itself is a benchmark)."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -17,31 +18,24 @@ def write_curve(root: Path, run: str, p: np.ndarray, e: np.ndarray) -> None:
     (root / run / "e_p_loading.csv").write_text("\n".join(rows) + "\n")
 
 
-def test_curve_error_is_the_largest_gap_where_both_curves_exist(tmp_path):
-    p = np.geomspace(5, 3000, 80)
-    write_curve(tmp_path, "ref", p, 0.6 * np.exp(-p / 2000))
-    # a bump of 0.03 at p = 100 (inside [20, 2000]) and a far larger one at p = 7 (outside)
-    bump = 0.03 * np.exp(-np.log(p / 100) ** 2 / 0.1) + 0.5 * np.exp(-np.log(p / 7) ** 2 / 0.1)
-    write_curve(tmp_path, "run", p, 0.6 * np.exp(-p / 2000) + bump)
-    assert sa.curve_error(tmp_path, "run", "ref") == pytest.approx(0.03, rel=0.02)
-    # a run that starts at p = 500 is compared on [500, 2000] only
-    q = p[p > 500]
-    write_curve(tmp_path, "late", q, 0.6 * np.exp(-q / 2000) + 0.01)
-    assert sa.curve_error(tmp_path, "late", "ref") == pytest.approx(0.01, rel=1e-6)
+@dataclass
+class Costed:
+    name: str
+    cost: float
+    error: float
 
 
 def test_pareto_keeps_only_undominated_points():
-    pt = lambda name, wall, err: sa.Point(name, "m", wall, 1, err, 20.0, {}, {})  # noqa: E731
-    points = [pt("slow exact", 100, 0.0), pt("fast rough", 10, 0.1), pt("dominated", 50, 0.2),
-              pt("middle", 30, 0.02), pt("tie loses", 30, 0.05)]
-    assert [p.run for p in sa.pareto(points)] == ["fast rough", "middle", "slow exact"]
+    points = [Costed("slow exact", 100, 0.0), Costed("fast rough", 10, 0.1), Costed("dominated", 50, 0.2),
+              Costed("middle", 30, 0.02), Costed("tie loses", 30, 0.05)]
+    assert [p.name for p in sa.pareto(points)] == ["fast rough", "middle", "slow exact"]
 
 
 def test_curve_starts_after_the_last_gap(tmp_path):
     """Quasi-static states of the gas (p ~ 1e-4) are not joined to the dense stretch."""
     p = np.concatenate([[1e-4, 2e-4], np.geomspace(30, 2000, 60)])
     write_curve(tmp_path, "run", p, np.linspace(3, 0.3, len(p)))
-    q, _ = sa.curve(tmp_path, "run")
+    q, _ = sa.curve(tmp_path / "run")
     assert q[0] == pytest.approx(30) and len(q) == 60
 
 
@@ -82,3 +76,36 @@ def test_paired_error_needs_matching_seeds():
     method, reference = synthetic_seeds(3, 0.0, 1e-3, 0.0)
     with pytest.raises(ValueError, match="same seeds"):
         sa.paired_error(method, reference[:2])
+
+
+def test_relative_error_bound_and_pairing_gain():
+    """worst(relative) divides by the reference's e where the gap is largest; bound() adds two
+    standard errors; pairing_gain() is how many times the paired error beats the unpaired one."""
+    method, reference = synthetic_seeds(6, 0.003, 5e-4, 0.01)
+    pe = sa.paired_error(method, reference, (50, 2000))
+    worst, err = pe.worst(relative=True)
+    e_ref = pe.ref_mean[int(np.argmax(np.abs(pe.mean) / pe.ref_mean))]
+    assert worst == pytest.approx(0.003 / e_ref, abs=4 * err)
+    assert pe.worst()[0] / e_ref == pytest.approx(pe.worst(relative=True)[0], rel=0.2)
+    assert worst < pe.bound() < worst + 4 * pe.sem.max() / pe.ref_mean.min()
+    assert pe.pairing_gain() > 10
+    # a sub-range: only its grid points count
+    low = pe.worst((50, 60))
+    assert low[0] <= pe.worst()[0] and pe.grid[pe.grid <= 60].size > 0
+
+
+def test_unpaired_error_of_independent_ensembles():
+    """Other starts (or another system size): a 0.002 offset under a 0.01 seed slant is found
+    only with the unpaired error bars, which the scatter sets; a single run needs its scatter given."""
+    method, _ = synthetic_seeds(8, 0.02, 5e-4, 0.01, seed=4)
+    _, reference = synthetic_seeds(8, 0.0, 5e-4, 0.01, seed=5)
+    ue = sa.unpaired_error(method, reference, (50, 2000))
+    assert not ue.paired and np.all(ue.sem == ue.sem_unpaired)
+    np.testing.assert_allclose(ue.mean, 0.02, atol=4 * ue.sem.max())
+    scatter, sd = sa.seed_scatter(reference, (50, 2000))
+    # the seeds' slant 0.01 ln(p/100) reaches 0.01 ln 20 = 0.03 at p = 2000 (relative to e ~ 0.2)
+    assert 0.03 < scatter < 0.6
+    one = sa.unpaired_error(method[:1], reference, (50, 2000), method_scatter=sd)
+    assert one.n == 1 and np.all(one.sem > ue.sem.min())
+    with pytest.raises(ValueError, match="method_scatter"):
+        sa.unpaired_error(method[:1], reference)

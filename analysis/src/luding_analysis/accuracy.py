@@ -1,36 +1,30 @@
-"""Speed against accuracy: the error of a run's e(p) against a reference, the gap between two
-ensembles' mean curves, and the Pareto front of cost against error (bench/speed_accuracy.py)."""
+"""Speed against accuracy (bench/speed_accuracy.py): a run's quasi-static e(p), the seed-by-seed
+(paired) difference of a method's e(p) to a reference started from the same states, the same
+difference between independent ensembles, the random-seed scatter of single runs, and the
+Pareto front of cost against error."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Protocol, Sequence, TypeVar
 
 import numpy as np
 
 from .tables import read_csv
 
-P_RANGE = (20.0, 2000.0)
+P_RANGE = (50.0, 2000.0)       # where the fast growth is quasi-static (the chart's error)
+P_LOW = (20.0, 50.0)           # where it is not yet (reported apart)
 MAX_LN_GAP = 0.3   # quasi-static points further apart in ln p than this leave a gap
 
-
-@dataclass
-class Point:
-    run: str
-    method: str
-    wall_s: float
-    steps: int
-    error: float            # max |e - e_ref| over P_RANGE (where both are quasi-static)
-    p_low: float            # lowest quasi-static pressure of the run
-    param_change: dict      # (window, name) -> relative change against the reference
-    knobs: dict             # the run's deck knobs (inputs/reproduce.py)
+Curve = tuple[np.ndarray, np.ndarray]
 
 
-def curve(results: Path, run: str) -> tuple[np.ndarray, np.ndarray]:
-    """The quasi-static e(p) of a run from its continuous stretch up to the highest pressure:
-    isolated quasi-static states far below it (a gas, a passing lull) are left out, so that no
-    comparison interpolates across a gap."""
-    c = read_csv(results / run / "e_p_loading.csv")
+def curve(result: Path) -> Curve:
+    """The quasi-static e(p) of a reduced run (result/e_p_loading.csv) from its continuous stretch
+    up to the highest pressure: isolated quasi-static states far below it (a gas, a passing lull)
+    are left out, so that no comparison interpolates across a gap."""
+    c = read_csv(result / "e_p_loading.csv")
     p, e = c["p"], c["e"]
     keep = p > 0
     order = np.argsort(p[keep])
@@ -40,70 +34,112 @@ def curve(results: Path, run: str) -> tuple[np.ndarray, np.ndarray]:
     return p[start:], e[start:]
 
 
-def curve_error(results: Path, run: str, reference: str) -> float:
-    """max |e - e_ref| on a log-p grid inside P_RANGE covered by both curves."""
-    p1, e1 = curve(results, run)
-    p0, e0 = curve(results, reference)
-    lo, hi = max(P_RANGE[0], p0[0], p1[0]), min(P_RANGE[1], p0[-1], p1[-1])
-    if hi <= lo:
-        return float("nan")
-    grid = np.geomspace(lo, hi, 200)
-    return float(np.max(np.abs(np.interp(np.log(grid), np.log(p1), e1)
-                               - np.interp(np.log(grid), np.log(p0), e0))))
-
-
-def ensemble_gap(results: Path, runs: list[str], reference: list[str]) -> float:
-    """max |mean e(p) of runs - mean e(p) of reference| on a common log-p grid in P_RANGE."""
-    curves = {r: curve(results, r) for r in runs + reference}
-    lo = max([P_RANGE[0]] + [c[0][0] for c in curves.values()])
-    hi = min([P_RANGE[1]] + [c[0][-1] for c in curves.values()])
-    grid = np.log(np.geomspace(lo, hi, 200))
-    mean = lambda rs: np.mean([np.interp(grid, np.log(curves[r][0]), curves[r][1]) for r in rs], axis=0)  # noqa: E731
-    return float(np.max(np.abs(mean(runs) - mean(reference))))
-
-
-def pareto(points: list[Point]) -> list[Point]:
-    """Points no other point beats in both wall time and error."""
-    return sorted((p for p in points
-                   if not any(q.wall_s <= p.wall_s and q.error <= p.error and
-                              (q.wall_s < p.wall_s or q.error < p.error) for q in points)),
-                  key=lambda p: p.wall_s)
-
-
 @dataclass
 class PairedError:
-    """A method against a reference on the same seeds (runs started from the same gas)."""
+    """A method against a reference: the difference of e(p) on a log-spaced pressure grid."""
 
-    grid: np.ndarray         # pressures of the comparison (log-spaced, inside both curves' range)
-    mean: np.ndarray         # mean over seeds of e_method - e_ref at each pressure
-    sem: np.ndarray          # its standard error (std over seeds / sqrt(n))
-    sem_unpaired: np.ndarray  # the standard error two independent ensembles of n would have
-    n: int
+    grid: np.ndarray          # pressures of the comparison (inside every curve's range)
+    mean: np.ndarray          # mean difference e_method - e_ref at each pressure
+    sem: np.ndarray           # its standard error (paired: of the seed-by-seed differences)
+    sem_unpaired: np.ndarray  # the standard error two independent ensembles of these sizes have
+    ref_mean: np.ndarray      # the reference's mean e(p)
+    n: int                    # seeds (paired) or runs of the method (unpaired)
+    paired: bool
 
-    def worst(self) -> tuple[float, float]:
-        """max |mean difference| over the grid, and the standard error at that pressure."""
-        i = int(np.argmax(np.abs(self.mean)))
-        return float(abs(self.mean[i])), float(self.sem[i])
+    def _at(self, p_range: tuple[float, float] | None) -> np.ndarray:
+        if p_range is None:
+            return np.ones(self.grid.size, bool)
+        return (self.grid >= p_range[0] * (1 - 1e-9)) & (self.grid <= p_range[1] * (1 + 1e-9))
+
+    def worst(self, p_range: tuple[float, float] | None = None, relative: bool = False) -> tuple[float, float]:
+        """max |mean difference| over the grid (inside p_range), and its standard error there;
+        relative: both divided by the reference's e at that pressure."""
+        sel = self._at(p_range)
+        if not sel.any():
+            return float("nan"), float("nan")
+        scale = self.ref_mean[sel] if relative else np.ones(int(sel.sum()))
+        d, s = np.abs(self.mean[sel]) / scale, self.sem[sel] / scale
+        i = int(np.argmax(d))
+        return float(d[i]), float(s[i])
+
+    def bound(self, p_range: tuple[float, float] | None = None, relative: bool = True, z: float = 2.0) -> float:
+        """max over the grid of |mean| + z standard errors: the error the method is shown to stay below."""
+        sel = self._at(p_range)
+        scale = self.ref_mean[sel] if relative else 1.0
+        return float(np.max((np.abs(self.mean[sel]) + z * self.sem[sel]) / scale)) if sel.any() else float("nan")
+
+    def pairing_gain(self, p_range: tuple[float, float] | None = None) -> float:
+        """Median over the grid of the unpaired standard error over the paired one: how many
+        times more precise the paired difference is."""
+        sel = self._at(p_range) & (self.sem > 0)
+        return float(np.median(self.sem_unpaired[sel] / self.sem[sel])) if sel.any() else float("nan")
 
 
-def paired_error(method: list[tuple[np.ndarray, np.ndarray]], reference: list[tuple[np.ndarray, np.ndarray]],
-                 p_range: tuple[float, float] = P_RANGE, points: int = 100) -> PairedError:
-    """Paired differences of e(p), seed by seed: method[k] and reference[k] are the (p, e) curves of
-    the same seed.  Pairing cancels what the two runs share (the start and, while they stay
-    together, the trajectory), so its standard error is below that of two independent ensembles
-    (returned beside it, from the two ensembles' own scatter)."""
-    if len(method) != len(reference) or len(method) < 2:
-        raise ValueError("paired_error needs the same seeds, at least two, for the method and the reference")
-    curves = method + reference
+def _grid(curves: Sequence[Curve], p_range: tuple[float, float], points: int) -> np.ndarray:
     lo = max([p_range[0]] + [float(p[0]) for p, _ in curves])
     hi = min([p_range[1]] + [float(p[-1]) for p, _ in curves])
     if not lo < hi:
         raise ValueError(f"the curves share no pressure in [{p_range[0]:g}, {p_range[1]:g}]")
-    grid = np.geomspace(lo, hi, points)
-    at = lambda c: np.interp(np.log(grid), np.log(c[0]), c[1])  # noqa: E731
-    em, er = np.array([at(c) for c in method]), np.array([at(c) for c in reference])
+    return np.geomspace(lo, hi, points)
+
+
+def _on(grid: np.ndarray, curves: Sequence[Curve]) -> np.ndarray:
+    return np.array([np.interp(np.log(grid), np.log(p), e) for p, e in curves])
+
+
+def paired_error(method: Sequence[Curve], reference: Sequence[Curve], p_range: tuple[float, float] = (20.0, 2000.0),
+                 points: int = 100) -> PairedError:
+    """Paired differences of e(p), seed by seed: method[k] and reference[k] are the (p, e) curves of
+    the same seed started from the same state.  Pairing cancels what the two runs share (the start
+    and, while they stay together, the trajectory), so its standard error is below that of two
+    independent ensembles (returned beside it, from the two ensembles' own scatter)."""
+    if len(method) != len(reference) or len(method) < 2:
+        raise ValueError("paired_error needs the same seeds, at least two, for the method and the reference")
+    grid = _grid(list(method) + list(reference), p_range, points)
+    em, er = _on(grid, method), _on(grid, reference)
     n = len(method)
     diff = em - er
     sem = diff.std(axis=0, ddof=1) / np.sqrt(n)
     unpaired = np.sqrt((em.var(axis=0, ddof=1) + er.var(axis=0, ddof=1)) / n)
-    return PairedError(grid, diff.mean(axis=0), sem, unpaired, n)
+    return PairedError(grid, diff.mean(axis=0), sem, unpaired, er.mean(axis=0), n, True)
+
+
+def unpaired_error(method: Sequence[Curve], reference: Sequence[Curve], p_range: tuple[float, float] = (20.0, 2000.0),
+                   points: int = 100, method_scatter: np.ndarray | None = None) -> PairedError:
+    """The difference of the mean e(p) of independent ensembles (other starts, another system
+    size), with the standard error of a difference of means.  A single method run has no scatter
+    of its own: give method_scatter (the standard deviation of one of its runs on the grid) then."""
+    if len(reference) < 2 or not method or (len(method) < 2 and method_scatter is None):
+        raise ValueError("unpaired_error needs two reference runs and two method runs (or method_scatter)")
+    grid = _grid(list(method) + list(reference), p_range, points)
+    em, er = _on(grid, method), _on(grid, reference)
+    var_m = em.var(axis=0, ddof=1) if len(method) > 1 else np.interp(grid, *method_scatter) ** 2
+    sem = np.sqrt(var_m / len(method) + er.var(axis=0, ddof=1) / len(reference))
+    return PairedError(grid, em.mean(axis=0) - er.mean(axis=0), sem, sem, er.mean(axis=0), len(method), False)
+
+
+def seed_scatter(runs: Sequence[Curve], p_range: tuple[float, float] = P_RANGE, points: int = 100) -> tuple[float, np.ndarray]:
+    """The random-seed scatter of a single run: the largest relative standard deviation of e(p)
+    over the runs (independent starts) inside p_range, and (grid, std) for unpaired_error."""
+    if len(runs) < 2:
+        raise ValueError("seed_scatter needs at least two runs")
+    grid = _grid(runs, p_range, points)
+    e = _on(grid, runs)
+    std = e.std(axis=0, ddof=1)
+    return float(np.max(std / e.mean(axis=0))), np.array([grid, std])
+
+
+class Costed(Protocol):
+    cost: float
+    error: float
+
+
+C = TypeVar("C", bound=Costed)
+
+
+def pareto(points: Sequence[C]) -> list[C]:
+    """Points no other point beats in both cost and error, cheapest first."""
+    return sorted((p for p in points
+                   if not any(q.cost <= p.cost and q.error <= p.error and
+                              (q.cost < p.cost or q.error < p.error) for q in points)),
+                  key=lambda p: p.cost)

@@ -17,6 +17,7 @@ from typing import Any
 from .bauer import paper_curve
 from .curves import e_at_fixed, ep_curve, first_stable, phases
 from .logs import read_log
+from .rundir import find_log
 from .paper import FIXED_PRESSURES
 from .tables import read_csv
 
@@ -38,7 +39,8 @@ def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True)
     e_p_unloading.csv (quasi-static), the thermo log, provenance and deck, fit/ and fit.txt,
     structure/ and structure.txt at the dumps, and run.json (`info` plus steps and exit codes)."""
     out.mkdir(parents=True, exist_ok=True)
-    log = read_log(run_dir / "log.lammps")
+    log_path = find_log(run_dir)   # log.lammps, or log.liggghts of a peer
+    log = read_log(log_path)
     rows = phases(log)
     with open(out / "p_nu.csv", "w") as f:
         f.write(",".join(P_NU_COLUMNS) + "\n")
@@ -52,10 +54,10 @@ def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True)
             f.write("Step,nu,p,e\n")
             for i in range(len(c)):
                 f.write(f"{c.step[i]:.0f},{c.nu[i]:.10g},{c.p[i]:.10g},{c.e[i]:.10g}\n")
-    for name in ("log.lammps", "provenance.json", "in.compress"):   # in.compress: the exact deck read
+    for name in (log_path.name, "provenance.json", "in.compress"):   # in.compress: the exact deck read
         if (run_dir / name).is_file():
             shutil.copy(run_dir / name, out / name)
-    info = {**info, "steps": log.loop_steps}
+    info = {**info, "steps": log.loop_steps, "loop_s": round(log.loop_seconds, 2)}
     info.setdefault("wall_s", log.wall_seconds)
     if fit:
         info["fit_rc"], text = _cli(["fit", str(out), "--out", str(out / "fit")])

@@ -25,7 +25,7 @@ import threading
 import time
 from pathlib import Path
 from types import ModuleType
-from typing import Any
+from typing import Any, Callable
 
 from . import machine
 from .curves import phases
@@ -233,21 +233,30 @@ def prepare(r: Any) -> None:
         hook(r)
 
 
-def make_once(target: Path, cmd: list[str], log: Path) -> None:
-    """Run cmd (which writes target) unless target exists; runs that need the same target at
+def make_once(target: Path, make: Callable[[], None], what: str) -> None:
+    """Call make() (which writes target) unless target exists; runs that need the same target at
     the same time wait for the first one (a lock file next to it), so it is made once."""
     import fcntl
 
     target.parent.mkdir(parents=True, exist_ok=True)
-    with open(target.parent / ".lock", "w") as lock:
+    with open(target.parent.parent / f".{target.parent.name}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         if target.is_file():
             return
-        print(f"[reproduce] making {target}: {shlex.join(cmd)}", flush=True)
+        print(f"[reproduce] making {target}: {what}", flush=True)
+        make()
+        if not target.is_file():
+            raise RuntimeError(f"reproduce: making {target} ({what}) did not write it")
+
+
+def make_by_command(cmd: list[str], log: Path) -> Callable[[], None]:
+    """A make() for make_once: run cmd in the catalogue's root, its output appended to log."""
+    def make() -> None:
         with open(log, "a") as out:
             rc = subprocess.run(cmd, cwd=CAT.ROOT, stdout=out, stderr=subprocess.STDOUT).returncode
-        if rc != 0 or not target.is_file():
-            raise RuntimeError(f"reproduce: making {target} failed (rc {rc}); see {log}")
+        if rc != 0:
+            raise RuntimeError(f"reproduce: {shlex.join(cmd)} failed (rc {rc}); see {log}")
+    return make
 
 
 def default_rsteps(r: Any) -> int:
