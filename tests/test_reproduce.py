@@ -4,6 +4,7 @@ job array (dry run and one task executed by bash), and the table of every commit
 
 from __future__ import annotations
 
+import gzip
 import json
 import os
 import re
@@ -53,7 +54,7 @@ def test_main_job_writes_reduced_outputs_fit_and_figure(main_job):
     for rid in MAIN:
         res = out / "results" / rid
         for name in ("p_nu.csv", "e_p_loading.csv", "fit/fit.json", "fit/paper_comparison.md", "provenance.json",
-                     "run.json", "log.lammps", "figures/packing.png"):
+                     "run.json", "log.lammps.gz", "figures/packing.png"):
             assert (res / name).is_file(), (rid, name)
         pnu = np.genfromtxt(res / "p_nu.csv", delimiter=",", names=True)
         assert pnu["nu"].max() == pytest.approx(0.75, rel=1e-8)  # the line at numax has grow = 0
@@ -65,7 +66,8 @@ def test_main_job_writes_reduced_outputs_fit_and_figure(main_job):
         prov = json.loads((res / "provenance.json").read_text())["params"]
         assert (prov["dtF"], prov["spring_update"]) == (25, "before")
         assert prov["coulomb"] == ("net" if rid.endswith("coulombnet") else "repulsive")
-        assert "fix dtc all dt/contact 25" in (res / "log.lammps").read_text()
+        assert "fix dtc all dt/contact 25" in gzip.decompress((res / "log.lammps.gz").read_bytes()).decode()
+        assert not (res / "log.lammps").exists() and info["loop_s"] > 0
     report = out / "results" / "report"
     for name in ("report.txt", "report.json", "e_p_readings.png", "e_p_readings.caption.md"):
         assert (report / name).is_file(), name

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gzip
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +29,19 @@ def test_several_runs_with_warnings(fixtures: Path) -> None:
     assert run["nu"][0] == 0.4 and run["e"][0] == 1.5
     assert run["nu"][-1] == pytest.approx(0.75, abs=0)
     np.testing.assert_allclose(run["e"], 1 / run["nu"] - 1, rtol=1e-7)
+
+
+def test_a_compressed_log_reads_as_the_plain_one(fixtures: Path, tmp_path: Path) -> None:
+    """results/<run>/ keeps its log gzip-compressed; the reader and the run-folder lookup take it."""
+    from luding_analysis.rundir import find_log
+
+    plain = read_log(fixtures / "log.compress.lammps")
+    (tmp_path / "log.lammps.gz").write_bytes(gzip.compress((fixtures / "log.compress.lammps").read_bytes()))
+    assert find_log(tmp_path).name == "log.lammps.gz"
+    packed = read_log(find_log(tmp_path))
+    assert [len(r) for r in packed.runs] == [len(r) for r in plain.runs]
+    assert (packed.loop_steps, packed.loop_seconds, packed.version) == (plain.loop_steps, plain.loop_seconds, plain.version)
+    np.testing.assert_array_equal(packed.concatenated()["p"], plain.concatenated()["p"])
 
 
 def test_concatenation_drops_repeated_first_line(fixtures: Path) -> None:

@@ -9,6 +9,7 @@ reported as unsupported.
 
 from __future__ import annotations
 
+import gzip
 import os
 import re
 from dataclasses import dataclass, field
@@ -195,7 +196,7 @@ def _derive(columns: dict[str, np.ndarray]) -> list[str]:
 def read_log(path: str | os.PathLike[str], aliases: Mapping[str, str] | None = None) -> ThermoLog:
     """Read every thermo block of a LAMMPS/LIGGGHTS log.
 
-    A block starts at a header line whose first word is ``Step`` and ends at
+    A gzip-compressed log (``.gz``) is read as it is.  A block starts at a header line whose first word is ``Step`` and ends at
     ``Loop time of``, at the next header, or at the end of the file (a killed
     run, marked ``complete=False``). Inside a block, lines that are not exactly
     one number per column (warnings, fix print output, a line cut short) are
@@ -210,6 +211,8 @@ def read_log(path: str | os.PathLike[str], aliases: Mapping[str, str] | None = N
         raise LogReadError(f"{path} is a directory, not a log file")
     try:
         data = path.read_bytes()
+        if path.suffix == ".gz":   # a committed log (results/<run>/log.lammps.gz)
+            data = gzip.decompress(data)
     except OSError as exc:
         raise LogReadError(f"cannot read log {path}: {exc.strerror or exc}") from exc
     if not data.strip():

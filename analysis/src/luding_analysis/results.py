@@ -5,6 +5,7 @@ runs the simulations and calls these; `luding-analysis reduce` and `luding-analy
 from __future__ import annotations
 
 import contextlib
+import gzip
 import io
 import json
 import math
@@ -36,7 +37,7 @@ def _cli(argv: list[str]) -> tuple[int, str]:
 
 def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True) -> Path:
     """run_dir -> out: p_nu.csv (every thermo line with its phase), e_p_loading.csv and
-    e_p_unloading.csv (quasi-static), the thermo log, provenance and deck, fit/ and fit.txt,
+    e_p_unloading.csv (quasi-static), the thermo log (gzip), provenance and deck, fit/ and fit.txt,
     structure/ and structure.txt at the dumps, and run.json (`info` plus steps and exit codes)."""
     out.mkdir(parents=True, exist_ok=True)
     log_path = find_log(run_dir)   # log.lammps, or log.liggghts of a peer
@@ -54,9 +55,13 @@ def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True)
             f.write("Step,nu,p,e\n")
             for i in range(len(c)):
                 f.write(f"{c.step[i]:.0f},{c.nu[i]:.10g},{c.p[i]:.10g},{c.e[i]:.10g}\n")
-    for name in (log_path.name, "provenance.json", "in.compress"):   # in.compress: the exact deck read
+    for name in ("provenance.json", "in.compress"):   # in.compress: the exact deck read
         if (run_dir / name).is_file():
             shutil.copy(run_dir / name, out / name)
+    # the full log, compressed (results/ is committed); an older uncompressed copy goes
+    (out / log_path.name).unlink(missing_ok=True)
+    with open(log_path, "rb") as src, gzip.open(out / f"{log_path.name}.gz", "wb", mtime=0) as dst:
+        shutil.copyfileobj(src, dst)
     info = {**info, "steps": log.loop_steps, "loop_s": round(log.loop_seconds, 2)}
     info.setdefault("wall_s", log.wall_seconds)
     if fit:

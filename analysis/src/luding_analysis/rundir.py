@@ -16,7 +16,7 @@ from typing import Sequence
 from .errors import AnalysisError, MissingFileError
 
 #: Log names tried in order; the first pattern with exactly one match wins.
-LOG_PATTERNS: tuple[str, ...] = ("log.lammps", "log.liggghts", "*.log", "log.*")
+LOG_PATTERNS: tuple[str, ...] = ("log.lammps", "log.liggghts", "log.lammps.gz", "log.liggghts.gz", "*.log", "log.*")
 #: Provenance names tried in order ({stem} is the log's name without its suffix).
 PROVENANCE_PATTERNS: tuple[str, ...] = ("provenance.json", "{log}.json", "{stem}.provenance.json", "*provenance*.json")
 #: Dump names (one file per dump or one file with many frames).
