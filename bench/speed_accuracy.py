@@ -74,13 +74,19 @@ class Comparison:
     error_low: float        # the same in P_LOW
     sem_low: float
     gain: float             # unpaired over paired standard error (median in P_RANGE)
+    floor: float = float("nan")      # paired: the 95 % sign-flip noise floor of `error`
+    bias: float = float("nan")       # paired: the average relative difference over log p in P_RANGE
+    bias_sem: float = float("nan")
 
     @classmethod
     def of(cls, pe: PairedError, against: str) -> "Comparison":
         e, s = pe.worst(P_RANGE, relative=True)
         el, sl = pe.worst(P_LOW, relative=True)
-        gain = pe.pairing_gain(P_RANGE) if pe.paired else float("nan")
-        return cls(against, pe.n, pe.paired, e, s, pe.bound(P_RANGE), el, sl, gain)
+        c = cls(against, pe.n, pe.paired, e, s, pe.bound(P_RANGE), el, sl, float("nan"))
+        if pe.paired:
+            c.gain, c.floor = pe.pairing_gain(P_RANGE), pe.noise_floor(P_RANGE)
+            c.bias, c.bias_sem = pe.bias(P_RANGE)
+        return c
 
 
 @dataclass

@@ -109,3 +109,29 @@ def test_unpaired_error_of_independent_ensembles():
     assert one.n == 1 and np.all(one.sem > ue.sem.min())
     with pytest.raises(ValueError, match="method_scatter"):
         sa.unpaired_error(method[:1], reference)
+
+
+def test_bias_resolves_an_offset_the_maximum_cannot_and_the_noise_floor_says_so():
+    """Per-point noise 0.5 % (of e ~ 0.3-0.6) on 5 seeds: the largest |mean difference| over 100
+    pressures is dominated by noise (the sign-flip floor is of its size), while the average over
+    log p finds a 0.1 % offset within its error; with no offset the bias is zero within 2.5 errors."""
+    rng = np.random.default_rng(7)
+    p = np.geomspace(10, 3000, 200)
+    base = 0.6 * np.exp(-(p / 2000) ** 0.8)
+
+    def seeds(offset):
+        ref = [(p, base + rng.normal(0, 3e-3, p.size)) for _ in range(5)]
+        return [(q, e + offset * base + rng.normal(0, 3e-3, p.size)) for q, e in ref], ref
+
+    method, ref = seeds(0.001)
+    pe = sa.paired_error(method, ref, (50, 2000))
+    worst, _ = pe.worst(relative=True)
+    floor = pe.noise_floor()
+    b, sb = pe.bias()
+    assert worst < 2 * floor and floor > 0.002           # the maximum: noise
+    assert abs(b - 0.001) < 3 * sb and sb < 0.001        # the average: the offset
+    same, ref0 = seeds(0.0)
+    b0, sb0 = sa.paired_error(same, ref0, (50, 2000)).bias()
+    assert abs(b0) < 2.5 * sb0
+    with pytest.raises(ValueError, match="paired"):
+        sa.unpaired_error(method, ref, (50, 2000)).bias()

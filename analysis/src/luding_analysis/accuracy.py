@@ -45,6 +45,7 @@ class PairedError:
     ref_mean: np.ndarray      # the reference's mean e(p)
     n: int                    # seeds (paired) or runs of the method (unpaired)
     paired: bool
+    per_seed: np.ndarray | None = None   # paired: each seed's difference e_method - e_ref on the grid
 
     def _at(self, p_range: tuple[float, float] | None) -> np.ndarray:
         if p_range is None:
@@ -67,6 +68,33 @@ class PairedError:
         sel = self._at(p_range)
         scale = self.ref_mean[sel] if relative else 1.0
         return float(np.max((np.abs(self.mean[sel]) + z * self.sem[sel]) / scale)) if sel.any() else float("nan")
+
+    def bias(self, p_range: tuple[float, float] | None = None) -> tuple[float, float]:
+        """The method's average relative difference over the grid (inside p_range), seed by seed
+        averaged over log p, and its standard error over the seeds: a systematic offset shows
+        here far above the noise that the largest difference over 100 pressures picks up."""
+        if self.per_seed is None:
+            raise ValueError("bias needs the seed-by-seed differences of a paired comparison")
+        sel = self._at(p_range)
+        each = np.mean(self.per_seed[:, sel] / self.ref_mean[sel], axis=1)
+        return float(each.mean()), float(each.std(ddof=1) / np.sqrt(len(each)))
+
+    def noise_floor(self, p_range: tuple[float, float] | None = None, quantile: float = 0.95,
+                    draws: int = 2000, seed: int = 1) -> float:
+        """What the largest relative |mean difference| over the grid reaches by noise alone: its
+        quantile over the sign flips of the seeds' differences (all 2^n of them up to n = 12, else
+        random draws), the paired randomization test's null distribution."""
+        if self.per_seed is None:
+            raise ValueError("noise_floor needs the seed-by-seed differences of a paired comparison")
+        sel = self._at(p_range)
+        d = self.per_seed[:, sel] / self.ref_mean[sel]
+        n = len(d)
+        if n <= 12:
+            signs = np.array([[1 - 2 * ((k >> i) & 1) for i in range(n)] for k in range(2 ** n)])
+        else:
+            signs = np.random.default_rng(seed).choice([-1, 1], size=(draws, n))
+        maxima = np.max(np.abs(signs @ d / n), axis=1)
+        return float(np.quantile(maxima, quantile))
 
     def pairing_gain(self, p_range: tuple[float, float] | None = None) -> float:
         """Median over the grid of the unpaired standard error over the paired one: how many
@@ -101,7 +129,7 @@ def paired_error(method: Sequence[Curve], reference: Sequence[Curve], p_range: t
     diff = em - er
     sem = diff.std(axis=0, ddof=1) / np.sqrt(n)
     unpaired = np.sqrt((em.var(axis=0, ddof=1) + er.var(axis=0, ddof=1)) / n)
-    return PairedError(grid, diff.mean(axis=0), sem, unpaired, er.mean(axis=0), n, True)
+    return PairedError(grid, diff.mean(axis=0), sem, unpaired, er.mean(axis=0), n, True, diff)
 
 
 def unpaired_error(method: Sequence[Curve], reference: Sequence[Curve], p_range: tuple[float, float] = (20.0, 2000.0),
