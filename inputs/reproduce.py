@@ -14,7 +14,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
                                                       (and RUN in Fig. 3)
 
 TARGET is a run id (see --list all) or a study: default, quick, fig1, fig2mu, fig2mur, fig3, size, details, speed,
-details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, all.
+details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, drivers, all.
 This file is the catalogue of inputs/in.compress: its knobs and their defaults, the run ids, the
 studies, the deck's cost model and which runs go into which figure.  The driver itself (running,
 resume, progress, --check, Slurm) is luding_analysis.runner, also installed as `luding-run`
@@ -44,12 +44,12 @@ WRAPPER = ROOT / "inputs" / "run_compress.sh"
 DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 0.0, "gru": 0.0,
             "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5, "spring": "after",
             "coulomb": "repulsive", "lever": 1.0, "tdis": 0.1, "model": "luding", "gas": "make",
-            "startnu": 0.0}
+            "startnu": 0.0, "drive": "grow"}
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
 
 
 # knobs named in a run id by name and value when they differ from the default, in this order
-SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis", "model", "gas", "startnu")
+SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis", "model", "drive", "gas", "startnu")
 
 
 def fmt(v: float | str) -> str:
@@ -283,13 +283,20 @@ def studies() -> dict[str, list[Spec]]:
                             for seed in SEEDS5]
                          + [spec(**paired, startnu=0.5, seed=seed,
                                  note="paired from nu = 0.5: the paper's dt and spring order") for seed in SEEDS5])
+    # the paper's open question (Sec. 3): compressing the box around particles of the final size
+    # instead of growing them; make run's method, 3 seeds, both readings (the growth runs: the
+    # fig2 fast studies, and the missing ones here)
+    s["drivers"] = [spec(mu=mu, mur=mur, gr=0.2, **METHOD, coulomb=c, drive=d, seed=seed,
+                         note=f"drivers: {d}, coulomb {c}")
+                    for mu, mur in ((0.01, 0.1), (1, 0.1), (0.01, 1), (1, 1)) for c in ("repulsive", "net")
+                    for d in ("box", "grow") for seed in SEEDS3]
     # the physical reference for the growth rate: the paper's slow growth, 3 seeds of the same gases
     s["paired_slow"] = [spec(**before, dtF=25, gr=0.02, seed=seed, note="paired: slow growth g_r = 0.02 (the paper's)")
                         for seed in SEEDS3]
     seen, every = set(), []
     for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
                  "fig2mur_fast", "fig2mu_fast", "fig2_net", "paired", "paired_slow",
-                 "paired_dense"):
+                 "paired_dense", "drivers"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
@@ -334,7 +341,7 @@ def parse_id(rid: str) -> Spec | None:
                 kw["gru"] = float(mm[2])
         elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis|startnu)([\d.e+-]+)", part):
             kw[mm[1]] = float(mm[2])
-        elif mm := re.fullmatch(r"(spring)(after|before)|(coulomb)(repulsive|net)|(model)(granular)|(gas)(start)",
+        elif mm := re.fullmatch(r"(spring)(after|before)|(coulomb)(repulsive|net)|(model)(granular)|(drive)(box)|(gas)(start)",
                                 part):
             name = next(g for g in mm.groups()[0::2] if g)
             kw[name] = next(g for g in mm.groups()[1::2] if g)
@@ -454,6 +461,47 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
         if rs:
             draw(panels, f"{study}_e_p", f"Study {study}: e(p) averaged over random seeds (band: ±1 std), make run's "
                  "method.")
+    made += drivers_table(st)
+    return made
+
+
+def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
+    """results/drivers/: box against growth (study drivers) at equal p and at equal p d/k, one
+    verdict per case and reading (luding_analysis.ensembles), and the figure of the mean curves."""
+    from luding_analysis.ensembles import comparison_table
+    from luding_analysis.provenance import analysis_commit
+    from luding_analysis.study_figures import Panel, Series, study_figure
+
+    rs = [r for r in st["drivers"] if (result_dir(r) / "p_nu.csv").is_file()]
+    if not rs:
+        return []
+    out = runner.RESULTS / "drivers"
+    out.mkdir(parents=True, exist_ok=True)
+    cases: dict[str, dict[str, list[Path]]] = {}
+    for r in rs:
+        k = r.k
+        title = f"μ = {fmt(k['mu'])}, μ_r = {fmt(k['mur'])}, coulomb {k['coulomb']}"
+        cases.setdefault(title, {"grow": [], "box": []})[k["drive"]].append(result_dir(r))
+    lines = ["# Compression by the box against growth (study `drivers`)", "",
+             f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
+             "`inputs/reproduce.py drivers` (deck `inputs/in.compress`, `-var drive grow|box`, g_r = 0.2, "
+             "Δt = t_c/25, springs first, 3 seeds each). Quasi-static loading states (E_k/E_p < 0.1); e read "
+             "off each run's local line (±10 % in the abscissa), mean ± standard error over the seeds; in "
+             "brackets the difference to growth. Verdict: 'same' when every difference is within two "
+             "standard errors or below 1 %.", "", "## At equal pressure in paper units", ""]
+    lines += comparison_table(cases, "grow", (50, 100, 200, 500, 1000, 1500), "p")
+    lines += ["", "## At equal p d/k (d = 2a: growth's a grows with nu, the box's is a_f throughout)", ""]
+    lines += comparison_table(cases, "grow", (1e-3, 3e-3, 1e-2, 3e-2), "pdk")
+    (out / "table.md").write_text("\n".join(lines) + "\n")
+    panels = []
+    for (mu, mur) in sorted({(r.k["mu"], r.k["mur"]) for r in rs}):
+        series = [Series(f"{d}, coulomb {c}", [result_dir(r) for r in rs if (r.k["mu"], r.k["mur"], r.k["drive"],
+                                                                          r.k["coulomb"]) == (mu, mur, d, c)],
+                         f"C{i}") for i, (d, c) in enumerate((d, c) for c in ("repulsive", "net") for d in ("grow", "box"))]
+        panels.append(Panel(f"μ = {fmt(mu)}, μ_r = {fmt(mur)}", [x for x in series if x.runs], kind="mean"))
+    made = [out / "table.md"]
+    made += study_figure(panels, out, "drivers_e_p", "Box compression against growth: e(p) averaged over 3 seeds "
+                         "(band ±1 std), g_r = 0.2, make run's method, both Coulomb readings.", (6, 4.5))
     return made
 
 

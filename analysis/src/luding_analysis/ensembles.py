@@ -1,0 +1,125 @@
+"""Ensembles of reduced runs (results/<run>/) compared at fixed pressures: per group the mean void
+ratio, coordination and sliding fraction of the quasi-static loading states with their standard
+errors, in paper units (p) or scaled (p d/k), and each group's difference to a reference group
+with a verdict (the same within the seeds' resolution, or how far apart)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from .curves import e_at
+from .paper import EKEP_MAX
+from .tables import read_csv
+
+QUANTITIES = ("e", "C", "slide")   # void ratio, contacts per particle, fraction of contacts sliding
+
+
+def loading_states(result: Path) -> dict[str, np.ndarray]:
+    """The quasi-static loading states of a reduced run (p_nu.csv: phase 1, E_k/E_p below the
+    paper's threshold, p > 0): p, p d/k and the quantities compared."""
+    c = read_csv(result / "p_nu.csv")
+    keep = (c["phase"] == 1) & (c["Ek_Ep"] < EKEP_MAX) & (c["p"] > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slide = np.where(c["Ncontact"] > 0, c["Nslide"] / c["Ncontact"], np.nan)
+    out = {"p": c["p"], "pdk": c["pdk"], "e": c["e"], "C": c["C"], "slide": slide}
+    return {k: v[keep] for k, v in out.items()}
+
+
+@dataclass
+class Group:
+    """A group's mean of each quantity at the fixed abscissae, with standard errors over its runs."""
+
+    label: str
+    n: int
+    x: np.ndarray
+    mean: dict[str, np.ndarray]
+    sem: dict[str, np.ndarray]
+
+
+def group_at(label: str, runs: Sequence[Path], x: np.ndarray, axis: str = "p", half_width: float = 0.1) -> Group:
+    """Each run's quantities at the abscissae x (axis "p" or "pdk": the local line within
+    ±half_width in ln x of its quasi-static states), averaged over the runs."""
+    values: dict[str, list[np.ndarray]] = {q: [] for q in QUANTITIES}
+    for r in runs:
+        s = loading_states(r)
+        order = np.argsort(s[axis])
+        for q in QUANTITIES:
+            ok = np.isfinite(s[q][order])
+            values[q].append(e_at(s[axis][order][ok], s[q][order][ok], tuple(x), half_width))
+    mean, sem = {}, {}
+    for q in QUANTITIES:
+        v = np.array(values[q])
+        n = np.sum(np.isfinite(v), axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            mean[q] = np.nanmean(np.where(np.isfinite(v), v, np.nan), axis=0) if len(v) else np.full(len(x), np.nan)
+            sd = np.array([np.nanstd(col, ddof=1) if k > 1 else np.nan for col, k in zip(v.T, n)])
+            sem[q] = sd / np.sqrt(np.maximum(n, 1))
+    return Group(label, len(runs), np.asarray(x, float), mean, sem)
+
+
+@dataclass
+class Difference:
+    """group - reference at each abscissa: relative difference of e and its standard error."""
+
+    label: str
+    reference: str
+    x: np.ndarray
+    rel: np.ndarray
+    rel_sem: np.ndarray
+
+    def verdict(self, tolerance: float = 0.01) -> str:
+        """'same' where every difference is within two standard errors or below the tolerance;
+        else the largest resolved difference and where."""
+        ok = np.isfinite(self.rel)
+        if not ok.any():
+            return "no common quasi-static pressures"
+        resolved = ok & (np.abs(self.rel) > 2 * self.rel_sem) & (np.abs(self.rel) > tolerance)
+        if not resolved.any():
+            worst = np.nanmax(np.abs(self.rel))
+            return f"same within the seeds' resolution (largest |Δe/e| {worst:.1%})"
+        i = int(np.nanargmax(np.where(resolved, np.abs(self.rel), np.nan)))
+        return f"differs: Δe/e = {self.rel[i]:+.1%} ± {self.rel_sem[i]:.1%} at {self.x[i]:g}"
+
+
+def difference(group: Group, reference: Group) -> Difference:
+    e, e0 = group.mean["e"], reference.mean["e"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rel = e / e0 - 1
+        rel_sem = np.sqrt(group.sem["e"] ** 2 + reference.sem["e"] ** 2) / e0
+    return Difference(group.label, reference.label, group.x, rel, rel_sem)
+
+
+def comparison_table(cases: dict[str, dict[str, Sequence[Path]]], reference: str, x: Sequence[float],
+                     axis: str = "p") -> list[str]:
+    """Markdown rows: per case (title -> {group label: runs}) the mean e ± standard error of every
+    group at each abscissa, each group's relative difference to the reference group, its verdict,
+    and the coordination and sliding fraction beside e."""
+    name = {"p": "p", "pdk": "p d/k"}[axis]
+    xs = np.asarray(x, float)
+    head = "| case | group | runs | " + " | ".join(f"e at {name} = {v:g}" for v in xs) + \
+        " | C at the middle | sliding fraction there | verdict against " + reference + " |"
+    lines = [head, "|---|---|---:|" + "---:|" * len(xs) + "---:|---:|---|"]
+    mid = len(xs) // 2
+    for title, groups in cases.items():
+        if reference not in groups or not groups[reference]:
+            continue
+        ref = group_at(reference, groups[reference], xs, axis)
+        for label, runs in groups.items():
+            if not runs:
+                continue
+            g = ref if label == reference else group_at(label, runs, xs, axis)
+            cells = []
+            for i in range(len(xs)):
+                m, s = g.mean["e"][i], g.sem["e"][i]
+                cell = "–" if not np.isfinite(m) else f"{m:.4f}" + (f" ± {s:.4f}" if np.isfinite(s) else "")
+                if label != reference and np.isfinite(m) and np.isfinite(ref.mean["e"][i]):
+                    cell += f" ({m / ref.mean['e'][i] - 1:+.1%})"
+                cells.append(cell)
+            verdict = "reference" if label == reference else difference(g, ref).verdict()
+            lines.append(f"| {title} | {label} | {g.n} | " + " | ".join(cells) +
+                         f" | {g.mean['C'][mid]:.2f} | {g.mean['slide'][mid]:.2f} | {verdict} |")
+    return lines

@@ -1,0 +1,45 @@
+"""Ensemble comparison at fixed pressures (luding_analysis.ensembles) on hand-made reduced runs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from luding_analysis import ensembles as E
+
+COLUMNS = ["Step", "Time", "nu", "e", "p", "pdk", "C", "Ek_Ep", "Ncontact", "Nslide", "phase"]
+
+
+def reduced_run(root: Path, name: str, offset: float, a: float, seed: int) -> Path:
+    """p_nu.csv of a run whose e(p) is 0.6 - 0.05 ln(p/100) + offset + noise, p d/k = p 2a/100."""
+    rng = np.random.default_rng(seed)
+    p = np.geomspace(5, 3000, 300)
+    e = 0.6 - 0.05 * np.log(p / 100) + offset + rng.normal(0, 2e-3, p.size)
+    rows = np.column_stack([np.arange(p.size), np.arange(p.size) * 1e-3, 1 / (1 + e), e, p, p * 2 * a / 100,
+                            np.full(p.size, 6.0), np.full(p.size, 0.01), np.full(p.size, 100), np.full(p.size, 20),
+                            np.ones(p.size)])
+    d = root / name
+    d.mkdir(parents=True)
+    np.savetxt(d / "p_nu.csv", rows, delimiter=",", header=",".join(COLUMNS), comments="", fmt="%.10g")
+    return d
+
+
+def test_a_known_offset_is_resolved_and_equal_groups_are_the_same(tmp_path):
+    grow = [reduced_run(tmp_path, f"g{s}", 0.0, 1e-3, s) for s in range(3)]
+    box = [reduced_run(tmp_path, f"b{s}", 0.03, 1e-3, 10 + s) for s in range(3)]
+    same = [reduced_run(tmp_path, f"s{s}", 0.0, 1e-3, 20 + s) for s in range(3)]
+    x = [50, 100, 500]
+    g = E.group_at("grow", grow, np.array(x))
+    np.testing.assert_allclose(g.mean["e"], 0.6 - 0.05 * np.log(np.array(x) / 100), atol=2e-3)
+    assert np.all(g.sem["e"] < 2e-3) and np.allclose(g.mean["C"], 6) and np.allclose(g.mean["slide"], 0.2)
+    d = E.difference(E.group_at("box", box, np.array(x)), g)
+    np.testing.assert_allclose(d.rel, 0.03 / g.mean["e"], atol=5e-3)
+    assert d.verdict().startswith("differs: Δe/e = +")
+    assert E.difference(E.group_at("same", same, np.array(x)), g).verdict().startswith("same within")
+    # p d/k: the same runs read at p d/k = p 2a/100, i.e. p = 50 * pdk / 1e-3
+    gp = E.group_at("grow", grow, np.array([1e-3]), axis="pdk")
+    assert gp.mean["e"][0] == pytest.approx(0.6 - 0.05 * np.log(0.5), abs=2e-3)
+    rows = E.comparison_table({"case": {"grow": grow, "box": box}}, "grow", x)
+    assert len(rows) == 4 and "reference" in rows[2] and "differs" in rows[3]

@@ -1,0 +1,94 @@
+"""The compression drivers of inputs/in.compress (-var drive grow|box): the box driver's
+nu(t), its exact stop at the targets, its fixed particles, MPI, and bad knob values."""
+
+from __future__ import annotations
+
+import math
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+from grow_helpers import read_dump
+from lammps_helpers import ROOT, _child_env
+from luding_analysis.logs import read_log
+
+WRAPPER = ROOT / "inputs" / "run_compress.sh"
+A0, SPACING, NUMAX = 5e-4, 0.025 / 12, 0.75
+NU0 = 4 / 3 * math.pi * A0 ** 3 / SPACING ** 3
+A_F = A0 * (NUMAX / NU0) ** (1 / 3)   # the growth path's final radius
+BOX = ["-var", "drive", "box", "-var", "N", "6", "-var", "gr", "2", "-var", "mu", "0.01", "-var", "dtF", "25",
+       "-var", "spring", "before", "-var", "rsteps", "0"]
+
+
+def run_deck(out, *args, np_=1, timeout=300, check=True):
+    cmd = ["bash", str(WRAPPER), str(out)] + (["--np", str(np_)] if np_ > 1 else []) + list(args)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=_child_env())
+    if check:
+        assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    return proc
+
+
+@pytest.fixture(scope="module")
+def box_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("box")
+    run_deck(out, *BOX, "-var", "unload", "0.5")
+    return out
+
+
+def test_box_compresses_as_growth_does_and_stops_exactly(box_run):
+    """nu(t) = nu_0 exp(3 g_r (t - t_dis)) to print precision while the box shrinks, the largest
+    nu is numax exactly, reached without overshoot, and unloading ends at its target exactly."""
+    rows = read_log(box_run / "log.lammps").concatenated(["Time", "nu", "grow", "p"])
+    t, nu, grow = rows["Time"], rows["nu"], rows["grow"]
+    load = grow == 1
+    np.testing.assert_allclose(nu[load], NU0 * np.exp(3 * 2 * (t[load] - 0.1)), rtol=1e-8)
+    top = int(np.argmax(nu))
+    assert nu[top] == pytest.approx(NUMAX, rel=1e-12) and np.all(np.diff(nu[:top + 1]) >= 0)
+    assert nu[-1] == pytest.approx(0.5, rel=1e-12) and (grow == -1).sum() > 50
+    assert rows["p"][top] > 100    # an adhesive, frictional packing carries load at numax
+
+
+def test_box_particles_keep_the_final_size_and_mass(box_run):
+    """The box path's spheres have the growth path's final radius from the start of compression
+    (the gas scaled by a_f/a_0) to the end, at the material density."""
+    for name in ("dump.load_nu0.500.lammpstrj", "dump.load_numax.lammpstrj"):
+        frame = read_dump(box_run / name)[0]
+        np.testing.assert_allclose(frame["radius"], A_F, rtol=1e-12)
+        n = len(frame["radius"])
+        nu = n * 4 / 3 * math.pi * A_F ** 3 / np.prod(frame["box"])
+        assert nu == pytest.approx(0.75 if "numax" in name else 0.5, rel=1e-3 if "numax" not in name else 1e-10)
+    log = (box_run / "log.lammps").read_text()
+    assert "fix box all deform 1 x trate -2 y trate -2 z trate -2 remap x" in log
+    assert not re.search(r"^fix\s+grow\s+all\s+grow", log, re.M)   # no growth in the box path
+
+
+def test_box_on_two_ranks_is_the_serial_run(tmp_path, box_run):
+    """From one dense state (the box run's restart at nu = 0.5), a few hundred steps on 1 and on
+    2 MPI ranks give the same pressure and contact count to 1e-8."""
+    start = box_run / "restart.load_nu0.500"
+    lines = {}
+    for np_ in (1, 2):
+        out = tmp_path / f"np{np_}"
+        slow = [v if v != "2" else "0.2" for v in BOX]   # g_r = 0.2: about 300 steps to nu = 0.503
+        run_deck(out, *slow, "-var", "gas", "start", "-var", "gasfile", str(start), "-var", "stopnu", "0.503",
+                 "-var", "dumpnu", "0.9", np_=np_)
+        rows = read_log(out / "log.lammps").concatenated(["Step", "nu", "p", "Ncontact"])
+        lines[np_] = rows
+        assert rows["Step"][-1] - rows["Step"][0] > 200
+    a, b = lines[1], lines[2]
+    assert np.array_equal(a["Step"], b["Step"])
+    np.testing.assert_allclose(b["p"], a["p"], rtol=1e-8)
+    assert np.array_equal(a["Ncontact"], b["Ncontact"])
+
+
+@pytest.mark.parametrize("knobs, message", [
+    (["-var", "drive", "piston"], "unknown drive piston (-var drive grow|box)"),
+    (["-var", "model", "hertz"], "unknown model hertz (-var model luding|granular)"),
+    (["-var", "drive", "box", "-var", "model", "granular"], "-var drive box needs -var model luding"),
+])
+def test_an_unknown_driver_or_model_stops_by_name(tmp_path, knobs, message):
+    proc = run_deck(tmp_path, "-var", "N", "4", *knobs, check=False)
+    assert proc.returncode != 0
+    assert message in proc.stdout + proc.stderr + (tmp_path / "log.lammps").read_text()
