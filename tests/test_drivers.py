@@ -84,11 +84,51 @@ def test_box_on_two_ranks_is_the_serial_run(tmp_path, box_run):
 
 
 @pytest.mark.parametrize("knobs, message", [
-    (["-var", "drive", "piston"], "unknown drive piston (-var drive grow|box)"),
+    (["-var", "drive", "piston"], "unknown drive piston (-var drive grow|box|stress)"),
     (["-var", "model", "hertz"], "unknown model hertz (-var model luding|granular)"),
     (["-var", "drive", "box", "-var", "model", "granular"], "-var drive box needs -var model luding"),
 ])
 def test_an_unknown_driver_or_model_stops_by_name(tmp_path, knobs, message):
     proc = run_deck(tmp_path, "-var", "N", "4", *knobs, check=False)
+    assert proc.returncode != 0
+    assert message in proc.stdout + proc.stderr + (tmp_path / "log.lammps").read_text()
+
+
+STRESS = ["-var", "drive", "stress", "-var", "N", "6", "-var", "gr", "2", "-var", "mu", "0.01", "-var", "dtF", "25",
+          "-var", "spring", "before", "-var", "rsteps", "0"]
+
+
+def test_stress_holds_each_target_and_writes_one_point_per_hold(tmp_path):
+    """The servo reaches every target (loading and unloading) within the hold tolerance, the
+    state is quasi-static there, and nu approaches a loading target from below (no overshoot
+    beyond 1e-3 relative) and an unloading one from above."""
+    targets = [20, 100, 500, 100]
+    run_deck(tmp_path, *STRESS, "-var", "stargets", " ".join(map(str, targets)))
+    pts = np.genfromtxt(tmp_path / "stress_points.csv", delimiter=",", names=True)
+    assert pts["target"].tolist() == targets
+    assert np.all(np.abs(pts["p"] / pts["target"] - 1) < 0.01) and np.all(pts["Ek_Ep"] < 0.01)
+    assert np.all(np.diff(pts["nu"][:3]) > 0) and pts["nu"][3] < pts["nu"][2]
+    rows = read_log(tmp_path / "log.lammps").concatenated(["Time", "nu", "grow"])
+    t0 = 0.1
+    for k, held in enumerate(pts):
+        # the hold's lines (the first is the state the previous target left: skipped; held_time
+        # is printed to 6 digits)
+        seg = np.flatnonzero((rows["Time"] > t0) & (rows["Time"] <= t0 + held["held_time"] * (1 + 1e-5)))[1:]
+        if k < 3:
+            assert rows["nu"][seg].max() <= held["nu"] * (1 + 1e-3), k
+            assert np.all(rows["grow"][seg] == 1)
+        else:
+            assert rows["nu"][seg].min() >= held["nu"] * (1 - 1e-3) and np.all(rows["grow"][seg] == -1)
+        t0 += held["held_time"]
+    assert len(list(tmp_path.glob("dump.stress_*.lammpstrj"))) == len(targets)
+
+
+@pytest.mark.parametrize("knobs, message", [
+    (["-var", "stargets", "20 -5"], "stress target -5 is not a positive pressure"),
+    (["-var", "stargets", "20", "-var", "smaxhold", "1", "-var", "sptol", "1e-9"],
+     "stress target 20 not held within 1 checks"),
+])
+def test_stress_refuses_bad_targets_and_reports_a_target_not_held(tmp_path, knobs, message):
+    proc = run_deck(tmp_path, *STRESS, *knobs, check=False)
     assert proc.returncode != 0
     assert message in proc.stdout + proc.stderr + (tmp_path / "log.lammps").read_text()
