@@ -132,3 +132,33 @@ def test_stress_refuses_bad_targets_and_reports_a_target_not_held(tmp_path, knob
     proc = run_deck(tmp_path, *STRESS, *knobs, check=False)
     assert proc.returncode != 0
     assert message in proc.stdout + proc.stderr + (tmp_path / "log.lammps").read_text()
+
+
+def test_tension_after_consolidation_needs_adhesion(tmp_path):
+    """Consolidated at p_c = 500 by the stress servo, unloaded to p = 1 and pulled along z: the
+    adhesive packing (Table 2) carries a tensile stress of several per cent of p_c; without
+    adhesion (k_c = 0) it carries none (sigma_t below 0.5 % of p_c)."""
+    from luding_analysis.tension import read_tension
+
+    strength = {}
+    for kc in ("100", "0"):
+        out = tmp_path / f"kc{kc}"
+        run_deck(out, *[v if v != "0.01" else "1" for v in STRESS], "-var", "kc", kc, "-var", "stargets", "500",
+                 "-var", "tension", "0.2")
+        unloaded = np.genfromtxt(out / "tension_unload.csv", delimiter=",", names=True)
+        assert abs(float(unloaded["p"]) - 1) < 0.01
+        c = read_tension(out)
+        assert c.strain[0] > 0 and np.all(np.diff(c.strain) > 0)
+        strength[kc] = c.strength
+        assert f"tension: peak sigma_zz = " in (out / "log.lammps").read_text()
+    assert strength["100"] > 0.02 * 500 and strength["0"] < 0.005 * 500, strength
+
+
+@pytest.mark.parametrize("knobs, message", [
+    (["-var", "tension", "0.2", "-var", "tlateral", "free"], "unknown tlateral free (-var tlateral stress|fixed)"),
+    (["-var", "tension", "0.2", "-var", "tpre", "-1"], "tpre -1 must be a positive pressure"),
+])
+def test_tension_refuses_bad_knobs(tmp_path, knobs, message):
+    proc = run_deck(tmp_path, *STRESS, "-var", "stargets", "100", *knobs, check=False)
+    assert proc.returncode != 0
+    assert message in proc.stdout + proc.stderr + (tmp_path / "log.lammps").read_text()

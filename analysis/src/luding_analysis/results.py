@@ -55,8 +55,9 @@ def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True)
             f.write("Step,nu,p,e\n")
             for i in range(len(c)):
                 f.write(f"{c.step[i]:.0f},{c.nu[i]:.10g},{c.p[i]:.10g},{c.e[i]:.10g}\n")
-    # in.compress: the exact deck read; stress_points.csv: the held states of -var drive stress
-    for name in ("provenance.json", "in.compress", "stress_points.csv"):
+    # in.compress: the exact deck read; stress_points.csv: the held states of -var drive stress;
+    # tension*.csv: the tension stage (-var tension RATE)
+    for name in ("provenance.json", "in.compress", "stress_points.csv", "tension.csv", "tension_unload.csv"):
         if (run_dir / name).is_file():
             shutil.copy(run_dir / name, out / name)
     # the full log, compressed (results/ is committed); an older uncompressed copy goes
