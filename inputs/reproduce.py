@@ -14,7 +14,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
                                                       (and RUN in Fig. 3)
 
 TARGET is a run id (see --list all) or a study: default, quick, fig1, fig2mu, fig2mur, fig3, size, details, speed,
-details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, drivers, all.
+details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, drivers, tension, all.
 This file is the catalogue of inputs/in.compress: its knobs and their defaults, the run ids, the
 studies, the deck's cost model and which runs go into which figure.  The driver itself (running,
 resume, progress, --check, Slurm) is luding_analysis.runner, also installed as `luding-run`
@@ -44,16 +44,23 @@ WRAPPER = ROOT / "inputs" / "run_compress.sh"
 DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 0.0, "gru": 0.0,
             "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5, "spring": "after",
             "coulomb": "repulsive", "lever": 1.0, "tdis": 0.1, "model": "luding", "gas": "make",
-            "startnu": 0.0, "drive": "grow"}
+            "startnu": 0.0, "drive": "grow", "kc": 100.0,
+            "stargets": "20 50 100 200 500 1000 2000 1000 500 200 100 50 20", "tension": 0.0, "tlateral": "stress"}
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
 
 
 # knobs named in a run id by name and value when they differ from the default, in this order
-SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis", "model", "drive", "gas", "startnu")
+SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis", "model", "drive", "gas", "startnu",
+                "kc", "stargets", "tension", "tlateral")
 
 
 def fmt(v: float | str) -> str:
     return v if isinstance(v, str) else f"{v:g}"
+
+
+def id_part(v: float | str) -> str:
+    """A knob's value as it appears in a run id: lists (stargets) joined by '-'."""
+    return fmt(v).replace(" ", "-")
 
 
 @dataclass(frozen=True)
@@ -78,7 +85,7 @@ class Spec:
             s += f"_un{fmt(k['unload'])}" + (f"at{fmt(k['gru'])}" if k["gru"] else "")
         for name in SUFFIX_KNOBS:
             if k[name] != DEFAULTS[name]:
-                s += f"_{name}{fmt(k[name])}"
+                s += f"_{name}{id_part(k[name])}"
         if self.np > 1:
             s += f"_np{self.np}"
         return s
@@ -289,14 +296,26 @@ def studies() -> dict[str, list[Spec]]:
     s["drivers"] = [spec(mu=mu, mur=mur, gr=0.2, **METHOD, coulomb=c, drive=d, seed=seed,
                          note=f"drivers: {d}, coulomb {c}")
                     for mu, mur in ((0.01, 0.1), (1, 0.1), (0.01, 1), (1, 1)) for c in ("repulsive", "net")
-                    for d in ("box", "grow") for seed in SEEDS3]
+                    for d in ("box", "grow", "stress") for seed in SEEDS3]
+    # tensile strength after consolidation at p_c (the stress servo), unloaded to p = 1, pulled
+    # along z at the true strain rate 0.2 with the lateral sides at zero stress; both readings, no
+    # adhesion, the strain rate halved, the lateral sides fixed
+    pull = dict(mu=1, mur=0.1, gr=0.2, **METHOD, drive="stress", tension=0.2)
+    s["tension"] = ([spec(**pull, stargets=f"{pc:g}", coulomb=c, seed=seed, note=f"tension after p_c = {pc:g}, coulomb {c}")
+                     for pc in (100, 500, 2000) for c in ("repulsive", "net") for seed in SEEDS3]
+                    + [spec(**pull, stargets=f"{pc:g}", kc=0, seed=4711, note=f"tension after p_c = {pc:g}, no adhesion")
+                       for pc in (100, 500, 2000)]
+                    + [spec(**{**pull, "tension": 0.1}, stargets="500", seed=seed, note="tension, strain rate halved")
+                       for seed in SEEDS3]
+                    + [spec(**pull, stargets="500", tlateral="fixed", seed=seed, note="tension, lateral sides fixed")
+                       for seed in SEEDS3])
     # the physical reference for the growth rate: the paper's slow growth, 3 seeds of the same gases
     s["paired_slow"] = [spec(**before, dtF=25, gr=0.02, seed=seed, note="paired: slow growth g_r = 0.02 (the paper's)")
                         for seed in SEEDS3]
     seen, every = set(), []
     for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
                  "fig2mur_fast", "fig2mu_fast", "fig2_net", "paired", "paired_slow",
-                 "paired_dense", "drivers"):
+                 "paired_dense", "drivers", "tension"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
@@ -339,9 +358,11 @@ def parse_id(rid: str) -> Spec | None:
             kw["unload"] = float(mm[1])
             if mm[2]:
                 kw["gru"] = float(mm[2])
-        elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis|startnu)([\d.e+-]+)", part):
+        elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis|startnu|kc|tension)([\d.e+-]+)", part):
             kw[mm[1]] = float(mm[2])
-        elif mm := re.fullmatch(r"(spring)(after|before)|(coulomb)(repulsive|net)|(model)(granular)|(drive)(box)|(gas)(start)",
+        elif mm := re.fullmatch(r"stargets([\d.e+-]+)", part):
+            kw["stargets"] = mm[1].replace("-", " ")
+        elif mm := re.fullmatch(r"(spring)(after|before)|(coulomb)(repulsive|net)|(model)(granular)|(drive)(box|stress)|(gas)(start)|(tlateral)(fixed)",
                                 part):
             name = next(g for g in mm.groups()[0::2] if g)
             kw[name] = next(g for g in mm.groups()[1::2] if g)
@@ -462,7 +483,48 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
             draw(panels, f"{study}_e_p", f"Study {study}: e(p) averaged over random seeds (band: ±1 std), make run's "
                  "method.")
     made += drivers_table(st)
+    made += tension_table(st)
     return made
+
+
+def tension_table(st: dict[str, list[Spec]]) -> list[Path]:
+    """results/tension/: the tensile strength sigma_t against the consolidation pressure p_c (study
+    tension; luding_analysis.tension), per reading, without adhesion, at half the strain rate and
+    with the lateral sides fixed; the table and the stress-strain curves."""
+    import statistics
+
+    from luding_analysis.provenance import analysis_commit
+    from luding_analysis.tension import read_tension, tension_figure
+
+    rs = [r for r in st["tension"] if (result_dir(r) / "tension.csv").is_file()]
+    if not rs:
+        return []
+    out = runner.RESULTS / "tension"
+    out.mkdir(parents=True, exist_ok=True)
+    groups: dict[tuple, list[Spec]] = {}
+    for r in rs:
+        k = r.k
+        variant = ("no adhesion (k_c = 0)" if k["kc"] == 0 else "strain rate 0.1" if k["tension"] != 0.2
+                   else "lateral sides fixed" if k["tlateral"] == "fixed" else f"coulomb {k['coulomb']}")
+        groups.setdefault((variant, float(k["stargets"])), []).append(r)
+    lines = ["# Tensile strength after consolidation (study `tension`)", "",
+             f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
+             "`inputs/reproduce.py tension` (deck `inputs/in.compress -var drive stress -var stargets P_C "
+             "-var tension 0.2`): 1728 spheres, μ = 1, μ_r = 0.1, consolidated by the stress servo at p_c, "
+             "unloaded to p = 1, pulled along z at the true strain rate 0.2 with the lateral sides at zero stress "
+             "(unless said); σ_t = the peak of σ_zz = −p_zz within a strain of 0.1. Mean ± standard error over "
+             "the seeds.", "",
+             "| variant | p_c | seeds | σ_t | σ_t / p_c | strain at the peak |", "|---|---:|---:|---:|---:|---:|"]
+    for (variant, pc), group in sorted(groups.items(), key=lambda g: (g[0][0], g[0][1])):
+        curves = [read_tension(result_dir(r)) for r in group]
+        st_ = [c.strength for c in curves]
+        sem = statistics.stdev(st_) / len(st_) ** 0.5 if len(st_) > 1 else float("nan")
+        lines.append(f"| {variant} | {pc:g} | {len(st_)} | {statistics.mean(st_):.3g} ± {sem:.2g} | "
+                     f"{statistics.mean(st_) / pc:.4f} | {statistics.mean(c.strain_at_peak for c in curves):.4f} |")
+    (out / "table.md").write_text("\n".join(lines) + "\n")
+    curves = {f"{v}, p_c = {pc:g}": [result_dir(r) for r in g] for (v, pc), g in sorted(groups.items())}
+    return [out / "table.md"] + tension_figure(curves, out, "tension_curves", "Uniaxial tension after "
+                                              "consolidation at p_c: σ_zz against strain (study tension).")
 
 
 def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
