@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Cost per particle-step of the compression drivers of inputs/in.compress on one dense state:
-growing the particles (fix grow, -var drive grow) against shrinking the box (fix deform trate,
--var drive box) and against no driver at all, measured side by side in one run.
+growing the particles (fix grow, -var drive grow), shrinking the box (fix deform trate,
+-var drive box), the pressure servo (fix deform/pressure, -var drive stress) and no driver at
+all, measured side by side in one run.
 
     python bench/drivers_cost.py [--steps 3000] [--repeats 3] [--out FILE]
 
@@ -31,6 +32,8 @@ DRIVERS = {
     "none": "",
     "grow (fix grow 0.2)": "fix drive all grow 0.2 numax 0.75",
     "box (fix deform trate -0.2)": "fix drive all deform 1 x trate -0.2 y trate -0.2 z trate -0.2 remap x",
+    "stress (fix deform/pressure servo)": "fix drive all deform/pressure 1 x pressure 500 1 y pressure 500 1 "
+                                          "z pressure 500 1 couple xyz normalize/pressure yes max/rate 0.2 remap x",
 }
 
 
