@@ -238,24 +238,34 @@ def analyse(results: Path) -> tuple[dict[str, Method], float]:
 
 
 def run_liggghts(args: argparse.Namespace) -> int:
-    """LIGGGHTS from the dumps of the paired gases, at a fixed step, reduced into results."""
+    """LIGGGHTS from the dumps of the paired gases, at a fixed step, --jobs at a time (one per
+    core), each reduced into results/speed_accuracy/liggghts/."""
+    from concurrent.futures import ThreadPoolExecutor
+
     dest = args.results / "speed_accuracy" / "liggghts"
+    todo = []
     for seed in args.seeds:
         gas = ROOT / "runs" / f"gas_N12_s{seed}" / "dump.disorder.lammpstrj"
         if not gas.is_file():
             sys.exit(f"speed_accuracy: no gas {gas}: run `inputs/reproduce.py paired` first (it makes the gases)")
-        for label, opts in LIGGGHTS.items():
-            run = ROOT / "runs" / "liggghts" / f"{slug(label)}_s{seed}"
-            log = run / "log.liggghts"
-            if not (log.is_file() and "compress_liggghts: done" in log.read_text()):
-                cmd = ["bash", str(ROOT / "inputs" / "liggghts" / "run_liggghts.sh"), str(run), *opts,
-                       "--start-dump", str(gas), "-var", "tdis", "0", "-var", "mu", "0.01", "-var", "mur", "0.1",
-                       "-var", "dt", f"{args.dt:g}"]
-                print("[speed_accuracy]", " ".join(cmd), flush=True)
-                subprocess.run(cmd, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
-            out = reduce_run(run, dest / run.name, {"id": run.name, "note": f"{label}, the paired gas of seed {seed}",
-                                                    "dt": args.dt}, fit=False)
-            print(f"[speed_accuracy] {label}, seed {seed}: reduced into {out}", flush=True)
+        todo += [(label, opts, seed, gas) for label, opts in LIGGGHTS.items()]
+
+    def one(label: str, opts: list[str], seed: int, gas: Path) -> None:
+        run = ROOT / "runs" / "liggghts" / f"{slug(label)}_s{seed}"
+        log = run / "log.liggghts"
+        if not (log.is_file() and "compress_liggghts: done" in log.read_text()):
+            cmd = ["bash", str(ROOT / "inputs" / "liggghts" / "run_liggghts.sh"), str(run), *opts,
+                   "--start-dump", str(gas), "-var", "tdis", "0", "-var", "mu", "0.01", "-var", "mur", "0.1",
+                   "-var", "dt", f"{args.dt:g}"]
+            print("[speed_accuracy]", " ".join(cmd), flush=True)
+            subprocess.run(cmd, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
+        out = reduce_run(run, dest / run.name, {"id": run.name, "note": f"{label}, the paired gas of seed {seed}",
+                                                "dt": args.dt}, fit=False)
+        print(f"[speed_accuracy] {label}, seed {seed}: reduced into {out}", flush=True)
+
+    with ThreadPoolExecutor(args.jobs) as pool:
+        for f in [pool.submit(one, *t) for t in todo]:
+            f.result()
     return 0
 
 
@@ -435,6 +445,7 @@ def main() -> int:
     parser.add_argument("--out", type=Path, default=OUT)
     parser.add_argument("--seeds", type=int, nargs="+", default=[4711, 4712, 4713])
     parser.add_argument("--dt", type=float, default=8e-6, help="LIGGGHTS' fixed time step (default 8e-6)")
+    parser.add_argument("--jobs", type=int, default=2, help="LIGGGHTS runs at a time (default 2: one per core)")
     args = parser.parse_args()
     try:
         return run_liggghts(args) if args.what == "liggghts" else chart(args)

@@ -174,6 +174,7 @@ def deck_version() -> int:
 
 SEEDS3 = (4711, 4712, 4713)
 SEEDS5 = (4711, 4712, 4713, 4714, 4715)
+SEEDS10 = SEEDS5 + (4716, 4717, 4718, 4719, 4720)
 GRANULAR_DT = 8e-6   # LAMMPS granular's largest stable fixed step on this scene (see results/speed_accuracy)
 # make run's method, the recommendation of results/speed_accuracy: dt = t_c/25 as the particles
 # grow, friction springs advanced before the force (the only order stable at that dt with Table 2)
@@ -284,12 +285,13 @@ def studies() -> dict[str, list[Spec]]:
     # the same methods from a common dense start: the dense reference's state at nu = 0.5 (p ~ 10),
     # so that the trajectories, which the gas decorrelates, stay paired over p = 20 ... 2000
     dense = dict(before, startnu=0.5)
+    # (ten seeds: the dense start resolves a method's bias to about 0.1 % with five, 0.06 % with ten)
     s["paired_dense"] = ([spec(**dense, dtF=F, seed=seed, note=f"paired from nu = 0.5: dt = t_c/{F:g}")
-                          for F in (200, 100, 50, 25, 15, 10) for seed in SEEDS5]
+                          for seed in SEEDS10 for F in (200, 100, 50, 25, 15, 10)]
                          + [spec(**dense, dt=8e-6, seed=seed, note="paired from nu = 0.5: fixed dt = 8e-06")
-                            for seed in SEEDS5]
+                            for seed in SEEDS10]
                          + [spec(**paired, startnu=0.5, seed=seed,
-                                 note="paired from nu = 0.5: the paper's dt and spring order") for seed in SEEDS5])
+                                 note="paired from nu = 0.5: the paper's dt and spring order") for seed in SEEDS10])
     # the paper's open question (Sec. 3): compressing the box around particles of the final size
     # instead of growing them; make run's method, 3 seeds, both readings (the growth runs: the
     # fig2 fast studies, and the missing ones here)
