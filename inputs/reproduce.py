@@ -280,8 +280,9 @@ def studies() -> dict[str, list[Spec]]:
                    + [spec(**paired, model="granular", dt=GRANULAR_DT, seed=seed,
                            note=f"paired: LAMMPS granular (the closest mapping), dt = {GRANULAR_DT:g}")
                       for seed in SEEDS5]
-                   + [spec(**before, dt=4e-6, seed=seed, note="paired: fixed dt = 4e-06, springs first") for seed in SEEDS5]
-                   + [spec(**paired, seed=seed, note="paired: the paper's dt and spring order") for seed in SEEDS5])
+                   # the two most expensive methods on three of the gases (their error is read from nu = 0.5)
+                   + [spec(**before, dt=4e-6, seed=seed, note="paired: fixed dt = 4e-06, springs first") for seed in SEEDS3]
+                   + [spec(**paired, seed=seed, note="paired: the paper's dt and spring order") for seed in SEEDS3])
     # the same methods from a common dense start: the dense reference's state at nu = 0.5 (p ~ 10),
     # so that the trajectories, which the gas decorrelates, stay paired over p = 20 ... 2000
     dense = dict(before, startnu=0.5)
