@@ -287,7 +287,9 @@ def studies() -> dict[str, list[Spec]]:
     # so that the trajectories, which the gas decorrelates, stay paired over p = 20 ... 2000
     dense = dict(before, startnu=0.5)
     # (ten seeds: the dense start resolves a method's bias to about 0.1 % with five, 0.06 % with ten)
-    s["paired_dense"] = ([spec(**dense, dtF=F, seed=seed, note=f"paired from nu = 0.5: dt = t_c/{F:g}")
+    s["paired_dense"] = ([spec(**before, dtF=200, seed=seed, note="the dense start of a seed beyond paired's five")
+                          for seed in SEEDS10[5:]]
+                         + [spec(**dense, dtF=F, seed=seed, note=f"paired from nu = 0.5: dt = t_c/{F:g}")
                           for seed in SEEDS10 for F in (200, 100, 50, 25, 15, 10)]
                          + [spec(**dense, dt=8e-6, seed=seed, note="paired from nu = 0.5: fixed dt = 8e-06")
                             for seed in SEEDS10]
