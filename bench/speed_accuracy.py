@@ -110,13 +110,25 @@ class Method:
         return c.error if c else float("nan")
 
     def shown_below(self) -> float:
-        """The accuracy the method is shown to have at p >= 50: the dense-start bound, provided the
-        whole growth from the gas does not show a larger error (its mean within two errors of it)."""
-        if self.dense is None:
-            return self.gas.bound if self.gas else float("nan")
-        if self.gas and self.gas.error - 2 * self.gas.sem > self.dense.bound:
-            return self.gas.error
-        return self.dense.bound
+        """The accuracy the method is shown to have at p >= 50: |bias| + t standard errors (95 %) from the
+        dense start (the tightest), unless the whole growth from the gas shows a larger bias
+        (beyond two of its own errors); a comparison without seed pairs: its bound."""
+        c = self.dense or self.gas
+        if c is None:
+            return float("nan")
+        if not c.paired:
+            return c.bound
+        below = abs(c.bias) + t95(c.n) * c.bias_sem
+        if self.gas and self.gas.paired and abs(self.gas.bias) - t95(self.gas.n) * self.gas.bias_sem > below:
+            return abs(self.gas.bias)
+        return below
+
+
+def t95(n: int) -> float:
+    """Student's two-sided 95 % factor for a mean of n seeds (2.78 for 5, 2.26 for 10)."""
+    from scipy.stats import t
+
+    return float(t.ppf(0.975, n - 1))
 
 
 def curves(runs: dict[int, Path], seeds: list[int]) -> list[Curve]:
@@ -269,15 +281,27 @@ def run_liggghts(args: argparse.Namespace) -> int:
     return 0
 
 
-def pct(x: float) -> str:
-    return f"{100 * x:.2f} %" if x == x else "–"
+def pct(x: float, digits: int = 2) -> str:
+    return f"{100 * x:.{digits}f} %" if x == x else "–"
 
 
 def cell(c: Comparison | None, low: bool = False) -> str:
+    """max |mean Δe|/e ± its standard error (and the noise floor), of one comparison."""
     if c is None:
         return "–"
     e, s = (c.error_low, c.sem_low) if low else (c.error, c.sem)
-    return f"{pct(e)} ± {pct(s)}" + ("" if c.paired else " (unpaired)")
+    text = f"{pct(e)} ± {pct(s)}"
+    if c.paired and not low:
+        text += f" (floor {pct(c.floor)})"
+    return text + ("" if c.paired else " (unpaired)")
+
+
+def bias_cell(c: Comparison | None) -> str:
+    if c is None:
+        return "–"
+    if not c.paired:
+        return "–"
+    return f"{c.bias * 100:+.2f} ± {c.bias_sem * 100:.2f} %"
 
 
 def write_outputs(methods: dict[str, Method], scatter: float, out: Path, command: str) -> Method | None:
@@ -292,64 +316,74 @@ def write_outputs(methods: dict[str, Method], scatter: float, out: Path, command
     rows = sorted(methods.values(), key=lambda m: (order.index(m.family), m.cost))
     with open(out / "speed_accuracy.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["method", "family", "seeds", "core_s", "core_s_sd", "steps"]
+        w.writerow(["method", "family", "seeds_gas", "seeds_dense", "core_s", "core_s_sd", "steps"]
                    + [f"{which}_{q}" for which in ("gas", "dense", "slow")
-                      for q in ("max_rel_de", "sem", "bound", "max_rel_de_20_50", "sem_20_50", "pairing_gain")]
+                      for q in ("max_rel_de", "sem", "noise_floor", "bias", "bias_sem", "max_rel_de_20_50", "sem_20_50",
+                                "pairing_gain")]
                    + ["shown_below", "vs_paper"])
         for m in rows:
             vals = []
             for c in (m.gas, m.dense, m.slow):
-                vals += ([f"{x:.5f}" for x in (c.error, c.sem, c.bound, c.error_low, c.sem_low)] + [f"{c.gain:.2f}"]
-                         if c else [""] * 6)
-            w.writerow([m.label, m.family, " ".join(map(str, sorted(m.runs))), f"{m.cost:.1f}", f"{m.cost_sd:.1f}",
-                        f"{m.steps:.0f}", *vals, f"{below.get(m.label, m.shown_below()):.5f}", f"{m.vs_paper:.4f}"])
+                vals += ([f"{x:.5f}" for x in (c.error, c.sem, c.floor, c.bias, c.bias_sem, c.error_low, c.sem_low)]
+                         + [f"{c.gain:.2f}"] if c else [""] * 8)
+            w.writerow([m.label, m.family, " ".join(map(str, sorted(m.runs))), " ".join(map(str, sorted(m.dense_runs))),
+                        f"{m.cost:.1f}", f"{m.cost_sd:.1f}", f"{m.steps:.0f}", *vals,
+                        f"{below.get(m.label, m.shown_below()):.5f}", f"{m.vs_paper:.4f}"])
     h = halving
     lines = [
         "# Speed against accuracy on paired runs: fast Table-2 growth (g_r = 0.2, μ = 0.01, μ_r = 0.1, 1728 spheres)",
         "",
         f"Made by `{command}` at commit {commit} from `results/<run>/` of `inputs/reproduce.py paired paired_dense",
         "paired_slow` (deck `inputs/in.compress`, every run `-var gas start`: from the gas `runs/gas_N<N>_s<seed>/restart.gas`",
-        "or, `startnu0.5`, from the halving's restart file at ν = 0.5) and the LIGGGHTS runs of",
-        "`python bench/speed_accuracy.py liggghts` (from the same gases' dumps). Coulomb reading: `coulomb repulsive`",
-        "(the pair style's default) throughout; LAMMPS granular has no adhesion (its closest mapping, `results/peers/`).",
-        f"Machine: {cpu_model()}, 2 cores; two runs side by side, one per core, nothing else running.",
+        "or, ids ending `_startnu0.5`, from the restart file of the halving's run of the same gas at ν = 0.5) and the",
+        "LIGGGHTS runs of `python bench/speed_accuracy.py liggghts` (from the same gases' dumps). Coulomb reading:",
+        "`coulomb repulsive` (the pair style's default) throughout; LAMMPS granular has no adhesion (its closest",
+        f"mapping, `results/peers/`). Machine: {cpu_model()}, 2 cores; two runs side by side, one per core, nothing",
+        "else running (the cost).",
         "",
-        f"Reference: {REFERENCE}, springs first ({len(ref.runs)} seeds from the gas, {len(ref.dense_runs)} from ν = 0.5). "
-        f"Its halving ({HALVING}) differs from it by {cell(h.gas if h else None)} from the gas and by "
-        f"{cell(h.dense if h else None)} from ν = 0.5 (shown below {pct(h.shown_below() if h else float('nan'))}).",
-        f"Random-seed scatter of a single run (std of e over the reference's seeds / e, largest in p ∈ [50, 2000]): "
+        f"Reference: {REFERENCE}, springs first ({len(ref.runs)} gases, {len(ref.dense_runs)} dense starts). Its halving "
+        f"({HALVING}) differs from it on average over p ∈ [50, 2000] by {bias_cell(h.dense if h else None)} from ν = 0.5 "
+        f"and {bias_cell(h.gas if h else None)} from the gas: the reference is converged to "
+        f"{pct(h.shown_below() if h else float('nan'))} (|bias| + t standard errors, 95 %).",
+        f"Random-seed scatter of a single run (std of e over the reference's gases / e, largest in p ∈ [50, 2000]): "
         f"{pct(scatter)}.",
         "",
-        "Error: the largest |mean over seeds of (e − e_ref)| / e_ref on 100 log-spaced pressures ± the standard error of",
-        "the paired differences (unpaired: of a difference of means). Shown below: the largest |mean| + 2 standard errors",
-        "of the start from ν = 0.5, unless the growth from the gas shows a larger error. Pairing gain: the unpaired standard",
-        "error over the paired one (median over p ∈ [50, 2000]). Cost: core-seconds of the growth from the gas to ν = 0.75",
-        "(loop time × ranks, mean over seeds ± std), the gas excluded (shared by all: 50 000 steps, 1.6 core-s).",
+        "Columns: *max* = the largest |mean over seeds of (e − e_ref)| / e_ref on 100 log-spaced pressures ± the standard",
+        "error of the paired differences there, and in brackets its *noise floor* (the 95 % quantile of that maximum over",
+        "the sign flips of the seeds' differences: what noise alone gives; a maximum below it is not resolved); *bias* =",
+        "the seeds' average of (e − e_ref)/e_ref over log p ± its standard error; *shown below* = |bias| + t standard errors",
+        "(Student's 95 % factor for the seeds: 2.78 for 5, 2.26 for 10) from ν = 0.5, unless the growth from the gas shows",
+        "a larger bias beyond its own t errors. Pairing gain: the unpaired standard error of the",
+        "difference over the paired one (median over p ∈ [50, 2000]), from the gas / from ν = 0.5. Cost: core-seconds of the",
+        "growth from the gas to ν = 0.75 (loop time × ranks, mean over the gases ± std), the gas itself excluded",
+        "(shared by all: 50 000 steps, 1.6 core-s).",
         "",
-        "| method | seeds | core-s | steps | from the gas, p ∈ [50, 2000] | from ν = 0.5, p ∈ [50, 2000] | shown below "
-        "| from the gas, p ∈ [20, 50] | from ν = 0.5, p ∈ [20, 50] | pairing gain (gas / ν = 0.5) | vs paper's curve |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| method | gases / dense | core-s | steps | from the gas: max | bias | from ν = 0.5: max | bias | shown below "
+        "| p ∈ [20, 50]: from the gas | from ν = 0.5 | pairing gain | vs paper's curve |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for m in rows:
         if m.family == "growth rate":
             continue
         mark = " **(recommended)**" if m is recommended else " (reference)" if m is ref else ""
         gains = " / ".join(f"{c.gain:.1f}" if c and c.paired else "–" for c in (m.gas, m.dense))
-        lines.append(f"| {m.label}{mark} | {len(m.runs)} | {m.cost:.0f} ± {m.cost_sd:.0f} | {m.steps:.0f} | "
-                     f"{cell(m.gas)} | {cell(m.dense)} | {pct(below.get(m.label, m.shown_below()))} | "
-                     f"{cell(m.gas, True)} | {cell(m.dense, True)} | {gains} | {pct(m.vs_paper)} |")
+        lines.append(f"| {m.label}{mark} | {len(m.runs)} / {len(m.dense_runs)} | {m.cost:.0f} ± {m.cost_sd:.0f} | "
+                     f"{m.steps:.0f} | {cell(m.gas)} | {bias_cell(m.gas)} | {cell(m.dense)} | {bias_cell(m.dense)} | "
+                     f"{pct(below.get(m.label, m.shown_below()))} | {cell(m.gas, True)} | {cell(m.dense, True)} | "
+                     f"{gains} | {pct(m.vs_paper, 1)} |")
     rates = sorted((m for m in methods.values() if m.slow), key=lambda m: m.cost)
     slow = next((m for m in methods.values() if m.knobs.get("gr") == 0.02), None)
     if rates and slow:
         lines += ["", f"## Growth rate against the slow growth (g_r = 0.02, dt = t_c/25, {len(slow.runs)} gases, "
                   f"{slow.cost:.0f} core-s)", "",
-                  "| growth | seeds | core-s | p ∈ [50, 2000] | shown below | p ∈ [20, 50] | vs paper's curve |",
-                  "|---|---:|---:|---:|---:|---:|---:|"]
+                  "| growth | gases | core-s | max p ∈ [50, 2000] | bias | |bias| + t errors | max p ∈ [20, 50] | vs paper's curve |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|"]
         for m in rates:
-            lines.append(f"| {m.label} | {m.slow.n} | {m.cost:.0f} | {cell(m.slow)} | {pct(m.slow.bound)} | "
-                         f"{cell(m.slow, True)} | {pct(m.vs_paper)} |")
-        lines.append(f"| {slow.label} (the slow reference) | {len(slow.runs)} | {slow.cost:.0f} | | | | "
-                     f"{pct(slow.vs_paper)} |")
+            lines.append(f"| {m.label} | {m.slow.n} | {m.cost:.0f} | {cell(m.slow)} | {bias_cell(m.slow)} | "
+                         f"{pct(abs(m.slow.bias) + t95(m.slow.n) * m.slow.bias_sem)} | {cell(m.slow, True)} | "
+                         f"{pct(m.vs_paper, 1)} |")
+        lines.append(f"| {slow.label} (the slow reference) | {len(slow.runs)} | {slow.cost:.0f} | | | | | "
+                     f"{pct(slow.vs_paper, 1)} |")
     lines += ["", "## Which method for which accuracy", "",
               "The cheapest method at g_r = 0.2 shown below the target against the converged reference (p ≥ 50); its",
               "cost for 1728 spheres as measured, and for 10⁵ and 10⁶ spheres by the measured cost per particle-step",
@@ -359,15 +393,16 @@ def write_outputs(methods: dict[str, Method], scatter: float, out: Path, command
     for t in TARGETS:
         m = chosen[t]
         if m is None:
-            lines.append(f"| {pct(t)} | none measured | | | |")
+            lines.append(f"| {pct(t, 1)} | none measured | | | |")
             continue
         per = m.cost / 1728 * (1 + COMM_SHARE_1E4) / 3600
-        lines.append(f"| {pct(t)} | {m.label} (shown below {pct(below[m.label])}) | {m.cost:.0f} | {per * 1e5:.1f} | "
+        lines.append(f"| {pct(t, 1)} | {m.label} (shown below {pct(below[m.label])}) | {m.cost:.0f} | {per * 1e5:.1f} | "
                      f"{per * 1e6:.0f} |")
     if recommended:
-        lines += ["", f"Recommended: **{recommended.label}**, the cheapest method shown below {pct(TARGET)} in e at "
-                  f"p ≥ 50 (shown below {pct(below[recommended.label])}; from ν = 0.5 {cell(recommended.dense)}, from "
-                  f"the gas {cell(recommended.gas)}), {recommended.cost:.0f} core-s for the fast growth of 1728 spheres."]
+        lines += ["", f"Recommended: **{recommended.label}**, the cheapest method shown below {pct(TARGET, 1)} in e at "
+                  f"p ≥ 50 (shown below {pct(below[recommended.label])}; bias from ν = 0.5 {bias_cell(recommended.dense)}, "
+                  f"from the gas {bias_cell(recommended.gas)}), {recommended.cost:.0f} core-s for the fast growth of "
+                  "1728 spheres."]
     (out / "table.md").write_text("\n".join(lines) + "\n")
     draw(methods, scatter, recommended, out, command, commit)
     print("\n".join(lines))
@@ -381,52 +416,87 @@ def draw(methods: dict[str, Method], scatter: float, recommended: Method | None,
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 3, figsize=(16, 5.5), sharey=True)
+    fig, axes = plt.subplots(2, 2, figsize=(14, 10))
     families = ["dt = t_c/F, springs first", "fixed dt, springs first", "fixed dt, springs after", "system size",
                 "growth rate", "peers"]
     colour = {f: f"C{i}" for i, f in enumerate(families)}
-    floor = 1e-3   # % : a point at zero is drawn here
-    panels = [(axes[0], lambda m: m.dense, False, "p ∈ [50, 2000]: from ν = 0.5 (squares) and from the gas (circles)"),
-              (axes[1], lambda m: m.dense, True, "p ∈ [20, 50]: the same"),
-              (axes[2], lambda m: m.slow, False, "growth rate against g_r = 0.02, p ∈ [50, 2000] (from the gas)")]
-    for ax, which, low, title in panels:
+    floor_y = 0.01   # %: where a value at zero is drawn on the log axes
+
+    def short(m: Method) -> str:
+        return m.label.replace(", springs first", "").replace(" (the paper's)", "")
+
+    def mark(ax, x, y, s, c: Comparison, colour_, marker, label=None):
+        yy = max(y, floor_y)
+        ax.errorbar([x], [yy], yerr=[[min(s, yy - floor_y * 0.999)], [s]], fmt=marker, color=colour_,
+                    mfc=colour_ if c.paired else "none", ms=6, capsize=2)
+        if label:
+            ax.annotate(label, (x, yy), fontsize=6, xytext=(4, 3), textcoords="offset points")
+
+    # (a), (b): the largest difference, p >= 50 and 20 <= p < 50, with its noise floor
+    for ax, low in ((axes[0, 0], False), (axes[0, 1], True)):
         for m in methods.values():
-            cs = [(which(m), "s" if ax is not axes[2] else "o")] + ([(m.gas, "o")] if ax is not axes[2] else [])
-            cs = [(c, marker) for c, marker in cs if c is not None]
-            for c, marker in cs:
+            first = True
+            for c, marker in ((m.dense, "s"), (m.gas, "o")):
+                if c is None or m.family == "growth rate":
+                    continue
                 y, s = 100 * (c.error_low if low else c.error), 100 * (c.sem_low if low else c.sem)
-                yy = max(y, floor)
-                ax.errorbar([m.cost], [yy], yerr=[[min(s, yy - floor)], [s]], fmt=marker, color=colour[m.family],
-                            mfc=colour[m.family] if c.paired else "none", ms=6, capsize=2)
-                if c is cs[0][0]:   # one label per method
-                    ax.annotate(m.label.replace(", springs first", "").replace(" (the paper's)", ""), (m.cost, yy),
-                                fontsize=6, xytext=(4, 3), textcoords="offset points")
-        if ax is axes[0]:
-            pts = [m for m in methods.values() if m.family in RECOMMEND_AMONG and m.dense]
-            front = pareto(pts)
-            ax.plot([m.cost for m in front], [max(100 * m.error, floor) for m in front], "k--", lw=0.8,
-                    label="Pareto front (from ν = 0.5)")
-            if recommended:
-                ax.plot([recommended.cost], [max(100 * recommended.error, floor)], "*", ms=18, mfc="none", mec="k",
-                        label=f"recommended: {recommended.label}")
-        ax.axhspan(floor, 100 * scatter, color="0.88", zorder=0,
-                   label=f"single-run seed scatter ({100 * scatter:.1f} %)")
+                mark(ax, m.cost, y, s, c, colour[m.family], marker, short(m) if first else None)
+                if c.paired and not low:
+                    ax.plot([m.cost], [100 * c.floor], "_", color=colour[m.family], ms=14, mew=1.5)
+                first = False
+        ax.set_title(("p ∈ [20, 50]" if low else "p ∈ [50, 2000]") + f": largest |mean Δe| / e against {REFERENCE}\n"
+                     "squares: from ν = 0.5, circles: from the gas; bars: the noise floor (sign flips)", fontsize=8.5)
+        ax.set_ylabel("max |mean Δe| / e_ref (%) ± 1 standard error")
+    # (c): the bias against the reference, with the Pareto front and the recommendation
+    ax = axes[1, 0]
+    pts = []
+    for m in methods.values():
+        if m.family == "growth rate":
+            continue
+        c = m.dense if m.dense and m.dense.paired else m.gas
+        if c is None:
+            continue
+        y = abs(c.bias) if c.paired else c.error
+        s = c.bias_sem if c.paired else c.sem
+        mark(ax, m.cost, 100 * y, 100 * s, c, colour[m.family], "s" if c is m.dense else "o", short(m))
+        if m.family in RECOMMEND_AMONG:
+            pts.append(type("P", (), {"cost": m.cost, "error": m.shown_below(), "label": m.label})())
+    front = pareto(pts)
+    ax.plot([p.cost for p in front], [max(100 * p.error, floor_y) for p in front], "k--", lw=0.8,
+            label="Pareto front of 'shown below' (|bias| + t errors, 95 %)")
+    if recommended:
+        ax.plot([recommended.cost], [100 * recommended.shown_below()], "*", ms=16, mfc="none", mec="k",
+                label=f"recommended: {recommended.label}")
+    ax.set_title(f"p ∈ [50, 2000]: |bias| against {REFERENCE} ± 1 standard error\n(from ν = 0.5 where run, else "
+                 "from the gas; unpaired: the largest difference)", fontsize=8.5)
+    ax.set_ylabel("|average Δe / e_ref| (%)")
+    # (d): growth rate against the slow growth
+    ax = axes[1, 1]
+    for m in methods.values():
+        if m.slow is not None:
+            mark(ax, m.cost, 100 * abs(m.slow.bias), 100 * m.slow.bias_sem, m.slow, colour[m.family], "o", short(m))
+            ax.plot([m.cost], [100 * m.slow.error], "x", color=colour[m.family], ms=5)
+    ax.set_title("growth rate against g_r = 0.02 (dt = t_c/25, from the gas): |bias| ± 1 error (circles)\n"
+                 "and the largest |mean Δe| / e (crosses), p ∈ [50, 2000]", fontsize=8.5)
+    ax.set_ylabel("relative difference of e (%)")
+    for ax in axes.flat:
+        ax.axhspan(floor_y, 100 * scatter, color="0.9", zorder=0, label=f"single-run seed scatter ({100 * scatter:.1f} %)")
         ax.axhline(1.0, color="C3", ls=":", label="1 % (the paper comparison)")
         ax.axhline(100 * TARGET, color="C2", ls="--", lw=0.8, label=f"target {100 * TARGET:.1f} %")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_title(title, fontsize=9)
+        ax.set_ylim(floor_y * 0.8, 30)
         ax.set_xlabel("cost: core-seconds of the growth from the gas (2-core VM)")
-    axes[0].set_ylabel("max |mean Δe| / e_ref (%)  ± 1 standard error")
     handles = [plt.Line2D([], [], marker="o", ls="", color=colour[f], label=f) for f in families]
     handles.append(plt.Line2D([], [], marker="o", ls="", color="k", mfc="none", label="unpaired (own gases)"))
-    axes[0].legend(handles=handles + axes[0].get_legend_handles_labels()[0], fontsize=6, loc="lower left")
+    axes[0, 0].legend(handles=handles + axes[0, 0].get_legend_handles_labels()[0], fontsize=6, loc="upper right")
+    axes[1, 0].legend(fontsize=6, loc="upper right")
     fig.suptitle("Fast Table-2 growth (μ = 0.01, μ_r = 0.1, 1728 spheres, coulomb repulsive): paired error of e(p) "
-                 "against the cost, reference dt = t_c/100", fontsize=10)
-    fig.text(0.01, 0.005, f"{command} · commit {commit} · runs: inputs/reproduce.py paired paired_dense paired_slow "
+                 f"against the cost; reference {REFERENCE}", fontsize=10)
+    fig.text(0.01, 0.004, f"{command} · commit {commit} · runs: inputs/reproduce.py paired paired_dense paired_slow "
              "(deck inputs/in.compress, -var gas start) + bench/speed_accuracy.py liggghts", fontsize=6, color="gray")
-    fig.tight_layout(rect=(0, 0.02, 1, 0.96))
-    fig.savefig(out / "speed_accuracy.png", dpi=130, metadata={"Description": f"{command} at {commit}"})
+    fig.tight_layout(rect=(0, 0.015, 1, 0.97))
+    fig.savefig(out / "speed_accuracy.png", dpi=120, metadata={"Description": f"{command} at {commit}"})
 
 
 def chart(args: argparse.Namespace) -> int:
