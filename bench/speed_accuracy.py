@@ -112,7 +112,7 @@ class Method:
     def shown_below(self) -> float:
         """The accuracy the method is shown to have at p >= 50: |bias| + t standard errors (95 %) from the
         dense start (the tightest), unless the whole growth from the gas shows a larger bias
-        (beyond two of its own errors); a comparison without seed pairs: its bound."""
+        (beyond its own t errors); a comparison without seed pairs: its bound."""
         c = self.dense or self.gas
         if c is None:
             return float("nan")
