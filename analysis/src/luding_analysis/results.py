@@ -62,7 +62,7 @@ def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True)
             shutil.copy(run_dir / name, out / name)
     # the full log, compressed (results/ is committed); an older uncompressed copy goes
     (out / log_path.name).unlink(missing_ok=True)
-    with open(log_path, "rb") as src, gzip.open(out / f"{log_path.name}.gz", "wb", mtime=0) as dst:
+    with open(log_path, "rb") as src, gzip.GzipFile(out / f"{log_path.name}.gz", "wb", mtime=0) as dst:
         shutil.copyfileobj(src, dst)
     info = {**info, "steps": log.loop_steps, "loop_s": round(log.loop_seconds, 2)}
     info.setdefault("wall_s", log.wall_seconds)
