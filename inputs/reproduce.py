@@ -535,7 +535,7 @@ def tension_table(st: dict[str, list[Spec]]) -> list[Path]:
 def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
     """results/drivers/: box against growth (study drivers) at equal p and at equal p d/k, one
     verdict per case and reading (luding_analysis.ensembles), and the figure of the mean curves."""
-    from luding_analysis.ensembles import comparison_table
+    from luding_analysis.ensembles import comparison_table, held_states_fit
     from luding_analysis.provenance import analysis_commit
     from luding_analysis.study_figures import Panel, Series, study_figure
 
@@ -548,7 +548,7 @@ def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
     for r in rs:
         k = r.k
         title = f"μ = {fmt(k['mu'])}, μ_r = {fmt(k['mur'])}, coulomb {k['coulomb']}"
-        cases.setdefault(title, {"grow": [], "box": []})[k["drive"]].append(result_dir(r))
+        cases.setdefault(title, {"grow": [], "box": [], "stress": []})[k["drive"]].append(result_dir(r))
     lines = ["# Compression by the box against growth (study `drivers`)", "",
              f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
              "`inputs/reproduce.py drivers` (deck `inputs/in.compress`, `-var drive grow|box`, g_r = 0.2, "
@@ -559,12 +559,24 @@ def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
     lines += comparison_table(cases, "grow", (50, 100, 200, 500, 1000, 1500), "p")
     lines += ["", "## At equal p d/k (d = 2a: growth's a grows with nu, the box's is a_f throughout)", ""]
     lines += comparison_table(cases, "grow", (1e-3, 3e-3, 1e-2, 3e-2), "pdk")
+    lines += ["", "## The stress path's equilibrium points: two-window Bauer fits", "",
+              "The held loading targets of each case's seeds pooled and fitted in the paper's windows (errors from "
+              "the fit's covariance; the unloading targets give the unloading stiffness of the table below).", "",
+              "| case | window | points | e0 | h_s | n_s |", "|---|---|---:|---:|---:|---:|"]
+    for title, groups in cases.items():
+        runs = groups.get("stress", [])
+        if not runs:
+            continue
+        for window, params, err, n in held_states_fit(runs):
+            lines.append(f"| {title} | [{window[0]:g}, {window[1]:g}] | {n} | " + " | ".join(
+                f"{v:.4g} ± {s:.2g}" for v, s in zip(params, err)) + " |")
     (out / "table.md").write_text("\n".join(lines) + "\n")
     panels = []
     for (mu, mur) in sorted({(r.k["mu"], r.k["mur"]) for r in rs}):
         series = [Series(f"{d}, coulomb {c}", [result_dir(r) for r in rs if (r.k["mu"], r.k["mur"], r.k["drive"],
                                                                           r.k["coulomb"]) == (mu, mur, d, c)],
-                         f"C{i}") for i, (d, c) in enumerate((d, c) for c in ("repulsive", "net") for d in ("grow", "box"))]
+                         f"C{i}") for i, (d, c) in enumerate((d, c) for c in ("repulsive", "net")
+                                                             for d in ("grow", "box", "stress"))]
         panels.append(Panel(f"μ = {fmt(mu)}, μ_r = {fmt(mur)}", [x for x in series if x.runs], kind="mean"))
     made = [out / "table.md"]
     made += study_figure(panels, out, "drivers_e_p", "Box compression against growth: e(p) averaged over 3 seeds "

@@ -43,3 +43,26 @@ def test_a_known_offset_is_resolved_and_equal_groups_are_the_same(tmp_path):
     assert gp.mean["e"][0] == pytest.approx(0.6 - 0.05 * np.log(0.5), abs=2e-3)
     rows = E.comparison_table({"case": {"grow": grow, "box": box}}, "grow", x)
     assert len(rows) == 4 and "reference" in rows[2] and "differs" in rows[3]
+
+
+def test_held_states_are_fitted_per_window_from_the_loading_targets(tmp_path):
+    """Pooled equilibrium points of three stress runs on a planted Bauer law: the fit of each window
+    recovers it; unloading targets (below an earlier one) are left out."""
+    from luding_analysis.bauer import bauer
+
+    e0, hs, ns = 0.6, 1600.0, 0.77
+    targets = [20, 50, 100, 200, 500, 1000, 2000, 500, 100]
+    for k in range(3):
+        d = tmp_path / f"s{k}"
+        d.mkdir()
+        rows = ["target,p,nu,e,C,Ek_Ep,held_time"]
+        for i, t in enumerate(targets):
+            p = t * (1 + 0.002 * k) if t not in (200, 2000) else t   # inside the windows
+            e = bauer(np.array([p]), e0, hs, ns)[0] + (0.05 if i >= 7 else 0.0)   # unloading: off the law
+            rows.append(f"{t},{p},{1 / (1 + e)},{e},6,0.001,0.1")
+        (d / "stress_points.csv").write_text("\n".join(rows) + "\n")
+    fits = E.held_states_fit([tmp_path / f"s{k}" for k in range(3)])
+    assert [w for w, *_ in fits] == [(20.0, 200.0), (500.0, 2000.0)]
+    assert [n for *_, n in fits] == [12, 9]
+    for _, params, err, _ in fits:
+        np.testing.assert_allclose(params, [e0, hs, ns], rtol=1e-4)

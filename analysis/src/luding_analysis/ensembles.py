@@ -123,3 +123,38 @@ def comparison_table(cases: dict[str, dict[str, Sequence[Path]]], reference: str
             lines.append(f"| {title} | {label} | {g.n} | " + " | ".join(cells) +
                          f" | {g.mean['C'][mid]:.2f} | {g.mean['slide'][mid]:.2f} | {verdict} |")
     return lines
+
+
+def held_states(runs: Sequence[Path]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The equilibrium points of stress-driven runs (stress_points.csv): (p, e, loading), pooled;
+    loading marks the targets above every earlier one of their run."""
+    p, e, up = [], [], []
+    for r in runs:
+        c = read_csv(Path(r) / "stress_points.csv")
+        top = np.maximum.accumulate(c["target"])
+        p.append(c["p"])
+        e.append(c["e"])
+        up.append(c["target"] >= top)
+    return np.concatenate(p), np.concatenate(e), np.concatenate(up)
+
+
+def held_states_fit(runs: Sequence[Path]) -> list[tuple[tuple[float, float], np.ndarray, np.ndarray, int]]:
+    """The paper's two-window Bauer fit of the pooled loading equilibrium points of stress-driven
+    runs: per window (window, (e0, hs, ns), their errors from the fit's covariance, points), or no
+    entry where a window holds fewer than four points."""
+    from .bauer import FitError, fit
+    from .errors import AnalysisError
+    from .paper import PAPER_WINDOWS
+
+    p, e, up = held_states(runs)
+    out = []
+    for window in PAPER_WINDOWS:
+        n = int(np.sum(up & (p >= window[0]) & (p <= window[1])))
+        if n < 4:
+            continue
+        try:
+            f = fit(p[up], e[up], window, min_points=n)
+        except (FitError, AnalysisError):
+            continue
+        out.append((window, f.params, f.stderr_naive, n))
+    return out
