@@ -535,7 +535,7 @@ def tension_table(st: dict[str, list[Spec]]) -> list[Path]:
 def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
     """results/drivers/: box against growth (study drivers) at equal p and at equal p d/k, one
     verdict per case and reading (luding_analysis.ensembles), and the figure of the mean curves."""
-    from luding_analysis.ensembles import comparison_table, held_states_fit
+    from luding_analysis.ensembles import comparison_table, held_states_fit, unloading_slope
     from luding_analysis.provenance import analysis_commit
     from luding_analysis.study_figures import Panel, Series, study_figure
 
@@ -570,6 +570,13 @@ def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
         for window, params, err, n in held_states_fit(runs):
             lines.append(f"| {title} | [{window[0]:g}, {window[1]:g}] | {n} | " + " | ".join(
                 f"{v:.4g} ± {s:.2g}" for v, s in zip(params, err)) + " |")
+    lines += ["", "Unloading stiffness of the stress path, κ = −de/d ln p of the held unloading states (from the "
+              "highest target down), mean ± standard error over the seeds:", "",
+              "| case | seeds | κ |", "|---|---:|---:|"]
+    for title, groups in cases.items():
+        if groups.get("stress"):
+            kappa, err, n = unloading_slope(groups["stress"])
+            lines.append(f"| {title} | {n} | {kappa:.4f} ± {err:.4f} |")
     (out / "table.md").write_text("\n".join(lines) + "\n")
     panels = []
     for (mu, mur) in sorted({(r.k["mu"], r.k["mur"]) for r in rs}):

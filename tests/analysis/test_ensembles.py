@@ -66,3 +66,14 @@ def test_held_states_are_fitted_per_window_from_the_loading_targets(tmp_path):
     assert [n for *_, n in fits] == [12, 9]
     for _, params, err, _ in fits:
         np.testing.assert_allclose(params, [e0, hs, ns], rtol=1e-4)
+
+
+def test_unloading_slope_of_held_states(tmp_path):
+    rows = ["target,p,nu,e,C,Ek_Ep,held_time"]
+    for t, e in [(100, 0.7), (1000, 0.5), (100, 0.5 + 0.01 * np.log(10)), (10, 0.5 + 0.01 * np.log(100))]:
+        rows.append(f"{t},{t},{1 / (1 + e)},{e},6,0.001,0.1")
+    for k in range(2):
+        (tmp_path / f"r{k}").mkdir()
+        (tmp_path / f"r{k}" / "stress_points.csv").write_text("\n".join(rows) + "\n")
+    kappa, err, n = E.unloading_slope([tmp_path / "r0", tmp_path / "r1"])
+    assert kappa == pytest.approx(0.01) and n == 2 and err == pytest.approx(0, abs=1e-12)

@@ -158,3 +158,20 @@ def held_states_fit(runs: Sequence[Path]) -> list[tuple[tuple[float, float], np.
             continue
         out.append((window, f.params, f.stderr_naive, n))
     return out
+
+
+def unloading_slope(runs: Sequence[Path]) -> tuple[float, float, int]:
+    """The unloading stiffness of stress-driven runs: kappa = -de/d ln p of each run's held
+    unloading states (a straight line in ln p from the highest target down), mean and standard
+    error over the runs, and how many runs had at least two unloading points."""
+    kappas = []
+    for r in runs:
+        c = read_csv(Path(r) / "stress_points.csv")
+        top = int(np.argmax(c["target"]))
+        p, e = c["p"][top:], c["e"][top:]
+        if len(p) >= 2:
+            kappas.append(-np.polyfit(np.log(p), e, 1)[0])
+    if not kappas:
+        return float("nan"), float("nan"), 0
+    k = np.array(kappas)
+    return float(k.mean()), float(k.std(ddof=1) / np.sqrt(len(k))) if len(k) > 1 else float("nan"), len(k)
