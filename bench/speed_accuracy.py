@@ -171,7 +171,7 @@ def collect(results: Path) -> dict[str, Method]:
     methods: dict[str, Method] = {}
     for r in study_runs():
         d = results / r["id"]
-        if not (d / "e_p_loading.csv").is_file():
+        if not (d / "run.json").is_file():   # not reduced (yet, or completely)
             continue
         k = {n: v for n, v in r["knobs"].items() if n not in ("seed", "startnu")}
         label, family = label_of(k)
@@ -179,7 +179,7 @@ def collect(results: Path) -> dict[str, Method]:
         (m.dense_runs if r["knobs"]["startnu"] else m.runs)[int(r["knobs"]["seed"])] = d
     for label in LIGGGHTS:
         for d in sorted((results / "speed_accuracy" / "liggghts").glob(f"{slug(label)}_s*")):
-            if (d / "e_p_loading.csv").is_file():
+            if (d / "run.json").is_file():
                 methods.setdefault(label, Method(label, "peers", {})).runs[int(d.name.rsplit("_s", 1)[1])] = d
     for m in methods.values():
         if m.runs:
