@@ -124,6 +124,15 @@ class Method:
         return below
 
 
+@dataclass
+class Point:
+    """A method on the chart's Pareto front: its cost and what it is shown below."""
+
+    label: str
+    cost: float
+    error: float
+
+
 def t95(n: int) -> float:
     """Student's two-sided 95 % factor for a mean of n seeds (2.78 for 5, 2.26 for 10)."""
     from scipy.stats import t
@@ -404,13 +413,13 @@ def write_outputs(methods: dict[str, Method], scatter: float, out: Path, command
                   f"from the gas {bias_cell(recommended.gas)}), {recommended.cost:.0f} core-s for the fast growth of "
                   "1728 spheres."]
     (out / "table.md").write_text("\n".join(lines) + "\n")
-    draw(methods, scatter, recommended, out, command, commit)
+    draw(methods, scatter, recommended, below, out, command, commit)
     print("\n".join(lines))
     return recommended
 
 
-def draw(methods: dict[str, Method], scatter: float, recommended: Method | None, out: Path, command: str,
-         commit: str) -> None:
+def draw(methods: dict[str, Method], scatter: float, recommended: Method | None, below: dict[str, float], out: Path,
+         command: str, commit: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -459,13 +468,15 @@ def draw(methods: dict[str, Method], scatter: float, recommended: Method | None,
         y = abs(c.bias) if c.paired else c.error
         s = c.bias_sem if c.paired else c.sem
         mark(ax, m.cost, 100 * y, 100 * s, c, colour[m.family], "s" if c is m.dense else "o", short(m))
-        if m.family in RECOMMEND_AMONG:
-            pts.append(type("P", (), {"cost": m.cost, "error": m.shown_below(), "label": m.label})())
+    pts = [Point(m.label, m.cost, below[m.label]) for m in methods.values() if m.label in below]
+    ref = methods[REFERENCE]
+    ax.plot([ref.cost], [100 * below[REFERENCE]], "D", color="k", mfc="none", ms=7,
+            label=f"the reference: shown below {100 * below[REFERENCE]:.2f} % by its halving")
     front = pareto(pts)
     ax.plot([p.cost for p in front], [max(100 * p.error, floor_y) for p in front], "k--", lw=0.8,
             label="Pareto front of 'shown below' (|bias| + t errors, 95 %)")
     if recommended:
-        ax.plot([recommended.cost], [100 * recommended.shown_below()], "*", ms=16, mfc="none", mec="k",
+        ax.plot([recommended.cost], [100 * below[recommended.label]], "*", ms=16, mfc="none", mec="k",
                 label=f"recommended: {recommended.label}")
     ax.set_title(f"p ∈ [50, 2000]: |bias| against {REFERENCE} ± 1 standard error\n(from ν = 0.5 where run, else "
                  "from the gas; unpaired: the largest difference)", fontsize=8.5)
