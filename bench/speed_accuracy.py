@@ -57,6 +57,7 @@ TARGET = 0.003          # the recommendation: the cheapest method shown below 0.
 TARGETS = (0.03, 0.01, 0.003)
 # the cluster estimate of docs/scaling.md: 10^4 particles per rank spend 6 % of a step communicating
 COMM_SHARE_1E4 = 0.06
+GAS_SD = float("nan")   # the pooled spread of one seed's difference from the gas (analyse())
 LIGGGHTS = {"LIGGGHTS luding, torsion on": ["--model", "luding", "--torsion", "on"],
             "LIGGGHTS hooke/hysteresis": ["--model", "hysteresis", "--torsion", "on"]}
 
@@ -77,6 +78,8 @@ class Comparison:
     floor: float = float("nan")      # paired: the 95 % sign-flip noise floor of `error`
     bias: float = float("nan")       # paired: the average relative difference over log p in P_RANGE
     bias_sem: float = float("nan")
+    seed_bias: np.ndarray | None = None   # paired: each seed's average relative difference
+    dof: int = 0                     # degrees of freedom of bias_sem
 
     @classmethod
     def of(cls, pe: PairedError, against: str) -> "Comparison":
@@ -86,7 +89,25 @@ class Comparison:
         if pe.paired:
             c.gain, c.floor = pe.pairing_gain(P_RANGE), pe.noise_floor(P_RANGE)
             c.bias, c.bias_sem = pe.bias(P_RANGE)
+            sel = (pe.grid >= P_RANGE[0] * (1 - 1e-9)) & (pe.grid <= P_RANGE[1] * (1 + 1e-9))
+            c.seed_bias = np.mean(pe.per_seed[:, sel] / pe.ref_mean[sel], axis=1)
+            c.dof = pe.n - 1
         return c
+
+
+def pool_gas_errors(methods: list["Method"]) -> float:
+    """From the gas the pairing keeps nothing (gain ~ 1): the seed-by-seed differences of every
+    method scatter alike, so their spread is estimated from all methods together (more degrees of
+    freedom than five seeds give) and each method's bias error taken from it.  Returns the pooled
+    standard deviation of one seed's difference."""
+    cs = [m.gas for m in methods if m.gas is not None and m.gas.paired and m.gas.seed_bias is not None]
+    dof = sum(len(c.seed_bias) - 1 for c in cs)
+    if dof < 2:
+        return float("nan")
+    sd = float(np.sqrt(sum(np.sum((c.seed_bias - c.seed_bias.mean()) ** 2) for c in cs) / dof))
+    for c in cs:
+        c.bias_sem, c.dof = sd / np.sqrt(len(c.seed_bias)), dof
+    return sd
 
 
 @dataclass
@@ -118,8 +139,8 @@ class Method:
             return float("nan")
         if not c.paired:
             return c.bound
-        below = abs(c.bias) + t95(c.n) * c.bias_sem
-        if self.gas and self.gas.paired and abs(self.gas.bias) - t95(self.gas.n) * self.gas.bias_sem > below:
+        below = abs(c.bias) + t95(c.dof) * c.bias_sem
+        if self.gas and self.gas.paired and abs(self.gas.bias) - t95(self.gas.dof) * self.gas.bias_sem > below:
             return abs(self.gas.bias)
         return below
 
@@ -133,11 +154,11 @@ class Point:
     error: float
 
 
-def t95(n: int) -> float:
-    """Student's two-sided 95 % factor for a mean of n seeds (2.78 for 5, 2.26 for 10)."""
+def t95(dof: int) -> float:
+    """Student's two-sided 95 % factor for dof degrees of freedom (2.78 for 5 seeds, 2.26 for 10)."""
     from scipy.stats import t
 
-    return float(t.ppf(0.975, n - 1))
+    return float(t.ppf(0.975, dof))
 
 
 def curves(runs: dict[int, Path], seeds: list[int]) -> list[Curve]:
@@ -220,7 +241,7 @@ def paper_gap(m: Method) -> float:
 
 
 def size_runs(results: Path) -> dict[int, Path]:
-    """The committed 13 824-sphere run with make run's method (study `size`, its own gas)."""
+    """The committed 13 824-sphere run with the fast method (study `size`, its own gas)."""
     d = results / "mu0.01_mur0.1_gr0.2_N24_s4711_dtF25_springbefore_np2"
     return {4711: d} if (d / "e_p_loading.csv").is_file() else {}
 
@@ -250,6 +271,8 @@ def analyse(results: Path) -> tuple[dict[str, Method], float]:
                 m.gas = compare(m.runs, ref.runs, REFERENCE)
             m.dense = compare(m.dense_runs, ref.dense_runs, REFERENCE + " from ν = 0.5")
         m.vs_paper = paper_gap(m) if m.runs else float("nan")
+    global GAS_SD
+    GAS_SD = pool_gas_errors([m for m in methods.values() if m.family in RECOMMEND_AMONG])
     if slow is not None and len(slow.runs) >= 2:
         for m in methods.values():
             if m.family == "growth rate" or m.label in ("dt = t_c/25", REFERENCE):
@@ -360,7 +383,8 @@ def write_outputs(methods: dict[str, Method], scatter: float, out: Path, command
         "Columns: *max* = the largest |mean over seeds of (e − e_ref)| / e_ref on 100 log-spaced pressures ± the standard",
         "error of the paired differences there, and in brackets its *noise floor* (the 95 % quantile of that maximum over",
         "the sign flips of the seeds' differences: what noise alone gives; a maximum below it is not resolved); *bias* =",
-        "the seeds' average of (e − e_ref)/e_ref over log p ± its standard error; *shown below* = |bias| + t standard errors",
+        "the seeds' average of (e − e_ref)/e_ref over log p ± its standard error (from the gas: from the spread of one",
+        f"seed's difference pooled over the methods, {pct(GAS_SD)}, since the gas keeps no pairing); *shown below* = |bias| + t standard errors",
         "(Student's 95 % factor for the seeds: 2.78 for 5, 2.26 for 10) from ν = 0.5, unless the growth from the gas shows",
         "a larger bias beyond its own t errors. Pairing gain: the unpaired standard error of the",
         "difference over the paired one (median over p ∈ [50, 2000]), from the gas / from ν = 0.5. Cost: core-seconds of the",
@@ -380,8 +404,8 @@ def write_outputs(methods: dict[str, Method], scatter: float, out: Path, command
                      f"{m.steps:.0f} | {cell(m.gas)} | {bias_cell(m.gas)} | {cell(m.dense)} | {bias_cell(m.dense)} | "
                      f"{pct(below.get(m.label, m.shown_below()))} | {cell(m.gas, True)} | {cell(m.dense, True)} | "
                      f"{gains} | {pct(m.vs_paper, 1)} |")
-    rates = sorted((m for m in methods.values() if m.slow), key=lambda m: m.cost)
     slow = next((m for m in methods.values() if m.knobs.get("gr") == 0.02), None)
+    rates = sorted((m for m in methods.values() if m.slow and m is not slow), key=lambda m: m.cost)
     if rates and slow:
         lines += ["", f"## Growth rate against the slow growth (g_r = 0.02, dt = t_c/25, {len(slow.runs)} gases, "
                   f"{slow.cost:.0f} core-s)", "",
@@ -389,7 +413,7 @@ def write_outputs(methods: dict[str, Method], scatter: float, out: Path, command
                   "|---|---:|---:|---:|---:|---:|---:|---:|"]
         for m in rates:
             lines.append(f"| {m.label} | {m.slow.n} | {m.cost:.0f} | {cell(m.slow)} | {bias_cell(m.slow)} | "
-                         f"{pct(abs(m.slow.bias) + t95(m.slow.n) * m.slow.bias_sem)} | {cell(m.slow, True)} | "
+                         f"{pct(abs(m.slow.bias) + t95(m.slow.dof) * m.slow.bias_sem)} | {cell(m.slow, True)} | "
                          f"{pct(m.vs_paper, 1)} |")
         lines.append(f"| {slow.label} (the slow reference) | {len(slow.runs)} | {slow.cost:.0f} | | | | | "
                      f"{pct(slow.vs_paper, 1)} |")
@@ -484,7 +508,7 @@ def draw(methods: dict[str, Method], scatter: float, recommended: Method | None,
     # (d): growth rate against the slow growth
     ax = axes[1, 1]
     for m in methods.values():
-        if m.slow is not None:
+        if m.slow is not None and m.knobs.get("gr") != 0.02:
             mark(ax, m.cost, 100 * abs(m.slow.bias), 100 * m.slow.bias_sem, m.slow, colour[m.family], "o", short(m))
             ax.plot([m.cost], [100 * m.slow.error], "x", color=colour[m.family], ms=5)
     ax.set_title("growth rate against g_r = 0.02 (dt = t_c/25, from the gas): |bias| ± 1 error (circles)\n"

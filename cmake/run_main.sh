@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The main job (make run): the default case of inputs/reproduce.py in both Coulomb readings --
 # the paper's Fig. 3 parameters (mu = 0.01, mu_r = 0.1) at fast growth (g_r = 0.2), N = 1728,
-# with the recommended method of results/speed_accuracy (dt = t_c/25 by fix dt/contact, friction
-# springs advanced before the force), once with the pair style's default 'coulomb repulsive' and
+# with the recommended method of results/speed_accuracy (a fixed dt = 8e-6, friction springs
+# advanced before the force), once with the pair style's default 'coulomb repulsive' and
 # once with 'coulomb net' -- on two cores at once where there are two (NP=2: each run on two MPI
 # ranks, one after the other).  Then the report (luding-analysis report): e(p) of both readings
 # against the paper, both Bauer fits, one figure, and pictures of the packing.

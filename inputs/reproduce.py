@@ -13,7 +13,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
     inputs/reproduce.py --figures [RUN ...]           results/figures/ (Figs. 1-3) from the committed results
                                                       (and RUN in Fig. 3)
 
-TARGET is a run id (see --list all) or a study: default, quick, fig1, fig2mu, fig2mur, fig3, size, details, speed,
+TARGET is a run id (see --list all) or a study: default, default_seeds, quick, fig1, fig2mu, fig2mur, fig3, size, details, speed,
 details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, drivers, tension, all.
 This file is the catalogue of inputs/in.compress: its knobs and their defaults, the run ids, the
 studies, the deck's cost model and which runs go into which figure.  The driver itself (running,
@@ -176,33 +176,42 @@ SEEDS3 = (4711, 4712, 4713)
 SEEDS5 = (4711, 4712, 4713, 4714, 4715)
 SEEDS10 = SEEDS5 + (4716, 4717, 4718, 4719, 4720)
 GRANULAR_DT = 8e-6   # LAMMPS granular's largest stable fixed step on this scene (see results/speed_accuracy)
-# make run's method, the recommendation of results/speed_accuracy: dt = t_c/25 as the particles
-# grow, friction springs advanced before the force (the only order stable at that dt with Table 2)
+# the fast method of the sweeps: dt = t_c/25 as the particles grow, friction springs advanced
+# before the force (the only order stable at that dt with Table 2); results/speed_accuracy shows it
+# below 0.31 % in e at p >= 50, within the 1 % the comparisons with the paper need
 METHOD = dict(spring="before", dtF=25)
+# make run's method, the recommendation of results/speed_accuracy (the cheapest method shown below
+# 0.3 % in e at p >= 50 on paired runs): a fixed dt = 8e-6 (t_c/28 at a_0), springs first
+MAKE_RUN = dict(spring="before", dt=8e-6)
 
 
 def studies() -> dict[str, list[Spec]]:
     s: dict[str, list[Spec]] = {}
-    # the recommended method of results/speed_accuracy (bench/speed_accuracy.py): e(p) within the
-    # random-seed scatter of the paper's dt, 6x cheaper; the paper's dt and spring order: study fig3
-    # in both Coulomb readings: the pair style's default and the net one the paper's numbers follow
-    s["default"] = [spec(mu=0.01, mur=0.1, gr=0.2, **METHOD, coulomb=c,
-                         note=f"make run: Fig. 3 parameters at fast growth, dt = t_c/25, coulomb {c}")
+    # the recommended method of results/speed_accuracy (bench/speed_accuracy.py): on paired runs its
+    # e(p) is within 0.13 % of the converged reference (dt = t_c/100), 4x cheaper than the paper's dt
+    # and spring order (study fig3); in both Coulomb readings: the pair style's default and the net
+    # one the paper's numbers follow
+    s["default"] = [spec(mu=0.01, mur=0.1, gr=0.2, **MAKE_RUN, coulomb=c,
+                         note=f"make run: Fig. 3 parameters at fast growth, dt = 8e-6, coulomb {c}")
                     for c in ("repulsive", "net")]
+    # make run's default reading with two more seeds: the scatter that --check allows for
+    s["default_seeds"] = [spec(mu=0.01, mur=0.1, gr=0.2, **MAKE_RUN, seed=seed,
+                               note="make run's case, another seed (the scatter of reproduce.py --check)")
+                          for seed in SEEDS3[1:]]
     # QUICK=1 make run: the same method and readings on 216 spheres at g_r = 2 (seconds)
-    s["quick"] = [spec(N=6, mu=1, mur=0.1, gr=2, **METHOD, coulomb=c, note=f"QUICK=1 make run, coulomb {c}")
+    s["quick"] = [spec(N=6, mu=1, mur=0.1, gr=2, **MAKE_RUN, coulomb=c, note=f"QUICK=1 make run, coulomb {c}")
                   for c in ("repulsive", "net")]
     s["fig3"] = [spec(mu=0.01, mur=0.1, gr=0.2, note="Fig. 3 parameters, fast growth, the paper's dt"),
                  spec(mu=0.01, mur=0.1, gr=0.02, unload=0.5, gru=0.2,
                       note="Fig. 3: slow growth (the paper's fit); also Fig. 1 (unloading)"),
                  spec(mu=0.01, mur=0.1, gr=0.02, **METHOD, coulomb="net",
-                      note="Fig. 3: slow growth, coulomb net, make run's method")]
+                      note="Fig. 3: slow growth, coulomb net, the fast method")]
     s["fig1"] = [spec(mu=mu, mur=mur, gr=gr, unload=0.5, gru=0.2,
                       note="Fig. 1: loading to 0.75, unloading at g_r = -0.2")
                  for mu, mur in ((0.01, 0.1), (1, 0.01)) for gr in (0.2, 0.02)]
-    # the slow mu = 1 run with make run's method: ~3 M steps instead of 21.7 M
+    # the slow mu = 1 run with the fast method: ~3 M steps instead of 21.7 M
     s["fig1"].append(spec(mu=1, mur=0.01, gr=0.02, unload=0.5, gru=0.2, **METHOD,
-                          note="Fig. 1: slow growth with make run's method (dt = t_c/25, springs first)"))
+                          note="Fig. 1: slow growth with the fast method (dt = t_c/25, springs first)"))
     top, bottom = [], []
     for mu in (0.01, 0.1, 0.3, 1, 3, 10):
         for seed in (SEEDS3 if mu >= 1 else SEEDS3[:1]):
@@ -229,7 +238,7 @@ def studies() -> dict[str, list[Spec]]:
                      for n, np_ in ((8, 1), (24, 2))])
     s["size"] = [spec(N=24, np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 8 x 1728 on 2 ranks"),
                  spec(np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 1728 on 2 ranks")]
-    # the same check with make run's method: 6x cheaper
+    # the same check with the fast method: 6x cheaper
     s["size"] += ([spec(N=24, np=2, **fig3_fast, **METHOD, note="size check, fast method: 8 x 1728 on 2 ranks"),
                    spec(np=2, **fig3_fast, **METHOD, note="size check, fast method: 1728 on 2 ranks")]
                   + [spec(**fig3_fast, **METHOD, seed=seed, note="size check, fast method: random-seed scatter of 1728")
@@ -243,7 +252,7 @@ def studies() -> dict[str, list[Spec]]:
                               note="one detail: adhesion reduces friction (f_N = max(0, f_n))"),
                          spec(mu=mu, mur=0.1, gr=0.2, lever=0.5,
                               note="one detail: rolling/torsion lever arm a/2 (granular, LIGGGHTS)")]
-    # the same switches with make run's method (6x cheaper), three seeds each, so that a detail's
+    # the same switches with the fast method (6x cheaper), three seeds each, so that a detail's
     # effect is read off ensemble means against the random-seed scatter; and the mu_r saturation of Fig. 2
     switches = [(dict(gbr=0), "no rotational background damping"),
                 (dict(coulomb="net"), "adhesion reduces friction (f_N = max(0, f_n))"),
@@ -296,7 +305,7 @@ def studies() -> dict[str, list[Spec]]:
                          + [spec(**paired, startnu=0.5, seed=seed,
                                  note="paired from nu = 0.5: the paper's dt and spring order") for seed in SEEDS10])
     # the paper's open question (Sec. 3): compressing the box around particles of the final size
-    # instead of growing them; make run's method, 3 seeds, both readings (the growth runs: the
+    # instead of growing them; the fast method, 3 seeds, both readings (the growth runs: the
     # fig2 fast studies, and the missing ones here)
     s["drivers"] = [spec(mu=mu, mur=mur, gr=0.2, **METHOD, coulomb=c, drive=d, seed=seed,
                          note=f"drivers: {d}, coulomb {c}")
@@ -318,7 +327,7 @@ def studies() -> dict[str, list[Spec]]:
     s["paired_slow"] = [spec(**before, dtF=25, gr=0.02, seed=seed, note="paired: slow growth g_r = 0.02 (the paper's)")
                         for seed in SEEDS3]
     seen, every = set(), []
-    for name in ("default", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
+    for name in ("default", "default_seeds", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
                  "fig2mur_fast", "fig2mu_fast", "fig2_net", "paired", "paired_slow",
                  "paired_dense", "drivers", "tension"):
         for r in s[name]:
@@ -471,7 +480,7 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
     if rs:
         draw(panels, "details_e_p", "One model detail switched at a time against Table 2 (paper's Δt).")
 
-    # ensemble means (3 seeds) of make run's method: one detail switched, and the Fig. 2 sweeps
+    # ensemble means (3 seeds) of the fast method: one detail switched, and the Fig. 2 sweeps
     for study, values, key, label in (("details_fast", (0.01, 1.0), "mu", lambda r: r.note.split(": ", 1)[-1]),
                                       ("fig2mur_fast", (1.0,), "mu", lambda r: f"μ_r = {fmt(r.k['mur'])}"),
                                       ("fig2mu_fast", (0.1,), "mur", lambda r: f"μ = {fmt(r.k['mu'])}")):
@@ -587,7 +596,7 @@ def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
         panels.append(Panel(f"μ = {fmt(mu)}, μ_r = {fmt(mur)}", [x for x in series if x.runs], kind="mean"))
     made = [out / "table.md"]
     made += study_figure(panels, out, "drivers_e_p", "Box compression against growth: e(p) averaged over 3 seeds "
-                         "(band ±1 std), g_r = 0.2, make run's method, both Coulomb readings.", (6, 4.5))
+                         "(band ±1 std), g_r = 0.2, the fast method, both Coulomb readings.", (6, 4.5))
     return made
 
 

@@ -62,11 +62,12 @@ def test_main_job_writes_reduced_outputs_fit_and_figure(main_job):
         assert len(ep) > 50 and np.all(ep["p"] > 0)
         info = json.loads((res / "run.json").read_text())
         assert info["steps"] > 50000 and info["key"]["deck_version"] == R.deck_version()
-        # make run's method ran: dt/contact and the springs first, in the reading of the run id
+        # make run's method ran: dt = 8e-6 and the springs first, in the reading of the run id
         prov = json.loads((res / "provenance.json").read_text())["params"]
-        assert (prov["dtF"], prov["spring_update"]) == (25, "before")
+        assert (prov["dt"], prov["dtF"], prov["spring_update"]) == (8e-6, 0, "before")
         assert prov["coulomb"] == ("net" if rid.endswith("coulombnet") else "repulsive")
-        assert "fix dtc all dt/contact 25" in gzip.decompress((res / "log.lammps.gz").read_bytes()).decode()
+        log = gzip.decompress((res / "log.lammps.gz").read_bytes()).decode()
+        assert "timestep        8e-06" in log and "fix dtc all dt/contact" not in log
         assert not (res / "log.lammps").exists() and info["loop_s"] > 0
     report = out / "results" / "report"
     for name in ("report.txt", "report.json", "e_p_readings.png", "e_p_readings.caption.md"):
@@ -128,15 +129,15 @@ def test_check_reproduces_the_committed_curve_and_catches_a_changed_one(main_job
 
 
 def test_check_reruns_the_committed_default_case_within_its_measured_scatter(tmp_path):
-    """make run's case (committed with two more seeds and on 2 ranks) rerun to nu = 0.7 against its
-    committed curve: the tolerance is 1.5 x the windowed p(nu) scatter of those siblings."""
+    """make run's case (committed with two more seeds, study default_seeds) rerun to nu = 0.7 against
+    its committed curve: the tolerance is 1.5 x the windowed p(nu) scatter of those siblings."""
     rid = R.studies()["default"][0].id
     env = _child_env()
     env.update(LUDING_RUNS=str(tmp_path / "runs"))   # the committed results/ are the reference
     p = subprocess.run([PY, str(ROOT / "inputs" / "reproduce.py"), "--check", rid, "--check-numax", "0.7"],
                        cwd=ROOT, capture_output=True, text=True, timeout=600, env=env)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
-    tol = re.search(r"\[check\] tolerance ([\d.e-]+): 1.5 x the largest windowed difference .* to 3 committed", p.stdout)
+    tol = re.search(r"\[check\] tolerance ([\d.e-]+): 1.5 x the largest windowed difference .* to 2 committed", p.stdout)
     assert tol and 0.01 < float(tol.group(1)) < 0.25, p.stdout
     assert len(re.findall(r"\[check\] nu in .* p committed ([\d.e+]+)", p.stdout)) >= 2
     # 'identical' is said only when every common line is

@@ -15,6 +15,8 @@ import statistics
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .bauer import paper_curve
 from .curves import e_at_fixed, ep_curve, first_stable, phases
 from .logs import read_log
@@ -43,10 +45,13 @@ def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True)
     log_path = find_log(run_dir)   # log.lammps, or log.liggghts of a peer
     log = read_log(log_path)
     rows = phases(log)
+    n = len(rows["phase"])
+    # a column the log has not (LIGGGHTS reports no sliding contacts) is written as nan
+    cols = [rows[c] if c in rows else np.full(n, np.nan) for c in P_NU_COLUMNS]
     with open(out / "p_nu.csv", "w") as f:
         f.write(",".join(P_NU_COLUMNS) + "\n")
-        for i in range(len(rows["phase"])):
-            f.write(",".join(f"{rows[c][i]:.10g}" for c in P_NU_COLUMNS) + "\n")
+        for i in range(n):
+            f.write(",".join(f"{c[i]:.10g}" for c in cols) + "\n")
     for branch in ("loading", "unloading"):
         c = ep_curve(log, branch)
         if branch == "unloading" and not len(c):
