@@ -57,7 +57,6 @@ TARGET = 0.003          # the recommendation: the cheapest method shown below 0.
 TARGETS = (0.03, 0.01, 0.003)
 # the cluster estimate of docs/scaling.md: 10^4 particles per rank spend 6 % of a step communicating
 COMM_SHARE_1E4 = 0.06
-GAS_SD = float("nan")   # the pooled spread of one seed's difference from the gas (analyse())
 LIGGGHTS = {"LIGGGHTS luding, torsion on": ["--model", "luding", "--torsion", "on"],
             "LIGGGHTS hooke/hysteresis": ["--model", "hysteresis", "--torsion", "on"]}
 
@@ -89,8 +88,7 @@ class Comparison:
         if pe.paired:
             c.gain, c.floor = pe.pairing_gain(P_RANGE), pe.noise_floor(P_RANGE)
             c.bias, c.bias_sem = pe.bias(P_RANGE)
-            sel = (pe.grid >= P_RANGE[0] * (1 - 1e-9)) & (pe.grid <= P_RANGE[1] * (1 + 1e-9))
-            c.seed_bias = np.mean(pe.per_seed[:, sel] / pe.ref_mean[sel], axis=1)
+            c.seed_bias = pe.seed_biases(P_RANGE)
             c.dof = pe.n - 1
         return c
 
@@ -246,7 +244,9 @@ def size_runs(results: Path) -> dict[int, Path]:
     return {4711: d} if (d / "e_p_loading.csv").is_file() else {}
 
 
-def analyse(results: Path) -> tuple[dict[str, Method], float]:
+def analyse(results: Path) -> tuple[dict[str, Method], float, float]:
+    """The methods with their comparisons, the single-run seed scatter and the pooled spread of one
+    seed's difference from the gas."""
     methods = collect(results)
     ref = methods.get(REFERENCE)
     if ref is None or len(ref.runs) < 2:
@@ -271,14 +271,13 @@ def analyse(results: Path) -> tuple[dict[str, Method], float]:
                 m.gas = compare(m.runs, ref.runs, REFERENCE)
             m.dense = compare(m.dense_runs, ref.dense_runs, REFERENCE + " from ν = 0.5")
         m.vs_paper = paper_gap(m) if m.runs else float("nan")
-    global GAS_SD
-    GAS_SD = pool_gas_errors([m for m in methods.values() if m.family in RECOMMEND_AMONG])
+    gas_sd = pool_gas_errors([m for m in methods.values() if m.family in RECOMMEND_AMONG])
     if slow is not None and len(slow.runs) >= 2:
         for m in methods.values():
             if m.family == "growth rate" or m.label in ("dt = t_c/25", REFERENCE):
                 m.slow = compare(m.runs, slow.runs, "g_r = 0.02, dt = t_c/25")
         slow.vs_paper = paper_gap(slow)
-    return methods, scatter
+    return methods, scatter, gas_sd
 
 
 def run_liggghts(args: argparse.Namespace) -> int:
@@ -336,7 +335,7 @@ def bias_cell(c: Comparison | None) -> str:
     return f"{c.bias * 100:+.2f} ± {c.bias_sem * 100:.2f} %"
 
 
-def write_outputs(methods: dict[str, Method], scatter: float, out: Path, command: str) -> Method | None:
+def write_outputs(methods: dict[str, Method], scatter: float, gas_sd: float, out: Path, command: str) -> Method | None:
     commit = analysis_commit()
     ref, halving = methods[REFERENCE], methods.get(HALVING)
     ours = [m for m in methods.values() if m.family in RECOMMEND_AMONG and m.runs]
@@ -384,7 +383,7 @@ def write_outputs(methods: dict[str, Method], scatter: float, out: Path, command
         "error of the paired differences there, and in brackets its *noise floor* (the 95 % quantile of that maximum over",
         "the sign flips of the seeds' differences: what noise alone gives; a maximum below it is not resolved); *bias* =",
         "the seeds' average of (e − e_ref)/e_ref over log p ± its standard error (from the gas: from the spread of one",
-        f"seed's difference pooled over the methods, {pct(GAS_SD)}, since the gas keeps no pairing); *shown below* = |bias| + t standard errors",
+        f"seed's difference pooled over the methods, {pct(gas_sd)}, since the gas keeps no pairing); *shown below* = |bias| + t standard errors",
         "(Student's 95 % factor for the seeds: 2.78 for 5, 2.26 for 10) from ν = 0.5, unless the growth from the gas shows",
         "a larger bias beyond its own t errors. Pairing gain: the unpaired standard error of the",
         "difference over the paired one (median over p ∈ [50, 2000]), from the gas / from ν = 0.5. Cost: core-seconds of the",
@@ -535,10 +534,10 @@ def draw(methods: dict[str, Method], scatter: float, recommended: Method | None,
 
 
 def chart(args: argparse.Namespace) -> int:
-    methods, scatter = analyse(args.results)
+    methods, scatter, gas_sd = analyse(args.results)
     args.out.mkdir(parents=True, exist_ok=True)
     command = "python bench/speed_accuracy.py" + ("" if args.out == OUT else f" --out {args.out}")
-    write_outputs(methods, scatter, args.out, command)
+    write_outputs(methods, scatter, gas_sd, args.out, command)
     print(f"wrote {args.out}/table.md, speed_accuracy.csv, speed_accuracy.png")
     return 0
 

@@ -73,11 +73,15 @@ class PairedError:
         """The method's average relative difference over the grid (inside p_range), seed by seed
         averaged over log p, and its standard error over the seeds: a systematic offset shows
         here far above the noise that the largest difference over 100 pressures picks up."""
+        each = self.seed_biases(p_range)
+        return float(each.mean()), float(each.std(ddof=1) / np.sqrt(len(each)))
+
+    def seed_biases(self, p_range: tuple[float, float] | None = None) -> np.ndarray:
+        """Each seed's relative difference averaged over the grid (inside p_range)."""
         if self.per_seed is None:
             raise ValueError("bias needs the seed-by-seed differences of a paired comparison")
         sel = self._at(p_range)
-        each = np.mean(self.per_seed[:, sel] / self.ref_mean[sel], axis=1)
-        return float(each.mean()), float(each.std(ddof=1) / np.sqrt(len(each)))
+        return np.mean(self.per_seed[:, sel] / self.ref_mean[sel], axis=1)
 
     def noise_floor(self, p_range: tuple[float, float] | None = None, quantile: float = 0.95,
                     draws: int = 2000, seed: int = 1) -> float:
