@@ -149,13 +149,42 @@ namespace Luding {
     return f_hys;
   }
 
-  struct Pair {
-    const double *del;       // x_i - x_j
-    double rsq, radi, radj;
+  // the geometry of one contact in touch: what the law needs of the two bodies' shapes
+  struct Touch {
+    double n[3];      // unit normal, from j (or the wall) to i
+    double delta;     // overlap
+    double a12;       // reduced radius, for the plastic depth
+    double ai, aj;    // corrected radii a'_i, a'_j: the sliding arms
+    double aij;       // rolling and torsion lever a'_ij = 2 a'_i a'_j / (a'_i + a'_j)
+  };
+
+  // two spheres, del = x_i - x_j, rsq = |del|^2 < (radi + radj)^2
+  inline Touch sphere_touch(const double *del, double rsq, double radi, double radj)
+  {
+    const double r = std::sqrt(rsq);
+    const double rinv = 1.0 / r;
+    const double delta = radi + radj - r;
+    const double ai = radi - 0.5 * delta, aj = radj - 0.5 * delta;
+    return {{del[0] * rinv, del[1] * rinv, del[2] * rinv}, delta, radi * radj / (radi + radj),
+            ai, aj, 2.0 * ai * aj * rinv};    // a'_i + a'_j = r
+  }
+
+  // a sphere against a wall, the limit of a sphere j of infinite radius and mass:
+  // a12 = a_i, a'_ij = 2 a'_i; the wall does not spin, so its arm aj is never used (0).
+  // n: unit normal from the wall into the sphere; distance: centre to wall (< radi)
+  inline Touch wall_touch(const double *n, double distance, double radi)
+  {
+    const double delta = radi - distance;
+    const double ai = radi - 0.5 * delta;
+    return {{n[0], n[1], n[2]}, delta, radi, ai, 0.0, 2.0 * ai};
+  }
+
+  // the bodies' velocities at their centres (a wall's: at the contact point)
+  struct Motion {
     const double *vi, *vj, *wi, *wj;
   };
 
-  // Forces and torques of one contact in touch (rsq < (radi+radj)^2).
+  // Forces and torques of one contact in touch.
   // f: force on i (j gets -f); ti, tj: torques on i and j.
   // history holds delta_max and the springs; it is advanced in place.
   // what a caller needs besides forces and torques: nothing (plain steps), the
@@ -163,19 +192,16 @@ namespace Luding {
   enum Output { FORCES = 0, ENERGY = 1, REPORT = 2 };
 
   template <int MODES, int OUTPUT>
-  LUDING_ALWAYS_INLINE void contact(const Coeffs &c, const Pair &p, double *history, const Scheme &scheme, double *f,
-                      double *ti, double *tj, Report &out)
+  LUDING_ALWAYS_INLINE void contact(const Coeffs &c, const Touch &g, const Motion &p, double *history,
+                                    const Scheme &scheme, double *f, double *ti, double *tj, Report &out)
   {
-    const double r = std::sqrt(p.rsq);
-    const double rinv = 1.0 / r;
-    const double n[3] = {p.del[0] * rinv, p.del[1] * rinv, p.del[2] * rinv};
-    const double delta = p.radi + p.radj - r;
-    const double a12 = p.radi * p.radj / (p.radi + p.radj);
+    const double *n = g.n;
+    const double delta = g.delta;
     const double vrel[3] = {p.vi[0] - p.vj[0], p.vi[1] - p.vj[1], p.vi[2] - p.vj[2]};
     const double vrel_n = dot3(vrel, n);
 
     double k2;
-    const double f_hys = hysteretic_force(c, delta, a12, history[0], k2);
+    const double f_hys = hysteretic_force(c, delta, g.a12, history[0], k2);
     const double fn = f_hys - c.gamma_n * vrel_n - c.f0;
     for (int d = 0; d < 3; d++) f[d] = fn * n[d];
 
@@ -192,8 +218,7 @@ namespace Luding {
 
     const double f_normal = scheme.coulomb_net ? fn : fn + c.kc * delta + c.f0;
     const double f_coulomb = (f_normal > 0.0) ? f_normal : 0.0;
-    const double ai = p.radi - 0.5 * delta, aj = p.radj - 0.5 * delta;
-    const double aij = 2.0 * ai * aj * rinv;    // a'_i + a'_j = r
+    const double ai = g.ai, aj = g.aj, aij = g.aij;
     double t[3];
 
     if constexpr ((MODES & SLIDE) != 0) {

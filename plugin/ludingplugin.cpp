@@ -8,6 +8,7 @@
 
 #include "fix_dt_contact.h"
 #include "fix_grow.h"
+#include "fix_wall_luding.h"
 #include "pair_luding.h"
 #ifdef LUDING_OPENMP
 #include "pair_luding_omp.h"
@@ -29,6 +30,10 @@ Pair *luding_omp_creator(LAMMPS *lmp)
 Fix *grow_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixGrow(lmp, argc, argv);
+}
+Fix *wall_luding_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixWallLuding(lmp, argc, argv);
 }
 Fix *dt_contact_creator(LAMMPS *lmp, int argc, char **argv)
 {
@@ -62,6 +67,11 @@ extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void *l
   plugin.name = "grow";
   plugin.info = "Exponential growth of particle radii at fixed density";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &grow_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "wall/luding";
+  plugin.info = "Luding contact law between particles and planes, a cylinder or a region";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &wall_luding_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.name = "dt/contact";

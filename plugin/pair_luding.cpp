@@ -5,6 +5,9 @@
 
 #include "pair_luding.h"
 
+#include "luding_coeffs.h"
+#include "luding_guard.h"
+
 #include "atom.h"
 #include "citeme.h"
 #include "comm.h"
@@ -29,8 +32,6 @@ using namespace Luding;
 using MathConst::MY_2PI;
 
 namespace {
-// moment of inertia of a solid sphere is 2/5 m a^2, so a^2/I = 2.5/m
-constexpr double A2_OVER_I_TIMES_M = 2.5;
 // a time step above this fraction of the shortest contact period earns a warning
 constexpr double PERIOD_FRACTION_WARN = 1.0 / 20.0;
 // ... and so does one above this fraction of a mode's stability limit
@@ -156,40 +157,6 @@ void PairLuding::settings(int narg, char **arg)
   }
 }
 
-/* ----------------------------------------------------------------------
-   read the numbers of one block (keyword at arg[iarg]) into values;
-   returns the index after the block
-------------------------------------------------------------------------- */
-
-int PairLuding::parse_block(const std::string &names, int iarg, int narg, char **arg,
-                            double *values, int nvalues)
-{
-  const std::string block = arg[iarg];
-  int given = 0;
-  while (iarg + 1 + given < narg && utils::is_double(arg[iarg + 1 + given])) given++;
-  if (given < nvalues) {
-    const std::string next = (iarg + 1 + given < narg) ? arg[iarg + 1 + given] : "end of line";
-    error->all(FLERR, "pair_coeff luding: block '{}' needs {} numbers ({}), got {} before '{}'",
-               block, nvalues, names, given, next);
-  }
-  for (int k = 0; k < nvalues; k++) values[k] = utils::numeric(FLERR, arg[iarg + 1 + k], false, lmp);
-  return iarg + 1 + nvalues;
-}
-
-namespace {
-void check_friction(Error *error, const char *block, const Friction &c)
-{
-  if (c.k <= 0.0) error->all(FLERR, "pair_coeff luding: {} stiffness must be > 0, got {}", block, c.k);
-  if (c.gamma < 0.0) error->all(FLERR, "pair_coeff luding: {} viscosity must be >= 0, got {}", block, c.gamma);
-  if (c.mu_s < 0.0 || c.mu_d < 0.0)
-    error->all(FLERR, "pair_coeff luding: {} coefficients must be >= 0, got static {} dynamic {}",
-               block, c.mu_s, c.mu_d);
-  if (c.mu_d > c.mu_s)
-    error->all(FLERR, "pair_coeff luding: {} dynamic coefficient {} exceeds the static one {}", block,
-               c.mu_d, c.mu_s);
-}
-}    // namespace
-
 void PairLuding::coeff(int narg, char **arg)
 {
   if (narg < 3) utils::missing_cmd_args(FLERR, "pair_coeff luding", error);
@@ -201,52 +168,7 @@ void PairLuding::coeff(int narg, char **arg)
 
   Coeffs c;
   int blocks = 0;
-  bool has_normal = false;
-  int iarg = 2;
-  while (iarg < narg) {
-    const std::string key = arg[iarg];
-    double v[5];
-    if (key == "normal") {
-      iarg = parse_block("k1 k2 kc phi_f gamma_n", iarg, narg, arg, v, 5);
-      c.k1 = v[0], c.k2 = v[1], c.kc = v[2], c.phi_f = v[3], c.gamma_n = v[4];
-      has_normal = true;
-    } else if (key == "pulloff") {
-      iarg = parse_block("f0", iarg, narg, arg, v, 1);
-      c.f0 = v[0];
-      if (c.f0 < 0.0) error->all(FLERR, "pair_coeff luding: pulloff f0 must be >= 0, got {}", c.f0);
-    } else if (key == "cutoff") {
-      iarg = parse_block("distance", iarg, narg, arg, v, 1);
-      c.cutoff = v[0];
-      if (c.cutoff <= 0.0) error->all(FLERR, "pair_coeff luding: cutoff must be > 0, got {}", c.cutoff);
-    } else if (key == "tangential" || key == "rolling" || key == "twisting") {
-      const int mode = (key == "tangential") ? SLIDE : (key == "rolling") ? ROLL : TWIST;
-      iarg = parse_block("k gamma mu_s mu_d", iarg, narg, arg, v, 4);
-      Friction &f = (mode == SLIDE) ? c.slide : (mode == ROLL) ? c.roll : c.twist;
-      f = Friction{v[0], v[1], v[2], v[3]};
-      // with zero coefficients the mode can carry no force: leave it out
-      if (f.mu_s == 0.0 && f.mu_d == 0.0) {
-        f = Friction();
-        blocks &= ~mode;
-      } else {
-        check_friction(error, key.c_str(), f);
-        blocks |= mode;
-      }
-    } else {
-      error->all(FLERR, "pair_coeff luding: unknown block '{}' (expected normal, pulloff, "
-                 "tangential, rolling, twisting or cutoff)", key);
-    }
-  }
-
-  if (!has_normal) error->all(FLERR, "pair_coeff luding: the 'normal' block is required");
-  if (c.k1 <= 0.0) error->all(FLERR, "pair_coeff luding: normal k1 must be > 0, got {}", c.k1);
-  if (c.k2 <= 0.0) error->all(FLERR, "pair_coeff luding: normal k2 must be > 0, got {}", c.k2);
-  if (c.k1 > c.k2)
-    error->all(FLERR, "pair_coeff luding: normal k1 = {} exceeds k2 = {} (loading is softer than unloading)",
-               c.k1, c.k2);
-  if (c.kc < 0.0) error->all(FLERR, "pair_coeff luding: normal kc must be >= 0, got {}", c.kc);
-  if (c.phi_f <= 0.0) error->all(FLERR, "pair_coeff luding: normal phi_f must be > 0, got {}", c.phi_f);
-  if (c.gamma_n < 0.0) error->all(FLERR, "pair_coeff luding: normal gamma_n must be >= 0, got {}", c.gamma_n);
-  set_derived(c);
+  read_coeffs(lmp, "pair_coeff luding", narg, arg, 2, false, c, blocks);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
@@ -257,13 +179,6 @@ void PairLuding::coeff(int narg, char **arg)
       count++;
     }
   if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients: no type pair in {} {}", arg[0], arg[1]);
-}
-
-void PairLuding::set_derived(Coeffs &c) const
-{
-  // delta*_max = k2 / (k2 - k1) phi_f 2 a12; without plasticity it is never reached
-  c.plastic_depth = (c.k2 > c.k1) ? c.k2 / (c.k2 - c.k1) * c.phi_f
-                                  : std::numeric_limits<double>::infinity();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -439,25 +354,6 @@ double PairLuding::contact_time()
 }
 
 namespace {
-// Largest stable time step of one mode.  With spring_update after, the friction
-// springs take their force from the spring before this step's increment (step 3
-// of the model), a lag that acts as a negative viscosity -k dt: their damping
-// ratio is zeta - omega0 dt / 2, and with none left the spring gains energy at
-// any dt.  With spring_update before they behave as the normal spring.
-double stable_step(double omega0, double zeta, bool lagged)
-{
-  auto stable = [&](double dt) {
-    const double z = lagged ? zeta - 0.5 * omega0 * dt : zeta;
-    return z >= 0.0 && omega0 * dt < 2.0 * (std::sqrt(1.0 + z * z) - z);
-  };
-  double lo = 0.0, hi = 2.0 / omega0;    // stable below lo, unstable at hi
-  for (int iter = 0; iter < 60; iter++) {
-    const double mid = 0.5 * (lo + hi);
-    (stable(mid) ? lo : hi) = mid;
-  }
-  return lo;
-}
-
 // pair_coeff block that holds a mode's viscosity
 const char *block_name(int mode)
 {
@@ -632,12 +528,13 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
 
   double **x = atom->x;
   const double del[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
-  const Luding::Pair p{del, rsq, radius[i], radius[j], atom->v[i], atom->v[j], atom->omega[i], atom->omega[j]};
+  const Touch touch = sphere_touch(del, rsq, radius[i], radius[j]);
+  const Motion motion{atom->v[i], atom->v[j], atom->omega[i], atom->omega[j]};
   double fc[3], ti[3], tj[3];
   Report r;
   const Coeffs &c = coeff_of(itype, jtype);
   const Scheme scheme{update->dt, spring_first, coulomb_net};
-  with_modes(modes, [&](auto m) { contact<decltype(m)::value, REPORT>(c, p, history, scheme, fc, ti, tj, r); });
+  with_modes(modes, [&](auto m) { contact<decltype(m)::value, REPORT>(c, touch, motion, history, scheme, fc, ti, tj, r); });
   fforce = r.fn / std::sqrt(rsq);
   const double values[] = {r.delta, r.delta_max, r.fn, r.ft, r.fr, r.fo,
                            double((r.sliding & SLIDE) != 0), double((r.sliding & ROLL) != 0),

@@ -46,6 +46,14 @@ class PairLuding : public Pair {
   // smallest masses present), for time steps that follow the particle sizes
   double contact_time();
 
+  // what fix wall/luding takes from the pair style (after init_style())
+  const Luding::Coeffs &type_coeffs(int itype) const { return coeff_of(itype, itype); }
+  bool has_type_coeffs(int itype) const { return allocated && setflag[itype][itype]; }
+  int active_modes() const { return modes; }
+  bool springs_first() const { return spring_first; }
+  bool net_coulomb() const { return coulomb_net; }
+  bool guard_is_error() const { return guard_stops; }
+
  protected:
   int modes;    // Luding::Mode bits shared by all type pairs, -1 until known
   bool guard_stops;    // an unstable time step is an error (else a warning)
@@ -71,9 +79,6 @@ class PairLuding : public Pair {
   }
 
   void allocate();
-  int parse_block(const std::string &names, int iarg, int narg, char **arg, double *values,
-                  int nvalues);
-  void set_derived(Luding::Coeffs &) const;
   void mix(int, int);
   void set_max_radii();
 
@@ -151,11 +156,12 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
         for (int k = 0; k < nh; k++) scratch[k] = history[k];
         history = scratch;
       }
-      const Luding::Pair p{del, rsq, radi, radius[j], v[i], v[j], omega[i], omega[j]};
+      const Luding::Touch touch_ij = Luding::sphere_touch(del, rsq, radi, radius[j]);
+      const Luding::Motion motion{v[i], v[j], omega[i], omega[j]};
       double fc[3], ti[3], tj[3];
       Luding::Report report;
       Luding::contact<MODES, EVFLAG ? Luding::ENERGY : Luding::FORCES>(
-          coeffs[itype * ntp1 + type[j]], p, history, scheme, fc, ti, tj, report);
+          coeffs[itype * ntp1 + type[j]], touch_ij, motion, history, scheme, fc, ti, tj, report);
 
       for (int d = 0; d < 3; d++) {
         f[i][d] += fc[d];

@@ -176,3 +176,42 @@ def restitution_and_duration(k: float, gamma: float, m12: float) -> tuple[float,
     omega = np.sqrt(k / m12 - eta**2)
     t_c = np.pi / omega
     return float(np.exp(-eta * t_c)), float(t_c)
+
+
+def wall_contact(m: Model, c: Contact, d, vi, v_wall, wi, ai, dt) -> Result:
+    """Force and torque on sphere i of its contact with a wall: a sphere j of infinite
+    radius and mass that does not spin (docs/fix_wall_luding.md).  d is the vector from
+    the wall's nearest point to the centre of i.  The limits a_j -> infinity of the
+    sphere-sphere law: a12 = a_i, a'_ij = 2 a'_i, and no sliding arm of the wall."""
+    d = np.asarray(d, dtype=float)
+    r = np.linalg.norm(d)
+    n = d / r
+    delta = ai - r
+    f_hys, k2 = normal_force(m, delta, ai, c)
+    energy = f_hys**2 / (2 * k2)
+    dv = np.asarray(vi) - np.asarray(v_wall)
+    f_n = f_hys - m.gamma_n * np.dot(dv, n) - m.f0
+    force = f_n * n
+    torque = np.zeros(3)
+    f_coulomb = max(0.0, f_n if m.coulomb_net else f_n + m.kc * delta + m.f0)
+    api = ai - delta / 2
+    apij = 2 * api
+    wi = np.asarray(wi)
+    sliding = {}
+    if m.slide is not None:
+        v_t = dv - np.dot(dv, n) * n + api * np.cross(n, wi)
+        c.xi_t = _in_plane(c.xi_t, n)
+        f_t, c.xi_t, sliding["slide"] = _stick_slip(m.slide, f_coulomb, v_t, c.xi_t, dt, m.spring_first)
+        force = force + f_t
+        torque -= api * np.cross(n, f_t)
+    if m.roll is not None:
+        c.xi_r = _in_plane(c.xi_r, n)
+        f_r, c.xi_r, sliding["roll"] = _stick_slip(m.roll, f_coulomb, -apij * np.cross(n, wi), c.xi_r, dt,
+                                                   m.spring_first)
+        torque += apij * np.cross(n, f_r)
+    if m.twist is not None:
+        c.xi_o = np.copysign(np.linalg.norm(c.xi_o), np.dot(c.xi_o, n)) * n
+        f_o, c.xi_o, sliding["twist"] = _stick_slip(m.twist, f_coulomb, apij * np.dot(n, wi) * n, c.xi_o, dt,
+                                                    m.spring_first)
+        torque += apij * f_o
+    return Result(force, torque, np.zeros(3), f_hys, f_n, sliding, energy)

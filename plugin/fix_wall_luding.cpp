@@ -1,0 +1,655 @@
+/* ----------------------------------------------------------------------
+   fix wall/luding: Luding's contact law between particles and a wall.
+   The wall is a sphere of infinite radius and mass (a12 = a_i, m12 = m_i,
+   a'_ij = 2 a'_i), evaluated by the kernel of pair_style luding
+   (luding_contact.h).  See docs/fix_wall_luding.md.
+------------------------------------------------------------------------- */
+
+#include "fix_wall_luding.h"
+
+#include "luding_coeffs.h"
+#include "luding_guard.h"
+#include "pair_luding.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "input.h"
+#include "math_const.h"
+#include "memory.h"
+#include "region.h"
+#include "update.h"
+#include "variable.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using namespace Luding;
+
+namespace {
+const char *axis_name(int axis)
+{
+  return (axis == 0) ? "x" : (axis == 1) ? "y" : "z";
+}
+
+int parse_axis(Error *error, const char *keyword, const std::string &word)
+{
+  if (word == "x") return 0;
+  if (word == "y") return 1;
+  if (word == "z") return 2;
+  error->all(FLERR, "fix wall/luding: {} direction must be x, y or z, got '{}'", keyword, word);
+  return -1;
+}
+
+const char *mode_name(int mode)
+{
+  return (mode == SLIDE) ? "tangential" : (mode == ROLL) ? "rolling" : (mode == TWIST) ? "twisting" : "normal";
+}
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), wiggle(false), shear(false),
+    motion_axis(0), amplitude(0.0), period(0.0), vshear(0.0), time_origin(0), from_pair(false),
+    given_modes(0), modes(-1), history_modes(-1), spring_first_arg(-1), coulomb_net_arg(-1),
+    guard_arg(-1), scheme{0.0, false, false}, guard_stops(true), nslot(0), slots(nullptr),
+    wall_summed(false), overlap_count(0), overlap_worst(0.0)
+{
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Fix wall/luding requires atom style sphere (radius, rmass, omega, torque)");
+  if (narg < 5) utils::missing_cmd_args(FLERR, "fix wall/luding", error);
+
+  int iarg = 3;
+  const std::string first = arg[iarg];
+  if (first == "pair") {
+    from_pair = true;
+    iarg++;
+  } else if (is_block(first)) {
+    iarg = read_coeffs(lmp, "fix wall/luding", narg, arg, iarg, true, given_coeffs, given_modes);
+    if (given_coeffs.cutoff != 0.0)
+      error->all(FLERR, "fix wall/luding: the cutoff block has no meaning for a wall");
+  } else {
+    error->all(FLERR, "fix wall/luding: expected the coefficient blocks (normal ...) or 'pair', got '{}'",
+               first);
+  }
+
+  if (iarg >= narg) error->all(FLERR, "fix wall/luding: a wall style is required (xplane, yplane, "
+                               "zplane, zcylinder or region)");
+  const std::string style = arg[iarg];
+  auto parse_bound = [&](const char *word, Bound &b) {
+    const std::string text = word;
+    if (text == "NULL") return;
+    b.given = true;
+    if (utils::strmatch(text, "^v_")) b.variable = text.substr(2);
+    else b.value = utils::numeric(FLERR, text, false, lmp);
+  };
+  if (style == "xplane" || style == "yplane" || style == "zplane") {
+    if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding " + style, error);
+    wallstyle = (style == "xplane") ? XPLANE : (style == "yplane") ? YPLANE : ZPLANE;
+    axis = static_cast<int>(wallstyle);
+    parse_bound(arg[iarg + 1], lo);
+    parse_bound(arg[iarg + 2], hi);
+    if (!lo.given && !hi.given)
+      error->all(FLERR, "fix wall/luding {}: lo and hi are both NULL: no wall", style);
+    if (lo.given && hi.given && lo.variable.empty() && hi.variable.empty() && lo.value >= hi.value)
+      error->all(FLERR, "fix wall/luding {}: lo {} must be below hi {}", style, lo.value, hi.value);
+    nslot = 2;
+    iarg += 3;
+  } else if (style == "zcylinder") {
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding zcylinder", error);
+    wallstyle = ZCYLINDER;
+    axis = 2;
+    cylinder_radius = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (cylinder_radius <= 0.0)
+      error->all(FLERR, "fix wall/luding zcylinder: radius must be > 0, got {}", cylinder_radius);
+    nslot = 1;
+    iarg += 2;
+  } else if (style == "region") {
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding region", error);
+    wallstyle = REGION;
+    region_id = arg[iarg + 1];
+    region = domain->get_region_by_id(region_id);
+    if (!region) error->all(FLERR, "fix wall/luding: region {} does not exist", region_id);
+    nslot = region->tmax;
+    iarg += 2;
+  } else {
+    error->all(FLERR, "fix wall/luding: unknown wall style '{}' (expected xplane, yplane, zplane, "
+               "zcylinder or region)", style);
+  }
+
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (key == "wiggle") {
+      if (iarg + 4 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding wiggle", error);
+      motion_axis = parse_axis(error, "wiggle", arg[iarg + 1]);
+      amplitude = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      period = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+      if (period <= 0.0) error->all(FLERR, "fix wall/luding: wiggle period must be > 0, got {}", period);
+      wiggle = true;
+      iarg += 4;
+    } else if (key == "shear") {
+      if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding shear", error);
+      motion_axis = parse_axis(error, "shear", arg[iarg + 1]);
+      vshear = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      shear = true;
+      iarg += 3;
+    } else {
+      iarg = parse_scheme_keyword(iarg, narg, arg);
+    }
+  }
+
+  if (wallstyle != ZCYLINDER && wallstyle != REGION && domain->periodicity[axis])
+    error->all(FLERR, "fix wall/luding: {} wall in the periodic dimension {}", style, axis_name(axis));
+  if (wallstyle == ZCYLINDER && (domain->xperiodic || domain->yperiodic))
+    error->all(FLERR, "fix wall/luding: zcylinder needs x and y non-periodic");
+  if (wiggle && shear) error->all(FLERR, "fix wall/luding: wiggle and shear cannot be combined");
+  if ((wiggle || shear) && wallstyle == REGION)
+    error->all(FLERR, "fix wall/luding: wiggle and shear are for planes and zcylinder; move a region "
+               "with 'region ... move' or 'rotate' instead");
+  if (wiggle && motion_axis != axis)
+    error->all(FLERR, "fix wall/luding: wiggle must be along the wall's {} axis, got {}",
+               axis_name(axis), axis_name(motion_axis));
+  if (shear && wallstyle != ZCYLINDER && motion_axis == axis)
+    error->all(FLERR, "fix wall/luding: shear must be in the plane of the wall, not along its "
+               "normal {}", axis_name(axis));
+  if (wallstyle != REGION && (wiggle || shear) && (!lo.variable.empty() || !hi.variable.empty()))
+    error->all(FLERR, "fix wall/luding: a wall placed by a variable cannot also wiggle or shear");
+
+  vector_flag = 1;
+  size_vector = 4;
+  global_freq = 1;
+  extvector = 1;
+  create_attribute = 1;
+  restart_peratom = 1;
+  restart_global = 1;
+  time_origin = update->ntimestep;
+
+  FixWallLuding::grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nlocal; i++) FixWallLuding::set_arrays(i);
+  for (double &w : wall_local) w = 0.0;
+  for (double &w : wall_total) w = 0.0;
+}
+
+FixWallLuding::~FixWallLuding()
+{
+  if (copymode) return;
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(slots);
+}
+
+int FixWallLuding::parse_scheme_keyword(int iarg, int narg, char **arg)
+{
+  const std::string key = arg[iarg];
+  if (key != "coulomb" && key != "spring_update" && key != "guard")
+    error->all(FLERR, "fix wall/luding: unknown keyword '{}' (expected wiggle, shear, coulomb, "
+               "spring_update or guard)", key);
+  if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding " + key, error);
+  const std::string value = arg[iarg + 1];
+  auto first_of = [&](const char *a, const char *b) {
+    if (value != a && value != b)
+      error->all(FLERR, "fix wall/luding: {} {} (expected {} or {})", key, value, a, b);
+    return (value == a) ? 1 : 0;
+  };
+  if (key == "coulomb") coulomb_net_arg = 1 - first_of("repulsive", "net");
+  else if (key == "spring_update") spring_first_arg = 1 - first_of("after", "before");
+  else guard_arg = first_of("error", "warn");
+  return iarg + 2;
+}
+
+int FixWallLuding::setmask()
+{
+  return POST_FORCE;
+}
+
+/* ----------------------------------------------------------------------
+   the coefficients per type and the scheme: given here, or pair_style luding's
+------------------------------------------------------------------------- */
+
+void FixWallLuding::init()
+{
+  auto *pair = dynamic_cast<PairLuding *>(force->pair_match("^luding", 0));
+  if (from_pair && !pair)
+    error->all(FLERR, "fix wall/luding pair: needs pair_style luding (or luding/omp) for the coefficients");
+
+  const int ntypes = atom->ntypes;
+  coeffs.assign(ntypes + 1, given_coeffs);
+  modes = given_modes;
+  if (from_pair) {
+    modes = pair->active_modes();
+    for (int t = 1; t <= ntypes; t++) {
+      if (pair->has_type_coeffs(t)) coeffs[t] = pair->type_coeffs(t);
+    }
+    // every type of the group that is present needs its own coefficients
+    std::vector<int> local(ntypes + 1, 0), present(ntypes + 1, 0);
+    for (int i = 0; i < atom->nlocal; i++)
+      if (atom->mask[i] & groupbit) local[atom->type[i]] = 1;
+    MPI_Allreduce(local.data(), present.data(), ntypes + 1, MPI_INT, MPI_MAX, world);
+    for (int t = 1; t <= ntypes; t++)
+      if (present[t] && !pair->has_type_coeffs(t))
+        error->all(FLERR, "fix wall/luding pair: pair_style luding has no coefficients for type {} {}", t, t);
+  }
+
+  // the scheme follows the pair style unless this fix says otherwise
+  const bool pair_first = pair ? pair->springs_first() : false;
+  const bool pair_net = pair ? pair->net_coulomb() : false;
+  scheme.spring_first = (spring_first_arg >= 0) ? (spring_first_arg == 1) : pair_first;
+  scheme.coulomb_net = (coulomb_net_arg >= 0) ? (coulomb_net_arg == 1) : pair_net;
+  guard_stops = (guard_arg >= 0) ? (guard_arg == 1) : (pair ? pair->guard_is_error() : true);
+  if (pair && comm->me == 0 && (scheme.spring_first != pair_first || scheme.coulomb_net != pair_net))
+    error->warning(FLERR, "fix wall/luding: the wall contacts use spring_update {} and coulomb {}, "
+                   "pair_style luding uses {} and {}", scheme.spring_first ? "before" : "after",
+                   scheme.coulomb_net ? "net" : "repulsive", pair_first ? "before" : "after",
+                   pair_net ? "net" : "repulsive");
+  scheme.dt = update->dt;
+
+  if (history_modes >= 0 && history_modes != modes) {
+    // another history layout: the stored springs mean nothing in it
+    if (comm->me == 0)
+      error->warning(FLERR, "fix wall/luding: the blocks changed between runs: all wall contacts "
+                     "start again without history");
+    for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
+  }
+  history_modes = modes;
+
+  for (Bound *b : {&lo, &hi}) {
+    if (b->variable.empty()) continue;
+    b->ivar = input->variable->find(b->variable.c_str());
+    if (b->ivar < 0) error->all(FLERR, "fix wall/luding: variable {} does not exist", b->variable);
+    if (!input->variable->equalstyle(b->ivar))
+      error->all(FLERR, "fix wall/luding: variable {} is not equal-style", b->variable);
+  }
+  if (wallstyle == REGION) {
+    region = domain->get_region_by_id(region_id);
+    if (!region) error->all(FLERR, "fix wall/luding: region {} does not exist", region_id);
+    if (region->tmax != nslot)
+      error->all(FLERR, "fix wall/luding: region {} changed its number of surfaces", region_id);
+    if (region->dynamic_check()) region->reset_vel();
+  }
+}
+
+void FixWallLuding::setup(int vflag)
+{
+  overlap_count = 0;
+  overlap_worst = 0.0;
+  last_guard_message.clear();
+  check_timestep();
+  post_force(vflag);
+}
+
+void FixWallLuding::reset_dt()
+{
+  scheme.dt = update->dt;
+  check_timestep();
+}
+
+/* ----------------------------------------------------------------------
+   Time-step guard for the wall contact: the modes of pair_style luding with
+   the wall's infinite mass, m12 = m_i (sliding 1/m + a^2/I, rolling and
+   torsion (a'_ij/a)^2 a^2/I = 4 a^2/I, a'_ij = 2a'), for the lightest
+   particle of each type in the group.
+------------------------------------------------------------------------- */
+
+void FixWallLuding::check_timestep()
+{
+  const int n = atom->ntypes + 1;
+  constexpr double NONE = std::numeric_limits<double>::max();
+  std::vector<double> local(n, NONE), mmin(n);
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) local[atom->type[i]] = MIN(local[atom->type[i]], atom->rmass[i]);
+  MPI_Allreduce(local.data(), mmin.data(), n, MPI_DOUBLE, MPI_MIN, world);
+
+  const double dt = update->dt;
+  double worst_ratio = 0.0;
+  std::string worst;
+  for (int t = 1; t < n; t++) {
+    if (mmin[t] == NONE) continue;
+    const Coeffs &c = coeffs[t];
+    const double inv_m = 1.0 / mmin[t];
+    const struct { int mode; double k, gamma, inv_mass; } springs[] = {
+        {0, MAX(c.k2, c.kc), c.gamma_n, inv_m},
+        {SLIDE, c.slide.k, c.slide.gamma, (1.0 + A2_OVER_I_TIMES_M) * inv_m},
+        {ROLL, c.roll.k, c.roll.gamma, 4.0 * A2_OVER_I_TIMES_M * inv_m},
+        {TWIST, c.twist.k, c.twist.gamma, 4.0 * A2_OVER_I_TIMES_M * inv_m}};
+    for (const auto &s : springs) {
+      if (s.mode && !(modes & s.mode)) continue;
+      const double omega0 = std::sqrt(s.k * s.inv_mass);
+      const double zeta = 0.5 * s.gamma * s.inv_mass / omega0;
+      const bool lagged = s.mode != 0 && !scheme.spring_first;
+      const double dt_stable = stable_step(omega0, zeta, lagged);
+      const double ratio = (dt_stable > 0.0) ? dt / dt_stable : std::numeric_limits<double>::infinity();
+      if (ratio > worst_ratio) {
+        worst_ratio = ratio;
+        worst = fmt::format("{} mode of type {} against the wall (period {:.4g}, damping ratio {:.3g}, "
+                            "stable below dt = {:.4g}{})", mode_name(s.mode), t,
+                            MathConst::MY_2PI / omega0, zeta, dt_stable,
+                            lagged ? "; 'spring_update before' removes the spring lag" : "");
+      }
+    }
+  }
+  if (worst.empty()) return;
+  const bool integrates = (update->whichflag == 1) && (update->nsteps > 0);
+  if (worst_ratio >= 1.0 && integrates && guard_stops)
+    error->all(FLERR, "Fix wall/luding: timestep {} makes the wall contacts unstable: {}; use a "
+               "smaller timestep, or 'guard warn' to run anyway", dt, worst);
+  std::string message;
+  if (worst_ratio >= 1.0)
+    message = fmt::format("Fix wall/luding: timestep {} would make the wall contacts unstable: {}", dt, worst);
+  else if (worst_ratio > 0.9)
+    message = fmt::format("Fix wall/luding: timestep {} is close to the stability limit: {}", dt, worst);
+  if (!message.empty() && message != last_guard_message && comm->me == 0) error->warning(FLERR, message);
+  last_guard_message = message;
+}
+
+/* ----------------------------------------------------------------------
+   wall positions and velocities this step
+------------------------------------------------------------------------- */
+
+void FixWallLuding::place_bound(Bound &b, double offset, bool advance, double &position, double *velocity)
+{
+  for (int d = 0; d < 3; d++) velocity[d] = 0.0;
+  if (!b.given) return;
+  if (b.variable.empty()) {
+    position = b.value + offset;
+    return;
+  }
+  position = input->variable->compute_equal(b.ivar);
+  // a backward difference: exact for a wall at constant speed; the set-up force
+  // (which advances nothing) reuses the last step's velocity
+  if (advance) {
+    b.velocity = b.known ? (position - b.previous) / update->dt : 0.0;
+    b.previous = position;
+    b.known = true;
+  }
+  velocity[axis] = b.velocity;
+}
+
+FixWallLuding::Placed FixWallLuding::place_walls(bool advance)
+{
+  Placed w{0.0, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+  double offset = 0.0, v[3] = {0.0, 0.0, 0.0};
+  if (wiggle) {
+    // the wall moves by A (1 - cos(omega t)) and starts at rest, as fix wall/gran's
+    const double omega = MathConst::MY_2PI / period;
+    const double phase = omega * static_cast<double>(update->ntimestep - time_origin) * update->dt;
+    offset = amplitude * (1.0 - std::cos(phase));
+    v[motion_axis] = amplitude * omega * std::sin(phase);
+  } else if (shear) {
+    v[motion_axis] = vshear;
+  }
+  place_bound(lo, offset, advance, w.lo, w.v_lo);
+  place_bound(hi, offset, advance, w.hi, w.v_hi);
+  for (int d = 0; d < 3; d++) {
+    w.v_lo[d] += v[d];
+    w.v_hi[d] += v[d];
+  }
+  return w;
+}
+
+/* ----------------------------------------------------------------------
+   the walls particle i touches: at most nslot
+------------------------------------------------------------------------- */
+
+int FixWallLuding::find_contacts(int i, const Placed &w, WallContact *found)
+{
+  const double *x = atom->x[i];
+  const double radius = atom->radius[i];
+  int nfound = 0;
+  auto add = [&](int id, const double *n, double distance, const double *v) {
+    WallContact &c = found[nfound++];
+    c.id = id;
+    c.distance = distance;
+    for (int d = 0; d < 3; d++) {
+      c.n[d] = n[d];
+      c.v[d] = v[d];
+    }
+  };
+
+  if (wallstyle == XPLANE || wallstyle == YPLANE || wallstyle == ZPLANE) {
+    double n[3] = {0.0, 0.0, 0.0};
+    // a centre beyond the wall still feels it (a deep overlap, reported)
+    if (lo.given && x[axis] - w.lo < radius) {
+      n[axis] = 1.0;
+      add(0, n, x[axis] - w.lo, w.v_lo);
+    }
+    if (hi.given && w.hi - x[axis] < radius) {
+      n[axis] = -1.0;
+      add(1, n, w.hi - x[axis], w.v_hi);
+    }
+  } else if (wallstyle == ZCYLINDER) {
+    const double rho = std::sqrt(x[0] * x[0] + x[1] * x[1]);
+    if (rho > 0.0 && cylinder_radius - rho < radius) {
+      const double n[3] = {-x[0] / rho, -x[1] / rho, 0.0};
+      double v[3] = {w.v_lo[0], w.v_lo[1], w.v_lo[2]};
+      if (shear && motion_axis != 2) {
+        // shear x or y turns the cylinder about z with surface speed vshear
+        v[0] = -vshear * x[1] / rho;
+        v[1] = vshear * x[0] / rho;
+        v[2] = 0.0;
+      }
+      add(0, n, cylinder_radius - rho, v);
+    }
+  } else {
+    if (!region->match(x[0], x[1], x[2])) return 0;
+    const int nc = region->surface(x[0], x[1], x[2], radius);
+    if (nc > nslot) error->one(FLERR, "fix wall/luding: a particle touches {} surfaces of region {} "
+                               "(at most {} expected)", nc, region_id, nslot);
+    const bool moving = region->dynamic_check();
+    for (int ic = 0; ic < nc; ic++) {
+      const Region::Contact &rc = region->contact[ic];
+      if (rc.r <= 0.0) continue;
+      const double n[3] = {rc.delx / rc.r, rc.dely / rc.r, rc.delz / rc.r};
+      double v[3] = {0.0, 0.0, 0.0};
+      if (moving) region->velocity_contact(v, atom->x[i], ic);
+      add(rc.iwall, n, rc.r, v);
+    }
+  }
+  return nfound;
+}
+
+/* ----------------------------------------------------------------------
+   the history of particle i's contact with wall id: its slot, or a free one
+------------------------------------------------------------------------- */
+
+double *FixWallLuding::slot_of(int i, int id)
+{
+  double *free_slot = nullptr;
+  for (int k = 0; k < nslot; k++) {
+    double *slot = &slots[i][k * SLOT];
+    if (static_cast<int>(slot[0]) == id + 1) return slot;
+    if (slot[0] == 0.0 && !free_slot) free_slot = slot;
+  }
+  if (!free_slot) error->one(FLERR, "fix wall/luding: no free contact slot for atom {}", atom->tag[i]);
+  free_slot[0] = id + 1;
+  return free_slot;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallLuding::post_force(int /*vflag*/)
+{
+  // the set-up force evaluation must not advance the history
+  const bool advance = !update->setupflag;
+  scheme.dt = update->dt;
+  if (region) {
+    region->prematch();
+    if (region->dynamic_check()) region->set_velocity();
+  }
+  with_modes(modes, [&](auto m) { eval<decltype(m)::value>(advance); });
+}
+
+template <int MODES> void FixWallLuding::eval(bool advance)
+{
+  double **f = atom->f, **torque = atom->torque, **v = atom->v, **omega = atom->omega;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask, *type = atom->type;
+  const double still[3] = {0.0, 0.0, 0.0};    // the wall does not spin
+  const Placed walls = place_walls(advance);
+
+  for (double &w : wall_local) w = 0.0;
+  wall_summed = false;
+  bigint overlaps = 0;
+  std::vector<WallContact> found(nslot);
+
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const int nfound = find_contacts(i, walls, found.data());
+
+    // a contact that ends keeps no memory
+    for (int k = 0; k < nslot; k++) {
+      double *slot = &slots[i][k * SLOT];
+      if (slot[0] == 0.0) continue;
+      bool touching = false;
+      for (int c = 0; c < nfound; c++) touching |= (static_cast<int>(slot[0]) == found[c].id + 1);
+      if (!touching && advance)
+        for (int s = 0; s < SLOT; s++) slot[s] = 0.0;
+    }
+
+    for (int c = 0; c < nfound; c++) {
+      const WallContact &wc = found[c];
+      double scratch[SLOT];
+      double *slot = slot_of(i, wc.id);
+      if (!advance) {
+        for (int s = 0; s < SLOT; s++) scratch[s] = slot[s];
+        slot = scratch;
+      }
+      const Touch touch = wall_touch(wc.n, wc.distance, radius[i]);
+      const Motion motion{v[i], wc.v, omega[i], still};
+      double fc[3], ti[3], tj[3];
+      Report report;
+      Luding::contact<MODES, FORCES>(coeffs[type[i]], touch, motion, slot + 1, scheme, fc, ti, tj, report);
+      for (int d = 0; d < 3; d++) {
+        f[i][d] += fc[d];
+        torque[i][d] += ti[d];
+        wall_local[d] -= fc[d];
+      }
+      wall_local[3] += 1.0;
+      if (touch.delta > radius[i]) {
+        overlaps++;
+        overlap_worst = MAX(overlap_worst, touch.delta / radius[i]);
+      }
+    }
+  }
+  overlap_count += overlaps;
+}
+
+void FixWallLuding::post_run()
+{
+  bigint count = 0;
+  double worst = 0.0;
+  MPI_Allreduce(&overlap_count, &count, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  MPI_Allreduce(&overlap_worst, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (count > 0 && comm->me == 0)
+    error->warning(FLERR, "Fix wall/luding: {} wall contact evaluations had an overlap larger than "
+                   "the particle radius (worst {:.3g} radii): the contact law is not meant for "
+                   "such overlaps; move the wall slower or lower the time step", count, worst);
+  overlap_count = 0;
+  overlap_worst = 0.0;
+}
+
+double FixWallLuding::compute_vector(int n)
+{
+  if (!wall_summed) {
+    MPI_Allreduce(wall_local, wall_total, 4, MPI_DOUBLE, MPI_SUM, world);
+    wall_summed = true;
+  }
+  return wall_total[n];
+}
+
+/* ----------------------------------------------------------------------
+   per-atom contact slots
+------------------------------------------------------------------------- */
+
+double FixWallLuding::memory_usage()
+{
+  return static_cast<double>(atom->nmax) * nslot * SLOT * sizeof(double);
+}
+
+void FixWallLuding::grow_arrays(int nmax)
+{
+  memory->grow(slots, nmax, nslot * SLOT, "wall/luding:slots");
+}
+
+void FixWallLuding::copy_arrays(int i, int j, int /*delflag*/)
+{
+  for (int s = 0; s < nslot * SLOT; s++) slots[j][s] = slots[i][s];
+}
+
+void FixWallLuding::set_arrays(int i)
+{
+  for (int s = 0; s < nslot * SLOT; s++) slots[i][s] = 0.0;
+}
+
+int FixWallLuding::pack_exchange(int i, double *buf)
+{
+  for (int s = 0; s < nslot * SLOT; s++) buf[s] = slots[i][s];
+  return nslot * SLOT;
+}
+
+int FixWallLuding::unpack_exchange(int nlocal, double *buf)
+{
+  for (int s = 0; s < nslot * SLOT; s++) slots[nlocal][s] = buf[s];
+  return nslot * SLOT;
+}
+
+int FixWallLuding::pack_restart(int i, double *buf)
+{
+  buf[0] = nslot * SLOT + 1;
+  for (int s = 0; s < nslot * SLOT; s++) buf[s + 1] = slots[i][s];
+  return nslot * SLOT + 1;
+}
+
+void FixWallLuding::unpack_restart(int nlocal, int nth)
+{
+  // skip to the nth fix's values in this atom's restart data
+  double **extra = atom->extra;
+  int m = 0;
+  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
+  m++;
+  for (int s = 0; s < nslot * SLOT; s++) slots[nlocal][s] = extra[nlocal][m++];
+}
+
+int FixWallLuding::size_restart(int /*nlocal*/)
+{
+  return nslot * SLOT + 1;
+}
+
+int FixWallLuding::maxsize_restart()
+{
+  return nslot * SLOT + 1;
+}
+
+/* ----------------------------------------------------------------------
+   global restart: the history layout and the state of variable walls
+------------------------------------------------------------------------- */
+
+void FixWallLuding::write_restart(FILE *fp)
+{
+  const double values[] = {static_cast<double>(history_modes), lo.previous, lo.velocity,
+                           lo.known ? 1.0 : 0.0, hi.previous, hi.velocity, hi.known ? 1.0 : 0.0};
+  const int size = sizeof(values);
+  if (comm->me == 0) {
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(values, sizeof(values), 1, fp);
+  }
+}
+
+void FixWallLuding::restart(char *buf)
+{
+  const auto *values = reinterpret_cast<const double *>(buf);
+  history_modes = static_cast<int>(values[0]);
+  lo.previous = values[1];
+  lo.velocity = values[2];
+  lo.known = values[3] != 0.0;
+  hi.previous = values[4];
+  hi.velocity = values[5];
+  hi.known = values[6] != 0.0;
+}

@@ -1,0 +1,114 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   fix wall/luding: Luding's contact law between particles and a wall (plane,
+   z cylinder or any region), the wall a sphere of infinite radius and mass.
+   See docs/fix_wall_luding.md.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_WALL_LUDING_H
+#define LMP_FIX_WALL_LUDING_H
+
+#include "fix.h"
+#include "luding_contact.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixWallLuding : public Fix {
+ public:
+  FixWallLuding(class LAMMPS *, int, char **);
+  ~FixWallLuding() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  void post_run() override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  double compute_vector(int) override;
+  void reset_dt() override;
+
+  double memory_usage() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+
+ private:
+  enum Style { XPLANE, YPLANE, ZPLANE, ZCYLINDER, REGION };
+  Style wallstyle;
+  int axis;    // normal of a plane, axis of the cylinder
+
+  // one bound of a plane: none, a number, or an equal-style variable
+  struct Bound {
+    bool given = false;
+    double value = 0.0;
+    std::string variable;    // empty: a number
+    int ivar = -1;
+    double previous = 0.0;    // position at the last step, and the velocity of a variable
+    double velocity = 0.0;    // wall from it (a backward difference over the step)
+    bool known = false;       // previous holds a position
+  };
+  Bound lo, hi;
+  double cylinder_radius;
+  class Region *region;
+  std::string region_id;
+
+  bool wiggle, shear;
+  int motion_axis;
+  double amplitude, period, vshear;
+  bigint time_origin;
+
+  // coefficients: one set for all types, or each type's own of pair_style luding
+  bool from_pair;
+  Luding::Coeffs given_coeffs;
+  int given_modes;
+  std::vector<Luding::Coeffs> coeffs;    // per type, filled at init
+  int modes;                             // Mode bits in use (history layout)
+  int history_modes;                     // layout the stored history was written with
+
+  // the scheme: from pair_style luding unless a keyword says otherwise
+  int spring_first_arg, coulomb_net_arg, guard_arg;    // -1: not given
+  Luding::Scheme scheme;
+  bool guard_stops;
+
+  // per atom: nslot contact slots of SLOT doubles: wall id + 1 (0: free), then the history
+  static constexpr int SLOT = 1 + Luding::history_size(Luding::SLIDE | Luding::ROLL | Luding::TWIST);
+  int nslot;
+  double **slots;
+
+  // the wall's force and contact count this step (summed over ranks when asked)
+  double wall_local[4], wall_total[4];
+  bool wall_summed;
+  bigint overlap_count;
+  double overlap_worst;
+  std::string last_guard_message;
+
+  struct WallContact {
+    int id;               // which wall (plane lo 0, hi 1; cylinder 0; region surface id)
+    double n[3];          // unit normal from the wall into the particle
+    double distance;      // centre to wall
+    double v[3];          // wall velocity at the contact point
+  };
+  // the planes (or the cylinder) this step: position and velocity of each bound
+  struct Placed {
+    double lo, hi, v_lo[3], v_hi[3];
+  };
+  Placed place_walls(bool advance);
+  void place_bound(Bound &b, double offset, bool advance, double &position, double *velocity);
+  int find_contacts(int i, const Placed &w, WallContact *found);
+  double *slot_of(int i, int id);
+  template <int MODES> void eval(bool advance);
+  void check_timestep();
+  int parse_scheme_keyword(int iarg, int narg, char **arg);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,319 @@
+"""fix wall/luding against the independent implementation, against pair_style luding
+with a huge frozen sphere, closed-form stick/slip limits, regions, MPI and restart."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+
+import numpy as np
+import pytest
+
+from lammps_helpers import new_lammps, run_lmp
+from luding_reference import Contact, Mode, Model, wall_contact
+
+RHO = 2000.0
+TABLE2 = Model(20, 100, 100, 0.05, 2e-4, Mode(20, 5e-5, 1, 1), Mode(20, 5e-5, 0.1, 0.1),
+               Mode(20, 5e-5, 0.1, 0.1))
+A, DT, STEPS = 5e-4, 2e-6, 150
+
+
+def blocks(model: Model) -> str:
+    """The coefficient blocks of a model, as fix wall/luding (and pair_coeff) read them."""
+    return model.pair_coeff().removeprefix("pair_coeff * * ")
+
+
+def scheme_words(model: Model) -> str:
+    return ((" spring_update before" if model.spring_first else "")
+            + (" coulomb net" if model.coulomb_net else ""))
+
+
+def sphere_over_wall(wall: str, z0: float, extra: str = "", big: float = 0.0, boundary: str = "p p f"):
+    """One sphere of radius A at (0, 0, z0) in a box with z in [-0.01, 0.01]; `wall` is the
+    wall fix (or pair commands); `big` > 0 adds a frozen sphere of that radius at z = -big."""
+    lmp = new_lammps()
+    lmp.commands_string(f"""
+        units lj
+        atom_style sphere
+        atom_modify map array
+        comm_modify vel yes
+        boundary {boundary}
+        region box block -0.01 0.01 -0.01 0.01 {-2.2 * big - 0.01} 0.01
+        create_box 2 box
+        create_atoms 1 single 0 0 {z0}
+        set atom 1 diameter {2 * A}
+        {f"create_atoms 2 single 0 0 {-big}" if big else ""}
+        {f"set atom 2 diameter {2 * big}" if big else ""}
+        set atom * density {RHO}
+        group one id 1
+        neighbor {0.5 * A} bin
+        neigh_modify delay 0 every 1 check yes
+        timestep {DT}
+        thermo_modify norm no
+        {wall}
+        {extra}
+    """)
+    return lmp
+
+
+def sphere_state(lmp):
+    nlocal = lmp.extract_global("nlocal")
+    get = lambda name: np.array(lmp.numpy.extract_atom(name)[:nlocal], dtype=float)  # noqa: E731
+    order = np.argsort(lmp.numpy.extract_atom("id")[:nlocal])
+    return {name: get(name)[order][0] for name in ("x", "v", "omega", "f", "torque")}
+
+
+def move(how: str, first: bool = False) -> list[str]:
+    return ([] if first else ["unfix move"]) + [f"fix move one move {how}"]
+
+
+def approach(fraction: float, model: Model, z_from: float) -> tuple[str, float]:
+    """fix move velocity that brings the overlap to fraction * delta* in STEPS steps."""
+    dstar = model.k2 / (model.k2 - model.k1) * model.phi_f * 2 * A
+    z_to = A - fraction * dstar
+    return f"linear 0 0 {(z_to - z_from) / (STEPS * DT)}", z_to
+
+
+def replay_wall(model: Model, lmp, segments, wall_z: float = 0.0):
+    """Run the segments step by step; compare force, torque and the fix's wall force with
+    the reference wall contact.  Returns the worst difference relative to the largest force
+    (torque) of the path, and the records."""
+    ref = Contact()
+    diffs, records = [], []
+    for commands in segments:
+        lmp.commands_list(commands)
+        for step in range(STEPS):
+            lmp.command("run 1 post no" if step == 0 else "run 1 pre no post no")
+            s = sphere_state(lmp)
+            d = np.array([0.0, 0.0, s["x"][2] - wall_z])
+            if d[2] >= A:
+                ref = Contact()
+                assert np.all(s["f"] == 0.0)
+                continue
+            r = wall_contact(model, ref, d, s["v"], np.zeros(3), s["omega"], A, DT)
+            on_wall = np.array([lmp.extract_fix("wall", 0, 1, k) for k in range(4)])
+            assert on_wall[3] == 1
+            diffs.append((np.abs(s["f"] - r.force_i).max(), np.abs(on_wall[:3] + r.force_i).max(),
+                          np.abs(s["torque"] - r.torque_i).max(), np.abs(r.force_i).max(),
+                          np.abs(r.torque_i).max()))
+            records.append((d[2], r, s))
+    diffs = np.array(diffs)
+    fscale, tscale = diffs[:, 3].max(), max(diffs[:, 4].max(), 1e-300)
+    worst = max(diffs[:, 0].max() / fscale, diffs[:, 1].max() / fscale, diffs[:, 2].max() / tscale)
+    return worst, records
+
+
+# ----------------------------------------------------------- the reference model
+
+def test_normal_path_follows_the_reference():
+    """Loading, adhesive unloading, reloading past delta*, separation and reloading
+    against a zplane: the reference wall contact (a12 = a, m12 = m) to 1e-10."""
+    model = Model(20, 100, 100, 0.05, 1e-4)
+    lmp = sphere_over_wall(f"fix wall one wall/luding {blocks(model)} zplane 0 NULL", A)
+    z, segments = A, []
+    for target in (0.6, 0.05, 1.5, 0.3, -0.1, 0.4):
+        how, z = approach(target, model, z)
+        segments.append(move(how, first=not segments))
+    worst, records = replay_wall(model, lmp, segments)
+    lmp.close()
+    assert worst < 1e-10
+    f_hys = np.array([r.f_hys for _, r, _ in records])
+    overlap = np.array([A - dz for dz, _, _ in records])
+    assert np.any(np.isclose(f_hys, -100 * overlap, rtol=1e-12))  # the adhesive branch
+    dstar = 100 / 80 * 0.05 * 2 * A  # a12 = a: twice the plastic depth of two equal spheres
+    assert overlap.max() > dstar
+
+
+@pytest.mark.parametrize("spring_first, coulomb_net", [(False, False), (True, False), (False, True)])
+def test_all_modes_follow_the_reference(spring_first, coulomb_net):
+    """Sliding, rolling and torsion against a plane (approach, shear, spin about a tilted
+    axis), each sticking and then slipping, in both spring orders and both readings."""
+    # mu_d < mu_s: with mu_d = mu_s and the springs updated after the force, a steady slip
+    # is a stick/slip alternation on the Coulomb limit itself, decided by round-off
+    model = dataclasses.replace(TABLE2, slide=Mode(20, 5e-5, 1, 0.8), roll=Mode(20, 5e-5, 0.1, 0.08),
+                                twist=Mode(20, 5e-5, 0.1, 0.08), spring_first=spring_first,
+                                coulomb_net=coulomb_net)
+    lmp = sphere_over_wall(f"fix wall one wall/luding {blocks(model)} zplane 0 NULL{scheme_words(model)}", A)
+    how, z = approach(0.7, model, A)
+    # shear far enough to slip (mu (f_n + kc delta) / k_t ~ 2.6e-4), then spin in place
+    vx, vy = 1.5, 0.5
+    x, y = vx * STEPS * DT, vy * STEPS * DT
+    segments = [move(how, first=True),
+                move(f"linear {vx} {vy} 0"),
+                move(f"rotate {x} {y} {z} 0.3 0.5 1 2e-2"),
+                move(f"rotate {x} {y} {z} 1 -0.2 0.1 1e-2")]
+    worst, records = replay_wall(model, lmp, segments)
+    lmp.close()
+    assert worst < 1e-9
+    slipped = {k for _, r, _ in records for k, v in r.sliding.items() if v}
+    stuck = {k for _, r, _ in records for k, v in r.sliding.items() if not v}
+    assert {"slide", "roll", "twist"} <= slipped and {"slide", "roll", "twist"} <= stuck
+
+
+@pytest.mark.parametrize("big", [0.05, 0.5])
+def test_wall_is_the_limit_of_a_huge_frozen_sphere(big):
+    """The same prescribed path against a zplane and against a frozen sphere of radius R
+    under pair_style luding: forces and torques differ by O(a/R), as a12 = aR/(a+R) and
+    a'_ij = 2a'R'/(a'+R') imply; a wrong wall limit (a'_ij = a', a12 = a/2) would differ by
+    order one."""
+    model = TABLE2
+    path = []
+    how, z = approach(0.7, model, A)
+    path = [move(how, first=True), move("linear 3e-3 1e-3 0"), move(f"rotate 0 0 {z} 0.3 0.5 1 2e-2")]
+
+    def record(lmp):
+        out = []
+        for commands in path:
+            lmp.commands_list(commands)
+            for step in range(STEPS):
+                lmp.command("run 1 post no" if step == 0 else "run 1 pre no post no")
+                s = sphere_state(lmp)
+                out.append(np.concatenate([s["f"], s["torque"]]))
+        lmp.close()
+        return np.array(out)
+
+    wall = record(sphere_over_wall(f"fix wall one wall/luding {blocks(model)} zplane 0 NULL", A))
+    sphere = record(sphere_over_wall(f"pair_style luding\n{model.pair_coeff()}", A, big=big,
+                                     boundary="f f f"))
+    scale = np.abs(wall).max(axis=0)
+    worst = (np.abs(wall - sphere) / np.where(scale > 0, scale, 1)).max()
+    assert worst < 4 * A / big
+    assert worst > 0.05 * A / big  # the difference is real, not zero
+
+
+# ----------------------------------------------------------- closed-form limits
+
+def resting_sphere(model: Model, push: float, steps: int) -> dict:
+    """A sphere pressed onto a plane by a force F_N = 1e-4 (along -z) and pushed along x
+    by push * mu * F_N; translation only (fix nve: no rotation), from rest."""
+    f_n = 1e-4
+    lmp = sphere_over_wall(f"fix wall one wall/luding {blocks(model)} zplane 0 NULL", A - 1e-7,
+                           f"fix nve one nve\nfix press one addforce {push * model.slide.mu_s * f_n} 0 {-f_n}")
+    lmp.command("velocity all set 0 0 0")
+    lmp.command("run 20000 post no")  # settle onto the plane
+    start = sphere_state(lmp)
+    lmp.command(f"run {steps} post no")
+    s = sphere_state(lmp)
+    lmp.close()
+    return {"x0": start["x"], "v0": start["v"], **s}
+
+
+def test_static_friction_holds_below_mu_fn_and_slides_above():
+    """Below mu f_N the sphere stays put (its spring stretched by at most mu f_N / k_t);
+    above, it slides with the acceleration (F - mu_d f_N) / m of the Coulomb law."""
+    model = Model(20, 100, 0, 0.05, 2e-3, Mode(20, 5e-3, 0.5, 0.5))
+    m = RHO * 4 / 3 * math.pi * A**3
+    f_n, steps = 1e-4, 20000
+    below = resting_sphere(model, 0.9, steps)
+    assert abs(below["x"][0] - below["x0"][0]) < 1e-9
+    assert abs(below["v"][0]) < 1e-6
+    above = resting_sphere(model, 1.5, steps)
+    acceleration = (above["v"][0] - above["v0"][0]) / (steps * DT)
+    assert acceleration == pytest.approx((1.5 - 1.0) * 0.5 * f_n / m, rel=1e-6)
+
+
+def test_rolling_torque_caps_at_mu_r_fn_lever():
+    """A sphere spun about an axis in the plane at a fixed overlap: the rolling torque
+    grows as k_r a'_ij^2 theta and caps at mu_r f_N a'_ij with a'_ij = 2a' (the wall's
+    lever), the sliding spring taking what the spin drags."""
+    model = Model(20, 100, 0, 0.05, 0.0, roll=Mode(20, 5e-5, 0.1, 0.1))
+    lmp = sphere_over_wall(f"fix wall one wall/luding {blocks(model)} zplane 0 NULL", A)
+    how, z = approach(0.5, model, A)
+    lmp.commands_list(move(how, first=True))
+    lmp.command(f"run {STEPS}")
+    lmp.commands_list(move(f"rotate 0 0 {z} 1 0 0 1e-1"))
+    lmp.command("run 2000")
+    s = sphere_state(lmp)
+    lmp.close()
+    delta = A - z
+    f_n = s["f"][2]
+    lever = 2 * (A - delta / 2)
+    assert np.linalg.norm(s["torque"]) == pytest.approx(0.1 * f_n * lever, rel=1e-9)
+
+
+# ----------------------------------------------------------- regions
+
+def test_region_cylinder_matches_zcylinder():
+    """A sphere pressed against the side of a region cylinder (side in) and moved along
+    and around it gets the forces it gets from wall style zcylinder, to round-off."""
+    model = TABLE2
+    radius = 4e-3
+
+    def run(wall: str):
+        lmp = sphere_over_wall(wall, 0.0, boundary="f f p")
+        lmp.command(f"set atom 1 x {radius - A} y 0 z 0")
+        dstar = 100 / 80 * 0.05 * 2 * A
+        out = []
+        for how in (f"linear {0.7 * dstar / (STEPS * DT)} 0 0", "linear 0 2e-3 1e-3",
+                    f"rotate 0 0 0 0 0 1 {2 * math.pi * radius / 5e-3}"):
+            lmp.commands_list(move(how, first=not out))
+            for step in range(STEPS):
+                lmp.command("run 1 post no" if step == 0 else "run 1 pre no post no")
+                s = sphere_state(lmp)
+                out.append(np.concatenate([s["f"], s["torque"]]))
+        lmp.close()
+        return np.array(out)
+
+    plain = run(f"fix wall one wall/luding {blocks(model)} zcylinder {radius}")
+    region = run(f"region can cylinder z 0 0 {radius} -1 1 side in units box\n"
+                 f"fix wall one wall/luding {blocks(model)} region can")
+    assert np.abs(plain).max() > 0
+    np.testing.assert_allclose(region, plain, rtol=0, atol=1e-10 * np.abs(plain).max())
+
+
+# ----------------------------------------------------------- bad input
+
+@pytest.mark.parametrize("args, message", [
+    ("zplane 0 NULL", r"expected the coefficient blocks \(normal \.\.\.\) or 'pair', got 'zplane'"),
+    ("normal 20 100 100 0.05 2e-4 wobble 0 1", r"unknown wall style 'wobble'"),
+    ("normal 20 100 100 0.05 zplane 0 NULL", r"block 'normal' needs 5 numbers"),
+    ("normal 20 100 100 0.05 2e-4 region nowhere", r"region nowhere does not exist"),
+    ("normal 20 100 100 0.05 2e-4 xplane 0 NULL", r"xplane wall in the periodic dimension x"),
+    ("normal 20 100 100 0.05 2e-4 zplane NULL NULL", r"lo and hi are both NULL"),
+    ("normal 20 100 100 0.05 2e-4 zplane 0 NULL coulomb sticky", r"coulomb sticky \(expected repulsive or net\)"),
+    ("normal 20 100 100 0.05 2e-4 zplane 0 NULL shear z 1", r"shear must be in the plane of the wall"),
+    ("pair zplane 0 NULL", r"needs pair_style luding"),
+])
+def test_bad_arguments_stop_with_a_message(tmp_path, args, message):
+    script = f"""
+        units lj
+        atom_style sphere
+        boundary p p f
+        region box block -0.01 0.01 -0.01 0.01 -0.01 0.01
+        create_box 1 box
+        create_atoms 1 single 0 0 0.001
+        set atom * diameter 0.001 density 2000
+        fix wall all wall/luding {args}
+        fix nve all nve/sphere
+        run 1
+    """
+    out = run_lmp(script, tmp_path, check=False)
+    assert out.returncode != 0
+    assert re.search(message, out.stdout + out.stderr), out.stdout[-2000:]
+
+
+@pytest.mark.parametrize("factor, fails", [(1.02, True), (0.98, False)])
+def test_time_step_guard_uses_the_wall_mass(tmp_path, factor, fails):
+    """Against a wall m12 = m: the undamped normal mode is stable below dt = 2 / sqrt(k2 / m)
+    (sqrt(2) longer than between two equal spheres, m12 = m/2); just above it the run stops."""
+    m = RHO * 4 / 3 * math.pi * A**3
+    dt = factor * 2 / math.sqrt(100 / m)
+    script = f"""
+        units lj
+        atom_style sphere
+        boundary p p f
+        region box block -0.01 0.01 -0.01 0.01 -0.01 0.01
+        create_box 1 box
+        create_atoms 1 single 0 0 0.001
+        set atom * diameter {2 * A} density {RHO}
+        timestep {dt}
+        fix wall all wall/luding normal 100 100 0 0.05 0 zplane 0 NULL
+        fix nve all nve/sphere
+        run 1
+    """
+    out = run_lmp(script, tmp_path, check=False)
+    assert (out.returncode != 0) == fails, out.stdout[-2000:]
+    if fails:
+        assert re.search(r"Fix wall/luding: timestep \S+ makes the wall contacts unstable: normal mode of "
+                         r"type 1 against the wall", out.stdout + out.stderr), out.stdout[-2000:]
