@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -178,8 +179,8 @@ def test_wall_is_the_limit_of_a_huge_frozen_sphere(big):
                                      boundary="f f f"))
     scale = np.abs(wall).max(axis=0)
     worst = (np.abs(wall - sphere) / np.where(scale > 0, scale, 1)).max()
-    assert worst < 4 * A / big
-    assert worst > 0.05 * A / big  # the difference is real, not zero
+    # measured: 1.87 a/R (R = 0.05) and 1.90 a/R (R = 0.5): first order in a/R
+    assert 1.0 * A / big < worst < 3.0 * A / big
 
 
 # ----------------------------------------------------------- closed-form limits
@@ -317,3 +318,157 @@ def test_time_step_guard_uses_the_wall_mass(tmp_path, factor, fails):
     if fails:
         assert re.search(r"Fix wall/luding: timestep \S+ makes the wall contacts unstable: normal mode of "
                          r"type 1 against the wall", out.stdout + out.stderr), out.stdout[-2000:]
+
+
+# ----------------------------------------------------------- the deck, MPI and restart
+
+def plates(out, *knobs: str, ranks: int = 1, check: bool = True):
+    """Run inputs/in.plates with 100 spheres consolidated at 100 into out; returns the process
+    and plates.csv as a dict of columns."""
+    import csv
+    import subprocess
+    from lammps_helpers import ROOT, _child_env
+    cmd = ["lmp", "-in", "inputs/in.plates", "-var", "N", "100", "-var", "ptarget", "100", "-var", "out",
+           str(out), "-log", str(out) + ".log", "-screen", "none", "-nocite"] + list(knobs)
+    if ranks > 1:
+        cmd = ["mpirun", "-np", str(ranks)] + cmd
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600, env=_child_env())
+    log = Path(str(out) + ".log").read_text() if Path(str(out) + ".log").is_file() else ""
+    if not check:
+        return proc, log
+    assert proc.returncode == 0, log[-3000:] + proc.stderr[-2000:]
+    rows = list(csv.DictReader(open(out / "plates.csv")))
+    table = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "phase"}
+    table["phase"] = np.array([r["phase"] for r in rows])
+    return table, log
+
+
+@pytest.fixture(scope="module")
+def die(tmp_path_factory):
+    out = tmp_path_factory.mktemp("die") / "periodic"
+    table, log = plates(out)
+    return out, table, log
+
+
+def test_die_compaction_loads_holds_and_unloads(die):
+    """The piston reaches the target stress, the periodic die passes the load from the piston
+    to the bottom unchanged (no side walls: no wall friction), K0 lies in (0, 1), and the
+    unloading ends at the asked stress; every row of plates.csv has a phase."""
+    out, t, log = die
+    hold = t["phase"] == "hold"
+    assert hold.sum() == 1
+    assert 100 <= t["sigma_top"][hold][0] < 130
+    assert t["sigma_bottom"][hold][0] == pytest.approx(t["sigma_top"][hold][0], rel=0.05)
+    assert 0 < t["K0"][hold][0] < 1
+    load = t["phase"] == "load"
+    assert np.all(np.diff(t["e"][load]) < 0)  # the piston only moves down
+    assert 0.98 * 3 < t["e"][load][0] <= 3  # one output step from the loose start, e = 1/0.25 - 1
+    assert t["phase"][-1] == "unload" and t["sigma_top"][-1] <= 10
+    assert "plates: consolidated at sigma_top" in log
+    assert (out / "provenance.json").is_file() and (out / "restart.consolidated").is_file()
+
+
+def test_side_walls_take_load_by_friction(tmp_path, die):
+    """With side walls (-var lateral walls) the walls' friction carries part of the piston's
+    load: the bottom sees less than the top while the piston moves (Janssen), and the
+    lateral stress comes from the side walls' forces."""
+    t, _ = plates(tmp_path / "walls", "-var", "lateral", "walls")
+    loading = (t["phase"] == "load") & (t["sigma_top"] > 30)
+    ratio = t["sigma_bottom"][loading] / t["sigma_top"][loading]
+    assert ratio.mean() < 0.97
+    hold = t["phase"] == "hold"
+    assert 0 < t["K0"][hold][0] < 1
+
+
+@pytest.mark.parametrize("kc", [100, 0])
+def test_tension_between_plates_needs_adhesion(tmp_path, kc):
+    """Pulled apart after consolidation, an adhesive packing (and its adhesion to the plates)
+    resists with a tensile peak; without adhesion (kc = 0) there is nothing to pull on."""
+    t, log = plates(tmp_path / f"kc{kc}", "-var", "test", "tension", "-var", "kc", str(kc))
+    pull = t["phase"] == "pull"
+    peak = -t["sigma_top"][pull].min()
+    if kc:
+        assert peak > 10, peak
+        assert re.search(r"plates: tension peak sigma_t = [\d.]+ at strain", log)
+    else:
+        assert peak < 0.5, peak
+
+
+@pytest.mark.parametrize("knobs, message", [
+    (("-var", "test", "shear"), r"unknown test shear"),
+    (("-var", "lateral", "round"), r"unknown lateral round"),
+    (("-var", "unloadto", "200"), r"need 0 < unloadto \(200\) < ptarget \(100\)"),
+])
+def test_plates_refuses_bad_knobs(tmp_path, knobs, message):
+    proc, log = plates(tmp_path / "bad", *knobs, check=False)
+    assert proc.returncode != 0
+    assert re.search("ERROR: in.plates: " + message, log + proc.stdout), log[-2000:]
+
+
+def walls_script(restart: Path, tail: str, h: float) -> str:
+    """Read a consolidated die, put its walls back (same IDs: their contact histories come from
+    the restart file) with the piston moving down slowly from height h, and run `tail`."""
+    return f"""
+        read_restart {restart}
+        comm_modify vel yes
+        neighbor 2e-4 bin
+        neigh_modify delay 0 every 1 check yes
+        fix nve all nve/sphere
+        variable H equal {h}-0.002*{h}*(time-{TIME0})
+        fix bottom all wall/luding pair zplane 0 NULL
+        fix top all wall/luding pair zplane NULL v_H
+        compute ncont all contact/atom
+        compute csum all reduce sum c_ncont
+        thermo_style custom step f_top[3] f_top[4] f_bottom[4] c_csum
+        {tail}
+        print "RESULT $(f_top[3]:%.17g) $(f_top[4]) $(f_bottom[4]) $(c_csum)"
+    """
+
+
+TIME0 = 0.0  # set from the restart file's time by the tests (its own value in the script)
+
+
+def forces_after(tmp_path, name, restart, tail, h, ranks=1):
+    d = tmp_path / name
+    d.mkdir()
+    script = walls_script(restart, tail + f"\nwrite_dump all custom {d}/f.dump id fx fy fz tqx tqy tqz "
+                          "modify sort id format float %.17g", h)
+    proc = run_lmp(script, d, np=ranks)
+    result = [line.split()[1:] for line in proc.stdout.splitlines() if line.startswith("RESULT")][-1]
+    rows = np.loadtxt(d / "f.dump", skiprows=9)
+    return rows, dict(zip(("f_top", "n_top", "n_bottom", "contacts"), map(float, result)))
+
+
+def consolidated_state(die):
+    out, t, _ = die
+    hold = t["phase"] == "hold"
+    return out / "restart.consolidated", float(t["H"][hold][0]), float(t["time"][hold][0])
+
+
+def test_two_ranks_give_the_serial_forces_and_contacts(tmp_path, die):
+    """Serial against 2 MPI ranks: forces, torques and the wall force at step 0 to 1e-10; the
+    same contact counts at the walls and between particles after 300 steps of the piston."""
+    global TIME0
+    restart, h, TIME0 = consolidated_state(die)
+    f1, _ = forces_after(tmp_path, "np1_0", restart, "run 0", h)
+    f2, _ = forces_after(tmp_path, "np2_0", restart, "run 0", h, ranks=2)
+    scale = np.abs(f1[:, 1:]).max()
+    np.testing.assert_allclose(f2[:, 1:], f1[:, 1:], rtol=0, atol=1e-10 * scale)
+    _, t1 = forces_after(tmp_path, "np1_300", restart, "run 300", h)
+    _, t2 = forces_after(tmp_path, "np2_300", restart, "run 300", h, ranks=2)
+    for column in ("n_top", "n_bottom", "contacts"):
+        assert t1[column] == t2[column], column
+    assert t1["f_top"] == pytest.approx(t2["f_top"], rel=1e-8)
+    assert t1["n_top"] > 0 and t1["n_bottom"] > 0
+
+
+def test_restart_continues_the_wall_contacts(tmp_path, die):
+    """200 + 200 steps in one run against 200 steps, a restart file, and 200 more: the same
+    forces to round-off (the wall histories and the moving wall's state are in the file)."""
+    global TIME0
+    restart, h, TIME0 = consolidated_state(die)
+    mid = tmp_path / "mid.restart"
+    straight, _ = forces_after(tmp_path, "straight", restart, f"run 200\nwrite_restart {mid}\nrun 200", h)
+    resumed, _ = forces_after(tmp_path, "resumed", mid, "run 200", h)
+    scale = np.abs(straight[:, 1:]).max()
+    np.testing.assert_allclose(resumed[:, 1:], straight[:, 1:], rtol=0, atol=1e-9 * scale)
