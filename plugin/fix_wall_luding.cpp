@@ -368,6 +368,9 @@ void FixWallLuding::place_bound(Bound &b, double offset, bool advance, double &p
     b.velocity = b.known ? (position - b.previous) / update->dt : 0.0;
     b.previous = position;
     b.known = true;
+  } else if (!b.known) {
+    b.previous = position;    // the first run's set-up: the first step's velocity is exact
+    b.known = true;
   }
   velocity[axis] = b.velocity;
 }

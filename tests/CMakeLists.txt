@@ -6,7 +6,7 @@ set(CHECK_RUN ${CMAKE_CURRENT_SOURCE_DIR}/check_run.cmake)
 set(PLUGIN_DIR $<TARGET_FILE_DIR:ludingplugin>)
 set(MPI_ROOT_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
                  OMPI_MCA_rmaps_base_oversubscribe=1 OMP_NUM_THREADS=1)
-set(STYLES_LISTED "pair style plugin luding.*pair style plugin luding/omp.*fix style plugin grow.*fix style plugin dt/contact")
+set(STYLES_LISTED "pair style plugin luding.*pair style plugin luding/omp.*fix style plugin grow.*fix style plugin wall/luding.*fix style plugin dt/contact")
 # after 1000 steps: total momentum zero to round-off, the adhesive lattice still holds its 6 contacts per sphere
 set(SMOKE_CHECKS "momentum:0:1e-12|contacts_per_sphere:5:7|steps:1000:1000")
 
