@@ -109,3 +109,36 @@ def test_gr_up_to_exactly_half_the_box() -> None:
     positions = rng.uniform(0, 0.0127, size=(216, 3))
     pc = pair_correlation(positions, box, 2.5e-3, r_max=0.5 * 0.0127 / 2.5e-3)
     assert np.isfinite(pc.g).all()
+
+
+# ------------------------------------------------------------- bond-orientational order
+
+def _fcc(cells: int, spacing: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    base = np.array([[0, 0, 0], [0.5, 0.5, 0], [0.5, 0, 0.5], [0, 0.5, 0.5]])
+    grid = np.array([[i, j, k] for i in range(cells) for j in range(cells) for k in range(cells)])
+    pos = ((grid[:, None, :] + base[None, :, :]).reshape(-1, 3)) * spacing
+    return pos, np.full(3, cells * spacing)
+
+
+def test_bond_order_of_fcc_and_of_an_ideal_gas():
+    """q6 over 12 neighbours: 0.5745 on a perfect fcc crystal (every particle crystal-like), about
+    0.29 on random points (none); invariant under a periodic shift of the whole packing."""
+    from luding_analysis.structure import bond_order
+    pos, box = _fcc(5)
+    order = bond_order(pos, box)
+    assert order.mean_q6 == pytest.approx(0.5745, abs=5e-4)
+    assert np.allclose(order.q6, order.q6[0]) and order.crystal_fraction == 1.0
+    shifted = bond_order(pos + np.array([0.37, -1.2, 2.9]), box)
+    assert shifted.mean_q6 == pytest.approx(order.mean_q6, abs=1e-6)
+    rng = np.random.default_rng(7)
+    gas = bond_order(rng.uniform(0, 6, (800, 3)), np.full(3, 6.0))
+    assert 0.26 < gas.mean_q6 < 0.31 and gas.crystal_fraction < 0.01
+
+
+def test_bond_order_tells_a_noisy_crystal_from_a_melt():
+    """fcc with a 4 % jitter of the spacing stays crystal-like; with 30 % it does not."""
+    from luding_analysis.structure import bond_order
+    pos, box = _fcc(5)
+    rng = np.random.default_rng(3)
+    assert bond_order(pos + rng.normal(0, 0.04, pos.shape), box).crystal_fraction > 0.95
+    assert bond_order(pos + rng.normal(0, 0.3, pos.shape), box).crystal_fraction < 0.2

@@ -1,4 +1,5 @@
-"""Structure of a packing: pair correlation g(r), contacts, coordination numbers and rattlers."""
+"""Structure of a packing: pair correlation g(r), contacts, coordination numbers, rattlers, and the
+local bond-orientational order (Steinhardt q6, the crystal-like fraction)."""
 
 from __future__ import annotations
 
@@ -55,6 +56,44 @@ def pair_correlation(positions: np.ndarray, box: np.ndarray, unit: float, r_max:
     shell = 4.0 / 3.0 * np.pi * (edges[1:] ** 3 - edges[:-1] ** 3) * unit ** 3
     ideal = 0.5 * n * (n - 1) * shell / float(np.prod(box))
     return PairCorrelation(0.5 * (edges[1:] + edges[:-1]), edges, counts / ideal, counts, unit, n)
+
+
+@dataclass
+class BondOrder:
+    """Steinhardt's q6 of each particle over its 12 nearest neighbours and the crystal-like ones."""
+
+    q6: np.ndarray              # per particle
+    crystal_like: np.ndarray    # per particle: at least `solid_bonds` neighbours with d6 > `threshold`
+
+    @property
+    def mean_q6(self) -> float:
+        return float(np.mean(self.q6))
+
+    @property
+    def crystal_fraction(self) -> float:
+        return float(np.mean(self.crystal_like))
+
+
+def bond_order(positions: np.ndarray, box: np.ndarray, neighbours: int = 12, threshold: float = 0.7,
+               solid_bonds: int = 7) -> BondOrder:
+    """q6 and the crystal-like particles of a periodic packing (freud.order.Steinhardt and SolidLiquid).
+
+    Neighbours are the 12 nearest (a perfect fcc or hcp crystal gives q6 = 0.575 and 0.485, an ideal
+    gas 0.29; the project's μ = 0.01 packings at ν = 0.75 about 0.39 with no crystal-like particle); a bond is crystal-like when the normalised
+    q6m(i).q6m(j)* exceeds `threshold`, a particle when at least `solid_bonds` of its bonds are
+    (ten Wolde, Ruiz-Montero and Frenkel's criterion, 0.7 and 7 of 12)."""
+    import freud
+
+    box = np.asarray(box, dtype=float)
+    fbox = freud.box.Box(*box)
+    # freud's box is centred on the origin
+    centred = (np.asarray(positions, dtype=float) % box) - 0.5 * box
+    query = {"num_neighbors": neighbours}
+    q6 = freud.order.Steinhardt(6)
+    q6.compute((fbox, centred), neighbors=query)
+    solid = freud.order.SolidLiquid(6, threshold, solid_bonds, normalize_q=True)
+    solid.compute((fbox, centred), neighbors=query)
+    return BondOrder(np.array(q6.particle_order, dtype=float), np.asarray(solid.num_connections) >= solid_bonds)
 
 
 def contacts(positions: np.ndarray, radii: np.ndarray, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -184,8 +223,10 @@ class StructureAnalysis:
                               r_max=min(self.r_max, 0.5 * fr.box.min() / fr.mean_diameter), n_bins=self.bins)
         co = coordination(fr.positions, fr.radii, fr.box, self.rattler)
         i_peak = int(np.argmax(pc.g))
+        order = bond_order(fr.positions, fr.box)
         row.update({"C": co.mean, "C_no_rattlers": co.mean_without_rattlers, "rattler_fraction": co.rattler_fraction,
-                    "g_peak_r": float(pc.r[i_peak]), "g_peak": float(pc.g[i_peak])})
+                    "g_peak_r": float(pc.r[i_peak]), "g_peak": float(pc.g[i_peak]), "q6": order.mean_q6,
+                    "crystal_fraction": order.crystal_fraction})
         self.rows.append(row)
         p_label = f"p = {row['log_p']:.3g}" if "log_p" in row else f"step {fr.step}"
         self.grs.append((f"{p_label} (step {fr.step}, nu = {row['nu']:.3f})", pc))
