@@ -31,8 +31,9 @@ RUNS = ROOT / "runs" / "plates"
 RESULTS = ROOT / "results" / "plates"
 SEEDS = (4711, 4712, 4713)
 CONSOLIDATION = (100, 500, 2000)
+DIES = {"periodic": "laterally periodic", "walls": "side walls", "smooth": "smooth side walls (no friction)"}
 # the deck's knob -> the provenance name it is stored under
-PARAM = {"test": "test", "lateral": "lateral", "ptarget": "ptarget", "pullrate": "pullrate", "seed": "seed",
+PARAM = {"test": "test", "lateral": "lateral", "sides": "sides", "ptarget": "ptarget", "pullrate": "pullrate", "seed": "seed",
          "N": "N", "mu": "mu", "mur": "mu_r"}
 
 
@@ -44,6 +45,8 @@ def catalogue() -> dict[str, dict[str, str]]:
         for lateral in ("periodic", "walls"):
             runs[f"die_{lateral}_s{seed}"] = {"test": "compact", "lateral": lateral, "ptarget": "1000",
                                               "seed": str(seed)}
+        runs[f"die_smooth_s{seed}"] = {"test": "compact", "lateral": "walls", "sides": "smooth",
+                                       "ptarget": "1000", "seed": str(seed)}
         for pc in CONSOLIDATION:
             runs[f"pull_pc{pc}_s{seed}"] = {"test": "tension", "ptarget": str(pc), "seed": str(seed)}
         runs[f"pull_pc500_rate0.1_s{seed}"] = {"test": "tension", "ptarget": "500", "pullrate": "0.1",
@@ -86,7 +89,7 @@ def table() -> list[Path]:
     runs = catalogue()
     have = {r: RESULTS / r for r in runs if (RESULTS / r / "plates.csv").is_file()}
     rows = []
-    for lateral in ("periodic", "walls"):
+    for lateral in DIES:
         group = [read_plates(p) for r, p in have.items() if r.startswith(f"die_{lateral}_")]
         for g in group:
             c = g.consolidated
@@ -111,12 +114,12 @@ def table() -> list[Path]:
              "## Tension between plates (laterally periodic) after consolidation at p_c", "", pull_md]
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / "table.md").write_text("\n".join(lines) + "\n")
-    die = {f"{lat} die": [p for r, p in have.items() if r.startswith(f"die_{lat}_")] for lat in ("periodic", "walls")}
+    die = {DIES[lat]: [p for r, p in have.items() if r.startswith(f"die_{lat}_")] for lat in DIES}
     pulls = {f"p_c = {pc}": [p for r, p in have.items() if r.startswith(f"pull_pc{pc}_s")] for pc in CONSOLIDATION}
     pulls["p_c = 500, pull rate 0.1"] = [p for r, p in have.items() if r.startswith("pull_pc500_rate0.1")]
     figs = plates_figure({k: v for k, v in die.items() if v}, {k: v for k, v in pulls.items() if v}, RESULTS,
                          "plates", "Left: void ratio against the piston's stress in a die, laterally periodic "
-                         "and between side walls (3 seeds each). Right: tensile stress on the pulled plate "
+                         "between side walls, and between smooth (frictionless) side walls (3 seeds each). Right: tensile stress on the pulled plate "
                          "against strain after consolidation at p_c (3 seeds each). inputs/in.plates via "
                          "inputs/plates.py.")
     return [RESULTS / "table.md"] + figs
