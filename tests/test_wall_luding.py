@@ -378,6 +378,10 @@ def test_side_walls_take_load_by_friction(tmp_path, die):
     assert ratio.mean() < 0.97
     hold = t["phase"] == "hold"
     assert 0 < t["K0"][hold][0] < 1
+    # the control: smooth side walls (the normal law alone) pass the load on
+    t, _ = plates(tmp_path / "smooth", "-var", "lateral", "walls", "-var", "sides", "smooth")
+    loading = (t["phase"] == "load") & (t["sigma_top"] > 30)
+    assert (t["sigma_bottom"][loading] / t["sigma_top"][loading]).mean() > 0.97
 
 
 @pytest.mark.parametrize("kc", [100, 0])
@@ -397,6 +401,7 @@ def test_tension_between_plates_needs_adhesion(tmp_path, kc):
 @pytest.mark.parametrize("knobs, message", [
     (("-var", "test", "shear"), r"unknown test shear"),
     (("-var", "lateral", "round"), r"unknown lateral round"),
+    (("-var", "sides", "rough"), r"unknown sides rough"),
     (("-var", "unloadto", "200"), r"need 0 < unloadto \(200\) < ptarget \(100\)"),
 ])
 def test_plates_refuses_bad_knobs(tmp_path, knobs, message):
