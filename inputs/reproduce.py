@@ -45,13 +45,14 @@ DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 
             "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5, "spring": "after",
             "coulomb": "repulsive", "lever": 1.0, "tdis": 0.1, "model": "luding", "gas": "make",
             "startnu": 0.0, "drive": "grow", "kc": 100.0,
-            "stargets": "20 50 100 200 500 1000 2000 1000 500 200 100 50 20", "tension": 0.0, "tlateral": "stress"}
+            "stargets": "20 50 100 200 500 1000 2000 1000 500 200 100 50 20", "tension": 0.0, "tlateral": "stress",
+            "dist": "mono", "width": 1.0}
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
 
 
 # knobs named in a run id by name and value when they differ from the default, in this order
 SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis", "model", "drive", "gas", "startnu",
-                "kc", "stargets", "tension", "tlateral")
+                "kc", "stargets", "tension", "tlateral", "dist", "width")
 
 
 def fmt(v: float | str) -> str:
@@ -372,11 +373,11 @@ def parse_id(rid: str) -> Spec | None:
             kw["unload"] = float(mm[1])
             if mm[2]:
                 kw["gru"] = float(mm[2])
-        elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis|startnu|kc|tension)([\d.e+-]+)", part):
+        elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis|startnu|kc|tension|width)([\d.e+-]+)", part):
             kw[mm[1]] = float(mm[2])
         elif mm := re.fullmatch(r"stargets([\d.e+-]+)", part):
             kw["stargets"] = mm[1].replace("-", " ")
-        elif mm := re.fullmatch(r"(spring)(after|before)|(coulomb)(repulsive|net)|(model)(granular)|(drive)(box|stress)|(gas)(start)|(tlateral)(fixed)",
+        elif mm := re.fullmatch(r"(spring)(after|before)|(coulomb)(repulsive|net)|(model)(granular)|(drive)(box|stress)|(gas)(start)|(tlateral)(fixed)|(dist)(uniform|lognormal)",
                                 part):
             name = next(g for g in mm.groups()[0::2] if g)
             kw[name] = next(g for g in mm.groups()[1::2] if g)

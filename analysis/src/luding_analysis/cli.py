@@ -167,10 +167,13 @@ def cmd_structure(args: argparse.Namespace) -> int:
     prov = product_provenance([(run.name, run.prov)], {"r_max": args.rmax, "bins": args.bins,
                                                        "rattler_threshold": args.rattler})
     write_csv(rows, out / "structure.csv")
-    cols = ["step", "log_p", "nu", "C", "C_no_rattlers", "rattler_fraction", "g_peak_r", "g_peak", "g_rms_diff_to_last"]
+    cols = ["step", "log_p", "nu", "C", "C_no_rattlers", "rattler_fraction", "g_peak_r", "g_peak", "g_rms_diff_to_last",
+            "q6", "crystal_fraction"]
     (out / "structure.md").write_text(f"# Structure of {run.name}\n\nRattlers: fewer than {args.rattler} contacts "
                                       "(contacts = overlapping pairs). g_rms_diff_to_last: rms difference of g(r) "
-                                      "to the last frame.\n\n" + markdown(rows, cols)
+                                      "to the last frame. q6: Steinhardt's bond order over 12 neighbours (fcc "
+                                      "0.575); crystal_fraction: particles with at least 7 of 12 crystal-like bonds "
+                                      "(q6 bond product > 0.7).\n\n" + markdown(rows, cols)
                                       + f"\n<!-- provenance: {json.dumps(prov)} -->\n")
     gr_rows = [{"r_over_d": float(r), **{f"g_step{step}": float(pc.g[i]) for (step, _), (_, pc) in zip(coords, grs)}}
                for i, r in enumerate(grs[0][1].r)] if len({len(pc.r) for _, pc in grs}) == 1 else []
@@ -315,7 +318,7 @@ def build_parser() -> argparse.ArgumentParser:
     _fit_opts(p)
     p.set_defaults(func=cmd_fit)
 
-    p = sub.add_parser("structure", help="g(r), coordination numbers and rattlers at dumps of one run",
+    p = sub.add_parser("structure", help="g(r), coordination numbers, rattlers and bond order q6 at dumps of one run",
                        description="Pair correlation g(r) (r in mean diameters), coordination-number distribution "
                                    "and rattler fraction at chosen dumps of one run.")
     p.add_argument("run_dir", metavar="RUN_DIR")
