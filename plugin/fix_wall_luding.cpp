@@ -59,7 +59,7 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
     motion_axis(0), amplitude(0.0), period(0.0), vshear(0.0), time_origin(0), from_pair(false),
     given_modes(0), modes(-1), history_modes(-1), spring_first_arg(-1), coulomb_net_arg(-1),
     guard_arg(-1), scheme{0.0, false, false}, guard_stops(true), nslot(0), slots(nullptr),
-    wall_summed(false), overlap_count(0), overlap_worst(0.0)
+    wall_summed(false)
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "Fix wall/luding requires atom style sphere (radius, rmass, omega, torque)");
@@ -278,8 +278,7 @@ void FixWallLuding::init()
 
 void FixWallLuding::setup(int vflag)
 {
-  overlap_count = 0;
-  overlap_worst = 0.0;
+  overlaps = DeepOverlaps();
   last_guard_message.clear();
   check_timestep();
   post_force(vflag);
@@ -499,7 +498,8 @@ template <int MODES> void FixWallLuding::eval(bool advance)
 
   for (double &w : wall_local) w = 0.0;
   wall_summed = false;
-  bigint overlaps = 0;
+  bigint deep = 0;
+  double deepest = 0.0;
   std::vector<WallContact> found(nslot);
 
   for (int i = 0; i < atom->nlocal; i++) {
@@ -536,26 +536,21 @@ template <int MODES> void FixWallLuding::eval(bool advance)
       }
       wall_local[3] += 1.0;
       if (touch.delta > radius[i]) {
-        overlaps++;
-        overlap_worst = MAX(overlap_worst, touch.delta / radius[i]);
+        deep++;
+        deepest = MAX(deepest, touch.delta / radius[i]);
       }
     }
   }
-  overlap_count += overlaps;
+  overlaps.add(deep, deepest);
 }
 
 void FixWallLuding::post_run()
 {
-  bigint count = 0;
-  double worst = 0.0;
-  MPI_Allreduce(&overlap_count, &count, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  MPI_Allreduce(&overlap_worst, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
-  if (count > 0 && comm->me == 0)
+  const DeepOverlaps run = overlaps.collect(world);
+  if (run.count > 0 && comm->me == 0)
     error->warning(FLERR, "Fix wall/luding: {} wall contact evaluations had an overlap larger than "
                    "the particle radius (worst {:.3g} radii): the contact law is not meant for "
-                   "such overlaps; move the wall slower or lower the time step", count, worst);
-  overlap_count = 0;
-  overlap_worst = 0.0;
+                   "such overlaps; move the wall slower or lower the time step", run.count, run.worst);
 }
 
 double FixWallLuding::compute_vector(int n)

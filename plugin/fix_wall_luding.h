@@ -9,6 +9,7 @@
 
 #include "fix.h"
 #include "luding_contact.h"
+#include "luding_guard.h"
 
 #include <string>
 #include <vector>
@@ -86,8 +87,7 @@ class FixWallLuding : public Fix {
   // the wall's force and contact count this step (summed over ranks when asked)
   double wall_local[4], wall_total[4];
   bool wall_summed;
-  bigint overlap_count;
-  double overlap_worst;
+  Luding::DeepOverlaps overlaps;    // wall contacts deeper than the particle radius, this run
   std::string last_guard_message;
 
   struct WallContact {

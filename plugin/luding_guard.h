@@ -6,6 +6,9 @@
 #ifndef LMP_LUDING_GUARD_H
 #define LMP_LUDING_GUARD_H
 
+#include "lmptype.h"
+#include <mpi.h>
+
 #include <cmath>
 
 namespace LAMMPS_NS {
@@ -34,6 +37,27 @@ namespace Luding {
     }
     return lo;
   }
+
+  // contact evaluations deeper than a radius, tallied over a run for the warning at its end
+  struct DeepOverlaps {
+    bigint count = 0;
+    double worst = 0.0;    // largest overlap over the radius it is measured against
+
+    void add(bigint n, double ratio)
+    {
+      count += n;
+      if (ratio > worst) worst = ratio;
+    }
+    // the run's tally summed over the ranks (collective); the next run starts from zero
+    DeepOverlaps collect(MPI_Comm world)
+    {
+      DeepOverlaps total;
+      MPI_Allreduce(&count, &total.count, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+      MPI_Allreduce(&worst, &total.worst, 1, MPI_DOUBLE, MPI_MAX, world);
+      *this = DeepOverlaps();
+      return total;
+    }
+  };
 
 }    // namespace Luding
 }    // namespace LAMMPS_NS

@@ -74,8 +74,7 @@ static const char cite_pair_luding[] =
 /* ---------------------------------------------------------------------- */
 
 PairLuding::PairLuding(LAMMPS *lmp) :
-    Pair(lmp), modes(-1), guard_stops(true), spring_first(false), coulomb_net(false), maxrad(nullptr), fix_history(nullptr),
-    overlap_count(0), overlap_worst(0.0)
+    Pair(lmp), modes(-1), guard_stops(true), spring_first(false), coulomb_net(false), maxrad(nullptr), fix_history(nullptr)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pair_luding);
   single_enable = 1;
@@ -292,8 +291,7 @@ double PairLuding::init_one(int i, int j)
 
 void PairLuding::setup()
 {
-  overlap_count = 0;
-  overlap_worst = 0.0;
+  overlaps = DeepOverlaps();
   last_guard_message.clear();
   check_timestep();
 }
@@ -451,16 +449,11 @@ void PairLuding::check_timestep()
 
 void PairLuding::finish()
 {
-  bigint count = 0;
-  double worst = 0.0;
-  MPI_Allreduce(&overlap_count, &count, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  MPI_Allreduce(&overlap_worst, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
-  if (count > 0 && comm->me == 0)
+  const DeepOverlaps run = overlaps.collect(world);
+  if (run.count > 0 && comm->me == 0)
     error->warning(FLERR, "Pair luding: {} contact evaluations had an overlap larger than the "
                    "smaller radius (worst overlap {:.3g} radii): the contact law is not meant "
-                   "for such overlaps; lower the growth rate or the time step", count, worst);
-  overlap_count = 0;
-  overlap_worst = 0.0;
+                   "for such overlaps; lower the growth rate or the time step", run.count, run.worst);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -498,8 +491,7 @@ void PairLuding::compute(int eflag, int vflag)
 void PairLuding::report_overlap(bigint count, double worst)
 {
   pvector[0] += static_cast<double>(count);
-  overlap_count += count;
-  overlap_worst = MAX(overlap_worst, worst);
+  overlaps.add(count, worst);
 }
 
 /* ----------------------------------------------------------------------

@@ -8,6 +8,7 @@
 #define LMP_PAIR_LUDING_H
 
 #include "luding_contact.h"
+#include "luding_guard.h"
 #include "atom.h"
 #include "fix_neigh_history.h"
 #include "force.h"
@@ -65,8 +66,7 @@ class PairLuding : public Pair {
   class FixNeighHistory *fix_history;
   std::string history_id;
 
-  bigint overlap_count;    // contacts deeper than the smaller radius, this run
-  double overlap_worst;    // largest delta / min(a_i, a_j) seen
+  Luding::DeepOverlaps overlaps;    // contacts deeper than the smaller radius, this run
   std::string last_guard_message;
 
   const Luding::Coeffs &coeff_of(int itype, int jtype) const

@@ -265,6 +265,22 @@ def test_region_cylinder_matches_zcylinder():
 
 # ----------------------------------------------------------- bad input
 
+def lone_sphere(commands: str) -> str:
+    """A deck: one sphere of radius A above z = 0 in a box non-periodic in z, the commands, one step."""
+    return f"""
+        units lj
+        atom_style sphere
+        boundary p p f
+        region box block -0.01 0.01 -0.01 0.01 -0.01 0.01
+        create_box 1 box
+        create_atoms 1 single 0 0 0.001
+        set atom * diameter {2 * A} density {RHO}
+        {commands}
+        fix nve all nve/sphere
+        run 1
+    """
+
+
 @pytest.mark.parametrize("args, message", [
     ("zplane 0 NULL", r"expected the coefficient blocks \(normal \.\.\.\) or 'pair', got 'zplane'"),
     ("normal 20 100 100 0.05 2e-4 wobble 0 1", r"unknown wall style 'wobble'"),
@@ -277,19 +293,7 @@ def test_region_cylinder_matches_zcylinder():
     ("pair zplane 0 NULL", r"needs pair_style luding"),
 ])
 def test_bad_arguments_stop_with_a_message(tmp_path, args, message):
-    script = f"""
-        units lj
-        atom_style sphere
-        boundary p p f
-        region box block -0.01 0.01 -0.01 0.01 -0.01 0.01
-        create_box 1 box
-        create_atoms 1 single 0 0 0.001
-        set atom * diameter 0.001 density 2000
-        fix wall all wall/luding {args}
-        fix nve all nve/sphere
-        run 1
-    """
-    out = run_lmp(script, tmp_path, check=False)
+    out = run_lmp(lone_sphere(f"fix wall all wall/luding {args}"), tmp_path, check=False)
     assert out.returncode != 0
     assert re.search(message, out.stdout + out.stderr), out.stdout[-2000:]
 
@@ -300,20 +304,8 @@ def test_time_step_guard_uses_the_wall_mass(tmp_path, factor, fails):
     (sqrt(2) longer than between two equal spheres, m12 = m/2); just above it the run stops."""
     m = RHO * 4 / 3 * math.pi * A**3
     dt = factor * 2 / math.sqrt(100 / m)
-    script = f"""
-        units lj
-        atom_style sphere
-        boundary p p f
-        region box block -0.01 0.01 -0.01 0.01 -0.01 0.01
-        create_box 1 box
-        create_atoms 1 single 0 0 0.001
-        set atom * diameter {2 * A} density {RHO}
-        timestep {dt}
-        fix wall all wall/luding normal 100 100 0 0.05 0 zplane 0 NULL
-        fix nve all nve/sphere
-        run 1
-    """
-    out = run_lmp(script, tmp_path, check=False)
+    out = run_lmp(lone_sphere(f"timestep {dt}\nfix wall all wall/luding normal 100 100 0 0.05 0 zplane 0 NULL"),
+                  tmp_path, check=False)
     assert (out.returncode != 0) == fails, out.stdout[-2000:]
     if fails:
         assert re.search(r"Fix wall/luding: timestep \S+ makes the wall contacts unstable: normal mode of "
