@@ -14,7 +14,8 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
                                                       (and RUN in Fig. 3)
 
 TARGET is a run id (see --list all) or a study: default, default_seeds, quick, fig1, fig2mu, fig2mur, fig3, size, details, speed,
-details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, drivers, tension, all.
+details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, drivers, tension,
+map_adhesion, map_plastic, map_dist, map (issue 13: what the paper held fixed), all.
 This file is the catalogue of inputs/in.compress: its knobs and their defaults, the run ids, the
 studies, the deck's cost model and which runs go into which figure.  The driver itself (running,
 resume, progress, --check, Slurm) is luding_analysis.runner, also installed as `luding-run`
@@ -46,13 +47,13 @@ DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 
             "coulomb": "repulsive", "lever": 1.0, "tdis": 0.1, "model": "luding", "gas": "make",
             "startnu": 0.0, "drive": "grow", "kc": 100.0,
             "stargets": "20 50 100 200 500 1000 2000 1000 500 200 100 50 20", "tension": 0.0, "tlateral": "stress",
-            "dist": "mono", "width": 1.0}
+            "dist": "mono", "width": 1.0, "k1": 20.0, "phif": 0.05}
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
 
 
 # knobs named in a run id by name and value when they differ from the default, in this order
 SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis", "model", "drive", "gas", "startnu",
-                "kc", "stargets", "tension", "tlateral", "dist", "width")
+                "kc", "stargets", "tension", "tlateral", "dist", "width", "k1", "phif")
 
 
 def fmt(v: float | str) -> str:
@@ -324,13 +325,26 @@ def studies() -> dict[str, list[Spec]]:
                        for seed in SEEDS3]
                     + [spec(**pull, stargets="500", tlateral="fixed", seed=seed, note="tension, lateral sides fixed")
                        for seed in SEEDS3])
+    # what the seed paper held fixed (issue 13): adhesion k_c/k_2, the plastic depth phi_f, k_1/k_2
+    # (1: no plasticity) and the size distribution, one at a time from Table 2; make run's method,
+    # 3 seeds, both readings, at mu = 1 and mu = 0.01 (mu_r = 0.1)
+    def mapped(note: str, **knobs) -> list[Spec]:
+        return [spec(mu=mu, mur=0.1, gr=0.2, **MAKE_RUN, coulomb=c, seed=seed, **knobs,
+                     note=f"map: {note}, mu = {mu:g}, coulomb {c}")
+                for mu in (1, 0.01) for c in ("repulsive", "net") for seed in SEEDS3]
+    s["map_adhesion"] = [r for kc in (0, 10, 30, 100, 300) for r in mapped(f"k_c/k_2 = {kc / 100:g}", kc=kc)]
+    s["map_plastic"] = ([r for phif in (0.01, 0.05, 0.2) for r in mapped(f"phi_f = {phif:g}", phif=phif)]
+                        + [r for k1 in (20, 50, 100) for r in mapped(f"k_1/k_2 = {k1 / 100:g}", k1=k1)])
+    s["map_dist"] = [r for dist, w in (("mono", 1), ("uniform", 1.5), ("uniform", 2), ("uniform", 3))
+                     for r in mapped(f"{dist} w = {w:g}", dist=dist, width=w)]
+    s["map"] = list({r.id: r for name in ("map_adhesion", "map_plastic", "map_dist") for r in s[name]}.values())
     # the physical reference for the growth rate: the paper's slow growth, 3 seeds of the same gases
     s["paired_slow"] = [spec(**before, dtF=25, gr=0.02, seed=seed, note="paired: slow growth g_r = 0.02 (the paper's)")
                         for seed in SEEDS3]
     seen, every = set(), []
     for name in ("default", "default_seeds", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
                  "fig2mur_fast", "fig2mu_fast", "fig2_net", "paired", "paired_slow",
-                 "paired_dense", "drivers", "tension"):
+                 "paired_dense", "drivers", "tension", "map"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
@@ -373,7 +387,7 @@ def parse_id(rid: str) -> Spec | None:
             kw["unload"] = float(mm[1])
             if mm[2]:
                 kw["gru"] = float(mm[2])
-        elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis|startnu|kc|tension|width)([\d.e+-]+)", part):
+        elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis|startnu|kc|tension|width|k1|phif)([\d.e+-]+)", part):
             kw[mm[1]] = float(mm[2])
         elif mm := re.fullmatch(r"stargets([\d.e+-]+)", part):
             kw["stargets"] = mm[1].replace("-", " ")

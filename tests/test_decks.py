@@ -95,17 +95,17 @@ def executed(log: Path) -> list[str]:
 def test_the_deck_runs_table2_and_passes_every_knob(tmp_path):
     """Every stage's pair_coeff, damping and growth read back from the log: the Table-2 values
     where the deck fixes them and each knob where the deck says it goes."""
-    knobs = dict(mu=0.3, mur=0.2, kc=50, gb=3e-5, gbr=2e-5, spring="before", coulomb="net", dtF=25,
-                 lever=0.5, seed=99, gr=2, numax=0.7, N=6, tdis=0.01, stopnu=0.1)
+    knobs = dict(mu=0.3, mur=0.2, kc=50, k1=30, phif=0.04, gb=3e-5, gbr=2e-5, spring="before", coulomb="net",
+                 dtF=25, lever=0.5, seed=99, gr=2, numax=0.7, N=6, tdis=0.01, stopnu=0.1)
     run_deck(tmp_path, *[w for k, v in knobs.items() for w in ("-var", k, str(v))], "-var", "rsteps", "0")
     cmds = executed(tmp_path / "log.lammps")
     coeffs = [c for c in cmds if c.startswith("pair_coeff")]
     styles = [c for c in cmds if c.startswith("pair_style")]
     # stage 1: an elastic, non-adhesive, frictionless gas; stage 2: Table 2 with the knobs (the
     # rolling/torsion lever L = 0.5 enters as k L^2, gamma L^2, mu L)
-    assert coeffs == ["pair_coeff * * normal 100 100 0 0.05 0 tangential 20 5e-05 1e-12 1e-12 "
+    assert coeffs == ["pair_coeff * * normal 100 100 0 0.04 0 tangential 20 5e-05 1e-12 1e-12 "
                       "rolling 20 5e-05 1e-12 1e-12 twisting 20 5e-05 1e-12 1e-12",
-                      "pair_coeff * * normal 20 100 50 0.05 0.0002 tangential 20 5e-05 0.3 0.3 "
+                      "pair_coeff * * normal 30 100 50 0.04 0.0002 tangential 20 5e-05 0.3 0.3 "
                       "rolling 5 1.25e-05 0.1 0.1 twisting 5 1.25e-05 0.1 0.1"]
     assert styles == ["pair_style luding spring_update before coulomb net"] * 2
     first_run = cmds.index(next(c for c in cmds if c.startswith("run")))
@@ -118,10 +118,10 @@ def test_the_deck_runs_table2_and_passes_every_knob(tmp_path):
         assert c in stage2, (c, stage2[:12])
     assert "timestep 2e-6" in stage1
     prov = json.loads((tmp_path / "provenance.json").read_text())["params"]
-    assert {k: prov[k] for k in ("mu", "mu_r", "kc", "gamma_b", "gamma_br", "spring_update", "coulomb", "dtF",
-                                 "lever", "seed", "g_r", "numax", "N")} == \
-        dict(mu=0.3, mu_r=0.2, kc=50, gamma_b=3e-5, gamma_br=2e-5, spring_update="before", coulomb="net", dtF=25,
-             lever=0.5, seed=99, g_r=2, numax=0.7, N=6)
+    assert {k: prov[k] for k in ("mu", "mu_r", "kc", "k1", "phi_f", "gamma_b", "gamma_br", "spring_update", "coulomb",
+                                 "dtF", "lever", "seed", "g_r", "numax", "N")} == \
+        dict(mu=0.3, mu_r=0.2, kc=50, k1=30, phi_f=0.04, gamma_b=3e-5, gamma_br=2e-5, spring_update="before",
+             coulomb="net", dtF=25, lever=0.5, seed=99, g_r=2, numax=0.7, N=6)
 
 
 def test_both_contact_models_run_the_same_scene(tmp_path):
