@@ -137,19 +137,23 @@ def test_stress_refuses_bad_targets_and_reports_a_target_not_held(tmp_path, knob
 def test_tension_after_consolidation_needs_adhesion(tmp_path):
     """Consolidated at p_c = 500 by the stress servo, unloaded to p = 1 and pulled along z: the
     adhesive packing (Table 2) carries a tensile stress of several per cent of p_c; without
-    adhesion (k_c = 0) it carries none (sigma_t below 0.5 % of p_c)."""
+    adhesion (k_c = 0) it carries none (sigma_t below 0.5 % of p_c) and is pulled to tmax."""
     from luding_analysis.tension import read_tension
 
     strength = {}
     for kc in ("100", "0"):
         out = tmp_path / f"kc{kc}"
         run_deck(out, *[v if v != "0.01" else "1" for v in STRESS], "-var", "kc", kc, "-var", "stargets", "500",
-                 "-var", "tension", "0.2")
+                 "-var", "tension", "0.2", "-var", "tmax", "0.03")
         unloaded = np.genfromtxt(out / "tension_unload.csv", delimiter=",", names=True)
         assert abs(float(unloaded["p"]) - 1) < 0.01
         c = read_tension(out)
         assert c.strain[0] > 0 and np.all(np.diff(c.strain) > 0)
         strength[kc] = c.strength
+        # no early end while the packing still pushes (sigma_zz < 0 before any tensile peak):
+        # without adhesion the pull goes on to tmax
+        if kc == "0":
+            assert c.strain[-1] >= 0.03 - 1e-9, c.strain[-1]
         assert f"tension: peak sigma_zz = " in (out / "log.lammps").read_text()
     assert strength["100"] > 0.02 * 500 and strength["0"] < 0.005 * 500, strength
 
