@@ -4,11 +4,12 @@ and a walled die, and tensile tests between plates after consolidation at three 
 seeds each; results in results/plates/ (each run's plates.csv, provenance.json, log.lammps.gz;
 table.md and plates.png).
 
-    inputs/plates.py [--jobs 2] [--list] [--table]
+    inputs/plates.py [PREFIX ...] [--jobs 2] [--list] [--table]
 
 A run whose results/plates/<run>/provenance.json holds its knobs is current and skipped; the
-others run in runs/plates/<run>/ (one core each) and are copied to results/.  --table only
-rewrites the table and the figure from what results/ holds.
+others run in runs/plates/<run>/ (one core each) and are copied to results/; PREFIX picks the runs
+whose id starts so (die_, pull_pc500, ...).  --table only rewrites the table and the figure from
+what results/ holds.
 """
 
 from __future__ import annotations
@@ -127,11 +128,12 @@ def table() -> list[Path]:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("prefixes", nargs="*", metavar="PREFIX", help="only the runs whose id starts so")
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--list", action="store_true")
     parser.add_argument("--table", action="store_true", help="only rewrite table.md and the figure")
     args = parser.parse_args()
-    runs = catalogue()
+    runs = {r: k for r, k in catalogue().items() if not args.prefixes or r.startswith(tuple(args.prefixes))}
     if args.list:
         for r, k in runs.items():
             print(f"{r:32s} {'current' if is_current(r, k) else 'not run'}  {k}")

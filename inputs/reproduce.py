@@ -513,6 +513,7 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
                  "method.")
     made += drivers_table(st)
     made += tension_table(st)
+    made += map_table(st)
     return made
 
 
@@ -613,6 +614,43 @@ def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
     made += study_figure(panels, out, "drivers_e_p", "Box compression against growth: e(p) averaged over 3 seeds "
                          "(band ±1 std), g_r = 0.2, the fast method, both Coulomb readings.", (6, 4.5))
     return made
+
+
+def map_table(st: dict[str, list[Spec]]) -> list[Path]:
+    """results/map/: what the paper held fixed (studies map_*): per parameter value, friction and
+    reading the seeds' e(100), e(1000), nu_min, C, crystal-like fraction and Bauer branches, the
+    ranking by change per decade (luding_analysis.sensitivity), and the summary figure."""
+    from luding_analysis.provenance import analysis_commit
+    from luding_analysis.sensitivity import MapPoint, map_figure, map_tables
+
+    families = (("k_c/k_2", "map_adhesion", lambda k: k["kc"] / 100, lambda k: True),
+                ("φ_f", "map_plastic", lambda k: k["phif"], lambda k: k["k1"] == DEFAULTS["k1"]),
+                ("k_1/k_2", "map_plastic", lambda k: k["k1"] / 100, lambda k: k["phif"] == DEFAULTS["phif"]),
+                ("a_max/a_min (uniform)", "map_dist", lambda k: k["width"], lambda k: True))
+    points = []
+    for family, study, value, member in families:
+        groups: dict[tuple[str, float], list[Path]] = {}
+        for r in st[study]:
+            if member(r.k) and (result_dir(r) / "p_nu.csv").is_file():
+                case = f"μ = {fmt(r.k['mu'])}, coulomb {r.k['coulomb']}"
+                groups.setdefault((case, value(r.k)), []).append(result_dir(r))
+        points += [MapPoint(family, v, case, runs).compute() for (case, v), runs in sorted(groups.items())]
+    if not points:
+        return []
+    out = runner.RESULTS / "map"
+    out.mkdir(parents=True, exist_ok=True)
+    lines = ["# What the seed paper held fixed, mapped (studies `map_adhesion`, `map_plastic`, `map_dist`)", "",
+             f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
+             "`inputs/reproduce.py map` (deck `inputs/in.compress`, make run's method: dt = 8e-6, springs first; "
+             "g_r = 0.2, 1728 spheres, μ_r = 0.1; one parameter changed from Table 2 at a time). Mean ± standard "
+             "error over the seeds. e and C at p from the quasi-static loading states (E_k/E_p < 0.1); ν_min: the "
+             "first quasi-static loading state with p >= 1; crystal(0.75): the crystal-like fraction (q6, 7 of 12 "
+             "bonds) at ν = 0.75; Bauer branches and p_x from each run's crossover search.", ""]
+    lines += map_tables(points)
+    (out / "table.md").write_text("\n".join(lines) + "\n")
+    return [out / "table.md"] + map_figure(points, out, "map", "e at p = 100 (top) and the first stable ν (bottom) "
+                                           "against each parameter the paper held fixed, one at a time from Table 2; "
+                                           "3 seeds, bars: standard errors; both readings, μ = 1 and 0.01 (μ_r = 0.1).")
 
 
 # ------------------------------------------------------------------ table of all results

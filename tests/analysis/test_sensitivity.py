@@ -1,0 +1,56 @@
+"""The parameter map's statistics (luding_analysis.sensitivity) on hand-made reduced runs."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from luding_analysis.sensitivity import MapPoint, map_figure, map_tables, per_decade, run_quantities
+
+COLUMNS = ["Step", "Time", "nu", "e", "p", "pdk", "C", "Ek_Ep", "Ncontact", "Nslide", "phase"]
+
+
+def reduced_run(root: Path, name: str, offset: float, seed: int) -> Path:
+    """p_nu.csv of a run with e(p) = 0.6 - 0.05 ln(p/100) + offset (+ noise) for p in [0.5, 3000]."""
+    rng = np.random.default_rng(seed)
+    p = np.geomspace(0.5, 3000, 400)
+    e = 0.6 - 0.05 * np.log(p / 100) + offset + rng.normal(0, 1e-3, p.size)
+    rows = np.column_stack([np.arange(p.size), np.arange(p.size) * 1e-3, 1 / (1 + e), e, p, p * 1e-5,
+                            np.full(p.size, 6.0), np.full(p.size, 0.01), np.full(p.size, 100), np.full(p.size, 20),
+                            np.ones(p.size)])
+    d = root / name
+    d.mkdir(parents=True)
+    np.savetxt(d / "p_nu.csv", rows, delimiter=",", header=",".join(COLUMNS), comments="", fmt="%.10g")
+    return d
+
+
+def test_one_run_quantities(tmp_path):
+    q = run_quantities(reduced_run(tmp_path, "r", 0.0, 1))
+    assert q["e(100)"] == pytest.approx(0.6, abs=2e-3)
+    assert q["e(1000)"] == pytest.approx(0.6 - 0.05 * math.log(10), abs=2e-3)
+    e_at_1 = 0.6 - 0.05 * math.log(1 / 100)
+    assert q["nu_min"] == pytest.approx(1 / (1 + e_at_1), abs=2e-3)   # the first state with p >= 1
+    assert q["C(100)"] == pytest.approx(6.0) and math.isnan(q["crystal(0.75)"]) and math.isnan(q["p_x"])
+
+
+def test_a_known_slope_per_decade_and_the_ranking(tmp_path):
+    """e(100) rising by 0.1 per decade of k_c and by 0.01 per decade of w: the slopes come back to
+    within their errors, k_c ranks first, and the non-adhesive limit (k_c = 0) stays out of the slope."""
+    points = []
+    for family, slope, values in (("k_c/k_2", 0.1, (0, 0.1, 0.3, 1, 3)), ("w", 0.01, (1, 1.5, 2, 3))):
+        for v in values:
+            offset = slope * math.log10(v) if v > 0 else -0.3
+            runs = [reduced_run(tmp_path, f"{family[0]}{v}_{s}", offset, s + int(100 * v)) for s in range(3)]
+            points.append(MapPoint(family, v, "μ = 1, coulomb net", runs).compute())
+    adhesion = [p for p in points if p.family == "k_c/k_2"]
+    slope, err = per_decade(adhesion)
+    assert slope == pytest.approx(0.1, abs=max(3 * err, 2e-3))
+    assert per_decade([p for p in points if p.family == "w"])[0] == pytest.approx(0.01, abs=3e-3)
+    lines = map_tables(points)
+    ranking = [line for line in lines if line.startswith("| 1 |")]
+    assert ranking and "k_c/k_2" in ranking[0]
+    made = map_figure(points, tmp_path / "out", "map", "caption")
+    assert (tmp_path / "out" / "map.png").is_file() and made
