@@ -190,3 +190,14 @@ def test_the_paper_curve_switches_where_its_branches_meet() -> None:
     assert law(np.array([x]), *LOW)[0] == pytest.approx(law(np.array([x]), *HIGH)[0], rel=1e-9)
     assert B.paper_curve([200.0, 500.0]) == pytest.approx([law(np.array([200.0]), *LOW)[0],
                                                            law(np.array([500.0]), *HIGH)[0]], rel=1e-12)
+
+
+def test_a_joined_branch_that_runs_away_is_a_fit_error_not_an_overflow(monkeypatch) -> None:
+    """When the optimiser drives hs of a branch pinned at (p_x, e_x) to zero, e0 = e_x exp((p_x/hs)^ns)
+    is beyond any float: the fit (and each bootstrap resample) fails as a FitError, which the run's
+    fit reports as a problem, instead of an OverflowError that stopped a whole study's reduction."""
+    p = np.geomspace(20, 200, 40)
+    e = 0.6 - 0.05 * np.log(p / 20)
+    monkeypatch.setattr(B, "_curve_fit", lambda *args, **kw: (np.array([np.log(1e-3), 0.5]), np.eye(2)))
+    with pytest.raises(B.FitError, match="ran away"):
+        B.fit_joined(p, e, (20, 200), 500.0, 0.4)

@@ -321,7 +321,12 @@ def _joined_raw(p_x: float, e_x: float) -> Callable[..., tuple[np.ndarray, np.nd
             free = _bauer_start(lp, e)
             q0 = free[1:]
         q, qcov = _curve_fit(model, model_jac, lp, e, q0)
-        w = math.exp(q[1] * (lpx - q[0]))
+        # a branch pinned at (p_x, e_x) whose hs runs to zero has e0 = e_x exp(w) beyond any float
+        arg = q[1] * (lpx - q[0])
+        if not arg < math.log(50.0):
+            raise FitError(f"joined Bauer fit ran away (hs = {math.exp(min(q[0], 700)):.3g}, ns = {q[1]:.3g}): "
+                           "e0 = e_x exp((p_x/hs)^ns) overflows")
+        w = math.exp(arg)
         e0, hs = e_x * math.exp(w), math.exp(q[0])
         jac = np.array([[-e0 * w * q[1], e0 * w * (lpx - q[0])], [hs, 0.0], [0.0, 1.0]])
         ssr = float(np.sum((model(lp, *q) - e) ** 2))
