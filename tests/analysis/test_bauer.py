@@ -201,3 +201,13 @@ def test_a_joined_branch_that_runs_away_is_a_fit_error_not_an_overflow(monkeypat
     monkeypatch.setattr(B, "_curve_fit", lambda *args, **kw: (np.array([np.log(1e-3), 0.5]), np.eye(2)))
     with pytest.raises(B.FitError, match="ran away"):
         B.fit_joined(p, e, (20, 200), 500.0, 0.4)
+
+
+def test_a_free_branch_whose_hs_runs_away_is_a_fit_error(monkeypatch) -> None:
+    """The crossover search fits many splits; one whose optimiser sends ln hs past 700 must fail that
+    split as a FitError (it overflowed math.exp and stopped the reduction)."""
+    p = np.geomspace(20, 200, 40)
+    e = 0.6 - 0.05 * np.log(p / 20)
+    monkeypatch.setattr(B, "_curve_fit", lambda *args, **kw: (np.array([0.6, 800.0, 0.3]), np.eye(3)))
+    with pytest.raises(B.FitError, match="hs = exp"):
+        B._bauer_raw(p, e)

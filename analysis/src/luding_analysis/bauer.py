@@ -260,11 +260,18 @@ def _curve_fit(fn: Callable[..., np.ndarray], jac: Callable[..., np.ndarray], lp
     return q, qcov
 
 
+def _exp(x: float, what: str) -> float:
+    """exp(x) of a fitted log-parameter; a fit that ran it beyond any float is a FitError."""
+    if not x < 700.0:
+        raise FitError(f"fit ran away: {what} = exp({x:.4g}) overflows")
+    return math.exp(x)
+
+
 def _bauer_raw(p: np.ndarray, e: np.ndarray, q0: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, float]:
     """Fit in q = (e0, ln hs, ns); return natural params, their covariance and SSR."""
     lp = np.log(p)
     q, qcov = _curve_fit(_bauer_q, _bauer_q_jac, lp, e, _bauer_start(lp, e) if q0 is None else q0)
-    hs = math.exp(q[1])
+    hs = _exp(q[1], "hs")
     jac = np.diag([1.0, hs, 1.0])  # d(e0, hs, ns)/d(e0, ln hs, ns)
     ssr = float(np.sum((_bauer_q(lp, *q) - e) ** 2))
     return np.array([q[0], hs, q[2]]), jac @ qcov @ jac.T, ssr
@@ -276,7 +283,7 @@ def _power_raw(p: np.ndarray, e: np.ndarray, q0: np.ndarray | None = None) -> tu
         slope, c = np.polyfit(lp - math.log(P_REF), np.log(e), 1)
         q0 = np.array([c, -slope])
     q, qcov = _curve_fit(_power_q, _power_q_jac, lp, e, q0)
-    er = math.exp(q[0])
+    er = _exp(q[0], "e_ref")
     jac = np.diag([er, 1.0])
     ssr = float(np.sum((_power_q(lp, *q) - e) ** 2))
     return np.array([er, q[1]]), jac @ qcov @ jac.T, ssr
@@ -327,7 +334,7 @@ def _joined_raw(p_x: float, e_x: float) -> Callable[..., tuple[np.ndarray, np.nd
             raise FitError(f"joined Bauer fit ran away (hs = {math.exp(min(q[0], 700)):.3g}, ns = {q[1]:.3g}): "
                            "e0 = e_x exp((p_x/hs)^ns) overflows")
         w = math.exp(arg)
-        e0, hs = e_x * math.exp(w), math.exp(q[0])
+        e0, hs = e_x * math.exp(w), _exp(q[0], "hs")
         jac = np.array([[-e0 * w * q[1], e0 * w * (lpx - q[0])], [hs, 0.0], [0.0, 1.0]])
         ssr = float(np.sum((model(lp, *q) - e) ** 2))
         return np.array([e0, hs, q[1]]), jac @ qcov @ jac.T, ssr
