@@ -34,6 +34,8 @@ DRIVERS = {
     "box (fix deform trate -0.2)": "fix drive all deform 1 x trate -0.2 y trate -0.2 z trate -0.2 remap x",
     "stress (fix deform/pressure servo)": "fix drive all deform/pressure 1 x pressure 500 1 y pressure 500 1 "
                                           "z pressure 500 1 couple xyz normalize/pressure yes max/rate 0.2 remap x",
+    # (deform/pressure every N > 1 steps would need the virial less often, but LAMMPS 4 Feb 2025
+    # asks for it on the step after each change, not N steps on: "Virial was not tallied")
 }
 
 
@@ -83,10 +85,11 @@ def main() -> int:
     lines = [f"# Cost of the compression drivers ({machine.describe()}, 1 rank)", "",
              f"`{command}`: 1728 spheres at nu = 0.6 (the box path's state, Table 2, mu = 0.01), {args.steps} steps "
              f"at dt = {DT:g}, {args.repeats} alternated repeats; median (min-max) ns per particle-step.", "",
-             "| driver | ns per particle-step | ratio to none |", "|---|---:|---:|"]
+             "| driver | ns per particle-step | ratio to none | ratio to grow |", "|---|---:|---:|---:|"]
+    grow = statistics.median(times["grow (fix grow 0.2)"])
     for name, t in times.items():
         lines.append(f"| {name} | {statistics.median(t):.1f} ({min(t):.1f}-{max(t):.1f}) | "
-                     f"{statistics.median(t) / base:.3f} |")
+                     f"{statistics.median(t) / base:.3f} | {statistics.median(t) / grow:.3f} |")
     text = "\n".join(lines) + "\n"
     print(text)
     if args.out:

@@ -469,6 +469,10 @@ struct PairLuding::SerialSink {
     pair->ev_tally_xyz(i, j, nlocal, newton_pair, energy, 0.0, fc[0], fc[1], fc[2], del[0], del[1],
                        del[2]);
   }
+  void add_virial(const double *v)
+  {
+    for (int k = 0; k < 6; k++) pair->virial[k] += v[k];
+  }
   void overlap(double ratio)
   {
     overlaps++;
@@ -480,10 +484,12 @@ void PairLuding::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   SerialSink sink{this};
+  const int tally = tally_mode();
   with_modes(modes, [&](auto m) {
     constexpr int MODES = decltype(m)::value;
-    if (evflag) eval<MODES, 1>(0, list->inum, atom->f, atom->torque, sink);
-    else eval<MODES, 0>(0, list->inum, atom->f, atom->torque, sink);
+    if (tally == EV_TALLY) eval<MODES, EV_TALLY>(0, list->inum, atom->f, atom->torque, sink);
+    else if (tally == GLOBAL_VIRIAL) eval<MODES, GLOBAL_VIRIAL>(0, list->inum, atom->f, atom->torque, sink);
+    else eval<MODES, NO_TALLY>(0, list->inum, atom->f, atom->torque, sink);
   });
   report_overlap(sink.overlaps, sink.worst);
 }

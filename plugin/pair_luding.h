@@ -97,18 +97,29 @@ class PairLuding : public Pair {
   // what makes an unstable mode stable at timestep dt, for the guard's message
   std::string remedies(const Oscillator &o, double dt) const;
 
+  // what a step tallies besides forces: nothing, energy and virial as LAMMPS asks
+  // (ev_tally), or only the global virial (a pressure without energy: a barostat's
+  // or a servo's steps), summed here and handed over once
+  enum Tally { NO_TALLY = 0, EV_TALLY = 1, GLOBAL_VIRIAL = 2 };
+  int tally_mode() const
+  {
+    if (!evflag) return NO_TALLY;
+    return (eflag_either || vflag_atom || cvflag_atom) ? EV_TALLY : GLOBAL_VIRIAL;
+  }
+
   // loop over the neighbors of ilist[iifrom..iito): forces into f and torque,
   // energy, virial and overlap reports into sink (serial or per thread)
-  template <int MODES, int EVFLAG, class Sink>
+  template <int MODES, int TALLY, class Sink>
   void eval(int iifrom, int iito, double **f, double **torque, Sink &sink);
   void report_overlap(bigint count, double worst);
 };
 
 /* ---------------------------------------------------------------------- */
 
-template <int MODES, int EVFLAG, class Sink>
+template <int MODES, int TALLY, class Sink>
 void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &sink)
 {
+  double vir[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   const double *radius = atom->radius;
   const int *type = atom->type;
@@ -160,7 +171,7 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
       const Luding::Motion motion{v[i], v[j], omega[i], omega[j]};
       double fc[3], ti[3], tj[3];
       Luding::Report report;
-      Luding::contact<MODES, EVFLAG ? Luding::ENERGY : Luding::FORCES>(
+      Luding::contact<MODES, TALLY == EV_TALLY ? Luding::ENERGY : Luding::FORCES>(
           coeffs[itype * ntp1 + type[j]], touch_ij, motion, history, scheme, fc, ti, tj, report);
 
       for (int d = 0; d < 3; d++) {
@@ -174,9 +185,20 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
         }
       const double amin = (radi < radius[j]) ? radi : radius[j];
       if (report.delta > amin) sink.overlap(report.delta / amin);
-      if (EVFLAG) sink.tally(i, j, nlocal, newton_pair, report.energy, fc, del);
+      if (TALLY == EV_TALLY) sink.tally(i, j, nlocal, newton_pair, report.energy, fc, del);
+      if (TALLY == GLOBAL_VIRIAL) {
+        // as ev_tally: a pair with a ghost j counts half on each of its two ranks without newton
+        const double w = (newton_pair || j < nlocal) ? 1.0 : 0.5;
+        vir[0] += w * del[0] * fc[0];
+        vir[1] += w * del[1] * fc[1];
+        vir[2] += w * del[2] * fc[2];
+        vir[3] += w * del[0] * fc[1];
+        vir[4] += w * del[0] * fc[2];
+        vir[5] += w * del[1] * fc[2];
+      }
     }
   }
+  if (TALLY == GLOBAL_VIRIAL) sink.add_virial(vir);
 }
 
 }    // namespace LAMMPS_NS

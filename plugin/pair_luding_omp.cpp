@@ -25,6 +25,11 @@ struct PairLudingOMP::ThreadSink {
     pair->ev_tally_xyz_thr(pair, i, j, nlocal, newton_pair, energy, 0.0, fc[0], fc[1], fc[2],
                            del[0], del[1], del[2], thr);
   }
+  void add_virial(const double *v)
+  {
+    // the weights are applied: hand it over as one pair owned here (newton on)
+    pair->v_tally_thr(pair, 0, 0, 1, 1, v, thr);
+  }
   void overlap(double ratio)
   {
     overlaps++;
@@ -56,10 +61,13 @@ void PairLudingOMP::compute(int eflag, int vflag)
     ev_setup_thr(eflag, vflag, nall, eatom, vatom, nullptr, thr);
 
     ThreadSink sink{this, thr};
+    const int tally = tally_mode();
     Luding::with_modes(modes, [&](auto m) {
       constexpr int MODES = decltype(m)::value;
-      if (evflag) eval<MODES, 1>(ifrom, ito, thr->get_f(), thr->get_torque(), sink);
-      else eval<MODES, 0>(ifrom, ito, thr->get_f(), thr->get_torque(), sink);
+      double **f = thr->get_f(), **torque = thr->get_torque();
+      if (tally == EV_TALLY) eval<MODES, EV_TALLY>(ifrom, ito, f, torque, sink);
+      else if (tally == GLOBAL_VIRIAL) eval<MODES, GLOBAL_VIRIAL>(ifrom, ito, f, torque, sink);
+      else eval<MODES, NO_TALLY>(ifrom, ito, f, torque, sink);
     });
 #if defined(_OPENMP)
 #pragma omp critical

@@ -106,6 +106,29 @@ def test_openmp_variant_gives_the_same_forces(serial_reference, tmp_path):
     np.testing.assert_allclose(thermo1[-1][1:3], thermo0[-1][1:3], rtol=1e-8)
 
 
+@pytest.mark.parametrize("np_, newton, suffix", [(1, "on", None), (2, "off", None), (1, "on", ["-sf", "omp", "-pk", "omp", "2"])])
+def test_pressure_without_energy_is_the_full_tallys(tmp_path, np_, newton, suffix):
+    """A step that needs the pressure but no energy (a barostat's, a servo's; here fix ave/time
+    every step with thermo every 10) sums the global virial in the pair's own loop instead of
+    ev_tally: the same pressure tensor at every step, to round-off, as a run that tallies energy
+    and virial at every step (thermo 1); with and without newton, on two ranks, threaded."""
+    tensors = {}
+    for name, every in (("lean", 10), ("full", 1)):
+        d = tmp_path / name
+        d.mkdir()
+        script = PACKING.format(newton=newton, pair="luding", coeff=FULL, every=every) + """
+compute      stress all pressure NULL virial
+fix          tensor all ave/time 1 1 1 c_stress[1] c_stress[2] c_stress[3] c_stress[4] c_stress[5] c_stress[6] &
+             file tensor.txt format " %.17g"
+run          20
+"""
+        run_lmp(script, d, np=np_, extra=suffix)
+        tensors[name] = np.loadtxt(d / "tensor.txt")
+    lean, full = tensors["lean"], tensors["full"]
+    assert lean.shape == full.shape == (21, 7) and np.abs(full[:, 1:4]).min() > 0
+    np.testing.assert_allclose(lean, full, rtol=0, atol=1e-12 * np.abs(full).max())
+
+
 @pytest.mark.parametrize("settings", ["", " spring_update before coulomb net"])
 def test_restart_continues_the_trajectory(tmp_path, settings):
     """run 500 + run 500 against run 500, write_restart, read_restart, run 500
