@@ -14,7 +14,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
                                                       (and RUN in Fig. 3)
 
 TARGET is a run id (see --list all) or a study: default, default_seeds, quick, fig1, fig2mu, fig2mur, fig3, size, details, speed,
-details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, drivers, tension,
+details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, drivers, drivers_damped, tension,
 map_adhesion, map_plastic, map_dist, map (issue 13: what the paper held fixed), all.
 This file is the catalogue of inputs/in.compress: its knobs and their defaults, the run ids, the
 studies, the deck's cost model and which runs go into which figure.  The driver itself (running,
@@ -313,6 +313,14 @@ def studies() -> dict[str, list[Spec]]:
                          note=f"drivers: {d}, coulomb {c}")
                     for mu, mur in ((0.01, 0.1), (1, 0.1), (0.01, 1), (1, 1)) for c in ("repulsive", "net")
                     for d in ("box", "grow", "stress") for seed in SEEDS3]
+    # why the box differs: its particles have the final mass from the start, so the background
+    # damping's time m/gamma_b is 13x longer (numax/nu_0) while the packing forms; the box with
+    # gamma_b and gamma_br 13x larger has growth's initial damping time throughout
+    mass_ratio = round(0.75 / NU0, 2)
+    s["drivers_damped"] = [spec(mu=mu, mur=0.1, gr=0.2, **METHOD, drive="box", gb=2e-5 * mass_ratio,
+                                gbr=1e-5 * mass_ratio, seed=seed,
+                                note=f"drivers: box with the background damping x{mass_ratio:g}")
+                           for mu in (0.01, 1) for seed in SEEDS3]
     # tensile strength after consolidation at p_c (the stress servo), unloaded to p = 1, pulled
     # along z at the true strain rate 0.2 with the lateral sides at zero stress; both readings, no
     # adhesion, the strain rate halved, the lateral sides fixed
@@ -344,7 +352,7 @@ def studies() -> dict[str, list[Spec]]:
     seen, every = set(), []
     for name in ("default", "default_seeds", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
                  "fig2mur_fast", "fig2mu_fast", "fig2_net", "paired", "paired_slow",
-                 "paired_dense", "drivers", "tension", "map"):
+                 "paired_dense", "drivers", "drivers_damped", "tension", "map"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
