@@ -24,7 +24,6 @@
 #include "variable.h"
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 using namespace LAMMPS_NS;

@@ -69,6 +69,19 @@ def move(how: str, first: bool = False) -> list[str]:
     return ([] if first else ["unfix move"]) + [f"fix move one move {how}"]
 
 
+def record_path(lmp, segments) -> np.ndarray:
+    """Force and torque on the sphere after each step of the segments (lists of commands); closes lmp."""
+    out = []
+    for commands in segments:
+        lmp.commands_list(commands)
+        for step in range(STEPS):
+            lmp.command("run 1 post no" if step == 0 else "run 1 pre no post no")
+            s = sphere_state(lmp)
+            out.append(np.concatenate([s["f"], s["torque"]]))
+    lmp.close()
+    return np.array(out)
+
+
 def approach(fraction: float, model: Model, z_from: float) -> tuple[str, float]:
     """fix move velocity that brings the overlap to fraction * delta* in STEPS steps."""
     dstar = model.k2 / (model.k2 - model.k1) * model.phi_f * 2 * A
@@ -163,20 +176,9 @@ def test_wall_is_the_limit_of_a_huge_frozen_sphere(big):
     how, z = approach(0.7, model, A)
     path = [move(how, first=True), move("linear 3e-3 1e-3 0"), move(f"rotate 0 0 {z} 0.3 0.5 1 2e-2")]
 
-    def record(lmp):
-        out = []
-        for commands in path:
-            lmp.commands_list(commands)
-            for step in range(STEPS):
-                lmp.command("run 1 post no" if step == 0 else "run 1 pre no post no")
-                s = sphere_state(lmp)
-                out.append(np.concatenate([s["f"], s["torque"]]))
-        lmp.close()
-        return np.array(out)
-
-    wall = record(sphere_over_wall(f"fix wall one wall/luding {blocks(model)} zplane 0 NULL", A))
-    sphere = record(sphere_over_wall(f"pair_style luding\n{model.pair_coeff()}", A, big=big,
-                                     boundary="f f f"))
+    wall = record_path(sphere_over_wall(f"fix wall one wall/luding {blocks(model)} zplane 0 NULL", A), path)
+    sphere = record_path(sphere_over_wall(f"pair_style luding\n{model.pair_coeff()}", A, big=big,
+                                          boundary="f f f"), path)
     scale = np.abs(wall).max(axis=0)
     worst = (np.abs(wall - sphere) / np.where(scale > 0, scale, 1)).max()
     # measured: 1.87 a/R (R = 0.05) and 1.90 a/R (R = 0.5): first order in a/R
@@ -245,16 +247,9 @@ def test_region_cylinder_matches_zcylinder():
         lmp = sphere_over_wall(wall, 0.0, boundary="f f p")
         lmp.command(f"set atom 1 x {radius - A} y 0 z 0")
         dstar = 100 / 80 * 0.05 * 2 * A
-        out = []
-        for how in (f"linear {0.7 * dstar / (STEPS * DT)} 0 0", "linear 0 2e-3 1e-3",
-                    f"rotate 0 0 0 0 0 1 {2 * math.pi * radius / 5e-3}"):
-            lmp.commands_list(move(how, first=not out))
-            for step in range(STEPS):
-                lmp.command("run 1 post no" if step == 0 else "run 1 pre no post no")
-                s = sphere_state(lmp)
-                out.append(np.concatenate([s["f"], s["torque"]]))
-        lmp.close()
-        return np.array(out)
+        hows = (f"linear {0.7 * dstar / (STEPS * DT)} 0 0", "linear 0 2e-3 1e-3",
+                f"rotate 0 0 0 0 0 1 {2 * math.pi * radius / 5e-3}")
+        return record_path(lmp, [move(how, first=k == 0) for k, how in enumerate(hows)])
 
     plain = run(f"fix wall one wall/luding {blocks(model)} zcylinder {radius}")
     region = run(f"region can cylinder z 0 0 {radius} -1 1 side in units box\n"

@@ -65,3 +65,18 @@ def big_run(tmp_path: Path) -> Path:
     two_branch_log(d / "log.lammps")
     shutil.copy(FIXTURES / "provenance.json", d / "provenance.json")
     return d
+
+
+P_NU_COLUMNS = ["Step", "Time", "nu", "e", "p", "pdk", "C", "Ek_Ep", "Ncontact", "Nslide", "phase"]
+
+
+def write_p_nu(root: Path, name: str, p: np.ndarray, e: np.ndarray, pdk: np.ndarray) -> Path:
+    """A reduced run's p_nu.csv (root/name/p_nu.csv): quasi-static loading states (phase 1,
+    E_k/E_p = 0.01) with C = 6 and 20 of 100 contacts sliding."""
+    n = len(p)
+    rows = np.column_stack([np.arange(n), np.arange(n) * 1e-3, 1 / (1 + e), e, p, pdk, np.full(n, 6.0),
+                            np.full(n, 0.01), np.full(n, 100), np.full(n, 20), np.ones(n)])
+    d = root / name
+    d.mkdir(parents=True)
+    np.savetxt(d / "p_nu.csv", rows, delimiter=",", header=",".join(P_NU_COLUMNS), comments="", fmt="%.10g")
+    return d

@@ -8,23 +8,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import write_p_nu
 from luding_analysis.sensitivity import MapPoint, map_figure, map_tables, per_decade, run_quantities
-
-COLUMNS = ["Step", "Time", "nu", "e", "p", "pdk", "C", "Ek_Ep", "Ncontact", "Nslide", "phase"]
-
 
 def reduced_run(root: Path, name: str, offset: float, seed: int) -> Path:
     """p_nu.csv of a run with e(p) = 0.6 - 0.05 ln(p/100) + offset (+ noise) for p in [0.5, 3000]."""
     rng = np.random.default_rng(seed)
     p = np.geomspace(0.5, 3000, 400)
-    e = 0.6 - 0.05 * np.log(p / 100) + offset + rng.normal(0, 1e-3, p.size)
-    rows = np.column_stack([np.arange(p.size), np.arange(p.size) * 1e-3, 1 / (1 + e), e, p, p * 1e-5,
-                            np.full(p.size, 6.0), np.full(p.size, 0.01), np.full(p.size, 100), np.full(p.size, 20),
-                            np.ones(p.size)])
-    d = root / name
-    d.mkdir(parents=True)
-    np.savetxt(d / "p_nu.csv", rows, delimiter=",", header=",".join(COLUMNS), comments="", fmt="%.10g")
-    return d
+    return write_p_nu(root, name, p, 0.6 - 0.05 * np.log(p / 100) + offset + rng.normal(0, 1e-3, p.size), p * 1e-5)
 
 
 def test_one_run_quantities(tmp_path):
