@@ -24,6 +24,7 @@
 #include "variable.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 using namespace LAMMPS_NS;
@@ -54,7 +55,8 @@ const char *mode_name(int mode)
 /* ---------------------------------------------------------------------- */
 
 FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), wiggle(false), shear(false),
+    Fix(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), region_motion_lost(false), wiggle(false),
+    shear(false),
     motion_axis(0), amplitude(0.0), period(0.0), vshear(0.0), time_origin(0), from_pair(false),
     given_modes(0), modes(-1), history_modes(-1), spring_first_arg(-1), coulomb_net_arg(-1),
     guard_arg(-1), scheme{0.0, false, false}, guard_stops(true), nslot(0), slots(nullptr),
@@ -267,11 +269,20 @@ void FixWallLuding::init()
       error->all(FLERR, "fix wall/luding: variable {} is not equal-style", b->variable);
   }
   if (wallstyle == REGION) {
-    region = domain->get_region_by_id(region_id);
-    if (!region) error->all(FLERR, "fix wall/luding: region {} does not exist", region_id);
-    if (region->tmax != nslot)
+    auto *now = domain->get_region_by_id(region_id);
+    if (!now) error->all(FLERR, "fix wall/luding: region {} does not exist", region_id);
+    if (now->tmax != nslot)
       error->all(FLERR, "fix wall/luding: region {} changed its number of surfaces", region_id);
-    if (region->dynamic_check()) region->reset_vel();
+    // a region's velocity is the difference of its displacement over a step: start it again
+    // only for a new region, or one the restart file did not describe
+    if (now != region || region_motion_lost) {
+      if (comm->me == 0 && now->dynamic_check())
+        error->warning(FLERR, "fix wall/luding: region {} is new or not in the restart file: its "
+                       "velocity starts from rest", region_id);
+      now->reset_vel();
+    }
+    region = now;
+    region_motion_lost = false;
   }
 }
 
@@ -482,7 +493,9 @@ void FixWallLuding::post_force(int /*vflag*/)
   scheme.dt = update->dt;
   if (region) {
     region->prematch();
-    if (region->dynamic_check()) region->set_velocity();
+    // the region's velocity is the difference of its displacement over the last step; the
+    // set-up force reuses it (a run's init would otherwise make it zero there)
+    if (region->dynamic_check() && advance) region->set_velocity();
   }
   with_modes(modes, [&](auto m) { eval<decltype(m)::value>(advance); });
 }
@@ -632,16 +645,20 @@ void FixWallLuding::write_restart(FILE *fp)
 {
   const double values[] = {static_cast<double>(history_modes), lo.previous, lo.velocity,
                            lo.known ? 1.0 : 0.0, hi.previous, hi.velocity, hi.known ? 1.0 : 0.0};
-  const int size = sizeof(values);
+  int region_size = 0;
+  if (region) region->length_restart_string(region_size);
+  const int size = sizeof(values) + region_size;
   if (comm->me == 0) {
     fwrite(&size, sizeof(int), 1, fp);
     fwrite(values, sizeof(values), 1, fp);
+    if (region) region->write_restart(fp);    // its last displacement, for its velocity
   }
 }
 
 void FixWallLuding::restart(char *buf)
 {
-  const auto *values = reinterpret_cast<const double *>(buf);
+  double values[7];
+  memcpy(values, buf, sizeof(values));
   history_modes = static_cast<int>(values[0]);
   lo.previous = values[1];
   lo.velocity = values[2];
@@ -649,4 +666,6 @@ void FixWallLuding::restart(char *buf)
   hi.previous = values[4];
   hi.velocity = values[5];
   hi.known = values[6] != 0.0;
+  int offset = sizeof(values);
+  if (region && !region->restart(buf, offset)) region_motion_lost = true;
 }

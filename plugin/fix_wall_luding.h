@@ -60,6 +60,7 @@ class FixWallLuding : public Fix {
   double cylinder_radius;
   class Region *region;
   std::string region_id;
+  bool region_motion_lost;    // the restart file did not hold this region's last displacement
 
   bool wiggle, shear;
   int motion_axis;

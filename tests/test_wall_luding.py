@@ -89,7 +89,7 @@ def approach(fraction: float, model: Model, z_from: float) -> tuple[str, float]:
     return f"linear 0 0 {(z_to - z_from) / (STEPS * DT)}", z_to
 
 
-def replay_wall(model: Model, lmp, segments, wall_z: float = 0.0):
+def replay_wall(model: Model, lmp, segments, wall_z: float = 0.0, wall_v=(0.0, 0.0, 0.0)):
     """Run the segments step by step; compare force, torque and the fix's wall force with
     the reference wall contact.  Returns the worst difference relative to the largest force
     (torque) of the path, and the records."""
@@ -105,7 +105,7 @@ def replay_wall(model: Model, lmp, segments, wall_z: float = 0.0):
                 ref = Contact()
                 assert np.all(s["f"] == 0.0)
                 continue
-            r = wall_contact(model, ref, d, s["v"], np.zeros(3), s["omega"], A, DT)
+            r = wall_contact(model, ref, d, s["v"], np.asarray(wall_v, dtype=float), s["omega"], A, DT)
             on_wall = np.array([lmp.extract_fix("wall", 0, 1, k) for k in range(4)])
             assert on_wall[3] == 1
             diffs.append((np.abs(s["f"] - r.force_i).max(), np.abs(on_wall[:3] + r.force_i).max(),
@@ -163,6 +163,39 @@ def test_all_modes_follow_the_reference(spring_first, coulomb_net):
     slipped = {k for _, r, _ in records for k, v in r.sliding.items() if v}
     stuck = {k for _, r, _ in records for k, v in r.sliding.items() if not v}
     assert {"slide", "roll", "twist"} <= slipped and {"slide", "roll", "twist"} <= stuck
+
+
+def test_a_shearing_wall_drags_a_sphere_as_the_reference_says():
+    """A sphere held at a fixed overlap under a plane that moves in its own plane (shear x): the
+    relative velocity is the sphere's minus the wall's, sticking and then slipping, to 1e-9."""
+    model = dataclasses.replace(TABLE2, slide=Mode(20, 5e-5, 1, 0.8))
+    lmp = sphere_over_wall(f"fix wall one wall/luding {blocks(model)} zplane 0 NULL shear x 0.5", A)
+    how, z = approach(0.5, model, A)
+    worst, records = replay_wall(model, lmp, [move(how, first=True), move("linear 0 0 0"), []],
+                                 wall_v=(0.5, 0.0, 0.0))
+    lmp.close()
+    assert worst < 1e-9
+    slips = [r.sliding["slide"] for _, r, _ in records]
+    assert any(slips) and not all(slips)
+    assert records[-1][1].force_i[0] > 0   # dragged along +x by the wall
+
+
+def test_a_moving_region_is_a_moving_wall():
+    """A plane region moving down at constant speed (region ... move) and a zplane wall placed by
+    a variable at the same height: the same forces on a sphere below them, step by step."""
+    speed, z0 = 2e-3, 2 * A
+
+    def run(wall: str):
+        lmp = sphere_over_wall(wall, z0 - A + 1e-6, boundary="p p f")
+        return record_path(lmp, [["fix nve one nve/sphere"], [], []])
+
+    variable = run(f"variable zw equal {z0}-{speed}*time\n"
+                   f"fix wall one wall/luding {blocks(TABLE2)} zplane NULL v_zw")
+    region = run(f"variable dz equal -{speed}*time\n"
+                 f"region lid plane 0 0 {z0} 0 0 -1 side in move NULL NULL v_dz units box\n"
+                 f"fix wall one wall/luding {blocks(TABLE2)} region lid")
+    assert np.abs(variable[:, 2]).max() > 0
+    np.testing.assert_allclose(region, variable, rtol=0, atol=1e-9 * np.abs(variable).max())
 
 
 @pytest.mark.parametrize("big", [0.05, 0.5])
