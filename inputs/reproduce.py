@@ -641,7 +641,9 @@ def map_table(st: dict[str, list[Spec]]) -> list[Path]:
         for r in st[study]:
             if member(r.k) and (result_dir(r) / "p_nu.csv").is_file():
                 case = f"μ = {fmt(r.k['mu'])}, coulomb {r.k['coulomb']}"
-                groups.setdefault((case, value(r.k)), []).append(result_dir(r))
+                runs = groups.setdefault((case, value(r.k)), [])
+                if result_dir(r) not in runs:   # Table 2's own point is in a study twice (phi_f and k_1)
+                    runs.append(result_dir(r))
         points += [MapPoint(family, v, case, runs).compute() for (case, v), runs in sorted(groups.items())]
     if not points:
         return []

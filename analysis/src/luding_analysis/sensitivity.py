@@ -5,6 +5,7 @@ e(p) most per decade; and the summary figure (e(100) and nu_min against each par
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 from dataclasses import dataclass, field
@@ -41,9 +42,12 @@ def run_quantities(result: Path) -> dict[str, float]:
     out["crystal(0.75)"] = math.nan
     structure = result / "structure" / "structure.csv"
     if structure.is_file():
-        st = read_csv(structure)
-        if "crystal_fraction" in st and len(st["nu"]):
-            out["crystal(0.75)"] = float(st["crystal_fraction"][int(np.argmax(st["nu"]))])
+        # the structure analysis' rows, one per dump (it has text columns: read by name)
+        with open(structure, newline="") as fh:
+            rows = [r for r in csv.DictReader(fh) if r.get("crystal_fraction") and r.get("nu")]
+        if rows:
+            densest = max(rows, key=lambda r: float(r["nu"]))
+            out["crystal(0.75)"] = float(densest["crystal_fraction"])
     for name in ("e0 low", "n_s low", "e0 high", "n_s high", "p_x"):
         out[name] = math.nan
     fit = result / "fit" / "fit.json"
