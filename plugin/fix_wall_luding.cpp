@@ -55,7 +55,8 @@ const char *mode_name(int mode)
 /* ---------------------------------------------------------------------- */
 
 FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), region_motion_lost(false), wiggle(false),
+    Fix(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), region_motion_lost(false), region_has_velocity(false),
+    wiggle(false),
     shear(false),
     motion_axis(0), amplitude(0.0), period(0.0), vshear(0.0), time_origin(0), from_pair(false),
     given_modes(0), modes(-1), history_modes(-1), spring_first_arg(-1), coulomb_net_arg(-1),
@@ -280,6 +281,7 @@ void FixWallLuding::init()
         error->warning(FLERR, "fix wall/luding: region {} is new or not in the restart file: its "
                        "velocity starts from rest", region_id);
       now->reset_vel();
+      region_has_velocity = false;
     }
     region = now;
     region_motion_lost = false;
@@ -494,8 +496,9 @@ void FixWallLuding::post_force(int /*vflag*/)
   if (region) {
     region->prematch();
     // the region's velocity is the difference of its displacement over the last step; the
-    // set-up force reuses it (a run's init would otherwise make it zero there)
-    if (region->dynamic_check() && advance) region->set_velocity();
+    // set-up force reuses it (a run's init would otherwise make it zero there) once there is one
+    if (region->dynamic_check() && (advance || !region_has_velocity)) region->set_velocity();
+    region_has_velocity = true;
   }
   with_modes(modes, [&](auto m) { eval<decltype(m)::value>(advance); });
 }
@@ -638,13 +641,17 @@ int FixWallLuding::maxsize_restart()
 }
 
 /* ----------------------------------------------------------------------
-   global restart: the history layout and the state of variable walls
+   global restart: the history layout, the state of variable walls, and a moving region's
+   velocity and last displacement
 ------------------------------------------------------------------------- */
 
 void FixWallLuding::write_restart(FILE *fp)
 {
+  const double *vregion = region ? region->v : nullptr;
   const double values[] = {static_cast<double>(history_modes), lo.previous, lo.velocity,
-                           lo.known ? 1.0 : 0.0, hi.previous, hi.velocity, hi.known ? 1.0 : 0.0};
+                           lo.known ? 1.0 : 0.0, hi.previous, hi.velocity, hi.known ? 1.0 : 0.0,
+                           vregion ? vregion[0] : 0.0, vregion ? vregion[1] : 0.0,
+                           vregion ? vregion[2] : 0.0};
   int region_size = 0;
   if (region) region->length_restart_string(region_size);
   const int size = sizeof(values) + region_size;
@@ -657,7 +664,7 @@ void FixWallLuding::write_restart(FILE *fp)
 
 void FixWallLuding::restart(char *buf)
 {
-  double values[7];
+  double values[10];
   memcpy(values, buf, sizeof(values));
   history_modes = static_cast<int>(values[0]);
   lo.previous = values[1];
@@ -668,4 +675,9 @@ void FixWallLuding::restart(char *buf)
   hi.known = values[6] != 0.0;
   int offset = sizeof(values);
   if (region && !region->restart(buf, offset)) region_motion_lost = true;
+  if (region && !region_motion_lost) {
+    // the region's velocity at the last step, for the first set-up force
+    for (int d = 0; d < 3; d++) region->v[d] = values[7 + d];
+    region_has_velocity = true;
+  }
 }

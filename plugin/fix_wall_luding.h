@@ -61,6 +61,7 @@ class FixWallLuding : public Fix {
   class Region *region;
   std::string region_id;
   bool region_motion_lost;    // the restart file did not hold this region's last displacement
+  bool region_has_velocity;   // the region's velocity was computed at a step of this fix
 
   bool wiggle, shear;
   int motion_axis;

@@ -497,3 +497,55 @@ def test_restart_continues_the_wall_contacts(tmp_path, die):
     resumed, _ = forces_after(tmp_path, "resumed", mid, "run 200", h)
     scale = np.abs(straight[:, 1:]).max()
     np.testing.assert_allclose(resumed[:, 1:], straight[:, 1:], rtol=0, atol=1e-9 * scale)
+
+
+def test_restart_continues_a_moving_region(tmp_path):
+    """A sphere pressed onto a floor by a plane region moving down: 150 + 150 steps against 150, a
+    restart file, and 150 more (the region's velocity and displacement and the contact histories
+    are in the file)."""
+    z0 = 2 * A - 1e-7
+    head = f"""
+        units lj
+        atom_style sphere
+        atom_modify map array
+        comm_modify vel yes
+        boundary p p f
+    """
+    walls = f"""
+        neighbor {0.5 * A} bin
+        neigh_modify delay 0 every 1 check yes
+        timestep {DT}
+        variable dz equal -2e-3*time
+        region lid plane 0 0 {z0} 0 0 -1 side in move NULL NULL v_dz units box
+        fix wall one wall/luding {blocks(TABLE2)} region lid
+        fix floor one wall/luding {blocks(TABLE2)} zplane 0 NULL
+        fix nve one nve/sphere
+    """
+    first = head + f"""
+        region box block -0.01 0.01 -0.01 0.01 -0.01 0.01
+        create_box 1 box
+        create_atoms 1 single 0 0 {A - 5e-8}
+        set atom 1 diameter {2 * A} density {RHO}
+        group one id 1
+        velocity one set 1e-3 0 0
+        {walls}
+        run 150
+        write_restart {tmp_path}/mid.restart
+        run 150
+        print "END $(fx[1]:%.17g) $(fz[1]:%.17g) $(vx[1]:%.17g) $(f_wall[4])"
+    """
+    second = head.replace("units lj", "") + f"""
+        read_restart {tmp_path}/mid.restart
+        group one id 1
+        {walls}
+        run 150
+        print "END $(fx[1]:%.17g) $(fz[1]:%.17g) $(vx[1]:%.17g) $(f_wall[4])"
+    """
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    ends = []
+    for d, script in ((tmp_path / "a", first), (tmp_path / "b", second)):
+        out = run_lmp(script, d).stdout
+        ends.append(np.array([float(v) for v in [l for l in out.splitlines() if l.startswith("END")][-1].split()[1:]]))
+    assert ends[0][3] == 1 and abs(ends[0][1]) > 0 and abs(ends[0][0]) > 0
+    np.testing.assert_allclose(ends[1], ends[0], rtol=1e-10)
