@@ -135,3 +135,21 @@ def test_errors(fixtures: Path, tmp_path: Path) -> None:
                                         "TotEng   =    -6.7733 KinEng   =     1.4996\n")
     with pytest.raises(LogReadError, match="thermo_style multi"):
         read_log(tmp_path / "multi.log")
+
+
+def test_a_set_up_run_with_another_thermo_style_is_not_the_scene(tmp_path):
+    """A deck's `run 0` before its own thermo output (the polydisperse radius draw) has other
+    columns: the e(p) curve comes from the runs that have its columns; a log without them is refused."""
+    from luding_analysis.curves import ep_curve
+    from luding_analysis.errors import MissingColumnsError
+    from luding_analysis.logs import read_log
+    head = "Step Temp E_pair E_mol TotEng Press\n         0   0   0   0   0   0\nLoop time of 1e-06 on 1 procs for 0 steps with 8 atoms\n"
+    scene = ("Step Time nu e p Ek_Ep grow\n" + "".join(f"{k} {k * 0.1} {0.5 + 0.01 * k} {1 / (0.5 + 0.01 * k) - 1} "
+                                                    f"{10.0 * (k + 1)} 0.01 1\n" for k in range(5))
+             + "Loop time of 1e-06 on 1 procs for 4 steps with 8 atoms\n")
+    log = tmp_path / "log.lammps"
+    log.write_text(head + scene)
+    assert ep_curve(read_log(log)).p[-1] == 50.0   # the scene's rows are the curve
+    log.write_text(head)
+    with pytest.raises(MissingColumnsError):
+        ep_curve(read_log(log))

@@ -105,9 +105,12 @@ class ThermoLog:
         return list(seen)
 
     def require(self, needed: Iterable[str], purpose: str) -> None:
-        """Raise MissingColumnsError unless every run with data has all `needed` columns."""
-        runs = [r for r in self.runs if len(r)]
-        missing = sorted({n for r in runs for n in needed if n not in r}, key=list(needed).index)
+        """Raise MissingColumnsError unless every run with data that has any of the `needed`
+        columns has all of them, and one run has them (a set-up run with another thermo style,
+        such as a deck's `run 0` before its own thermo output, is not the scene's output)."""
+        needed = list(needed)
+        runs = [r for r in self.runs if len(r) and any(n in r for n in needed)]
+        missing = sorted({n for r in runs for n in needed if n not in r}, key=needed.index) if runs else needed
         if missing:
             raise MissingColumnsError(str(self.path), missing, self.names, purpose)
 
