@@ -55,7 +55,7 @@ const char *mode_name(int mode)
 /* ---------------------------------------------------------------------- */
 
 FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), region_motion_lost(false), region_has_velocity(false),
+    Fix(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), region_motion_lost(false), region_has_velocity(false), region_moving(false),
     wiggle(false),
     shear(false),
     motion_axis(0), amplitude(0.0), period(0.0), vshear(0.0), time_origin(0), from_pair(false),
@@ -456,13 +456,12 @@ int FixWallLuding::find_contacts(int i, const Placed &w, WallContact *found)
     const int nc = region->surface(x[0], x[1], x[2], radius);
     if (nc > nslot) error->one(FLERR, "fix wall/luding: a particle touches {} surfaces of region {} "
                                "(at most {} expected)", nc, region_id, nslot);
-    const bool moving = region->dynamic_check();
     for (int ic = 0; ic < nc; ic++) {
       const Region::Contact &rc = region->contact[ic];
       if (rc.r <= 0.0) continue;
       const double n[3] = {rc.delx / rc.r, rc.dely / rc.r, rc.delz / rc.r};
       double v[3] = {0.0, 0.0, 0.0};
-      if (moving) region->velocity_contact(v, atom->x[i], ic);
+      if (region_moving) region->velocity_contact(v, atom->x[i], ic);
       add(rc.iwall, n, rc.r, v);
     }
   }
@@ -497,7 +496,8 @@ void FixWallLuding::post_force(int /*vflag*/)
     region->prematch();
     // the region's velocity is the difference of its displacement over the last step; the
     // set-up force reuses it (a run's init would otherwise make it zero there) once there is one
-    if (region->dynamic_check() && (advance || !region_has_velocity)) region->set_velocity();
+    region_moving = region->dynamic_check();
+    if (region_moving && (advance || !region_has_velocity)) region->set_velocity();
     region_has_velocity = true;
   }
   with_modes(modes, [&](auto m) { eval<decltype(m)::value>(advance); });

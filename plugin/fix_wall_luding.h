@@ -62,6 +62,7 @@ class FixWallLuding : public Fix {
   std::string region_id;
   bool region_motion_lost;    // the restart file did not hold this region's last displacement
   bool region_has_velocity;   // the region's velocity was computed at a step of this fix
+  bool region_moving;         // the region moves (asked once per step, not per atom)
 
   bool wiggle, shear;
   int motion_axis;
