@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from conftest import write_p_nu
-from luding_analysis.sensitivity import MapPoint, map_figure, map_tables, per_decade, run_quantities
+from luding_analysis.sensitivity import MapPoint, cheaper_tables, map_figure, map_tables, per_decade, run_quantities
 
 def reduced_run(root: Path, name: str, offset: float, seed: int) -> Path:
     """p_nu.csv of a run with e(p) = 0.6 - 0.05 ln(p/100) + offset (+ noise) for p in [0.5, 3000]."""
@@ -45,3 +45,26 @@ def test_a_known_slope_per_decade_and_the_ranking(tmp_path):
     assert ranking and "k_c/k_2" in ranking[0]
     made = map_figure(points, tmp_path / "out", "map", "caption")
     assert (tmp_path / "out" / "map.png").is_file() and made
+
+
+def test_a_cheaper_method_is_judged_against_one_runs_scatter(tmp_path):
+    """Two cheaper methods against a reference row: one shifted by 0.1 seed sd (within the scatter),
+    one by 10 (outside); the table gives the shift in seed sd at each point, the slopes and the speed-up."""
+    def row(name: str, shift: float) -> list[MapPoint]:
+        pts = []
+        for v in (0.1, 1, 3):
+            runs = [reduced_run(tmp_path, f"{name}{v}_{s}", 0.1 * math.log10(v) + shift, s + int(10 * v)) for s in range(3)]
+            pts.append(MapPoint("k_c/k_2", v, "μ = 1, coulomb net", runs).compute())
+        return pts
+    reference = row("ref", 0.0)
+    sd = max(p.sem["e(100)"] * math.sqrt(3) for p in reference)
+    lines = cheaper_tables(reference, {"close": row("close", 0.1 * sd), "far": row("far", 10 * sd)},
+                           {"reference": 100.0, "close": 20.0, "far": 10.0}, quantities=("e(100)",))
+    summary = {line.split(" | ")[0].strip("| "): line.split(" | ") for line in lines if line.startswith(("| close", "| far"))
+               and line.count("|") == 8}
+    assert float(summary["close"][2]) == pytest.approx(5.0) and float(summary["far"][2]) == pytest.approx(10.0)
+    assert float(summary["close"][-1].strip(" |")) < 3 < float(summary["far"][-1].strip(" |"))
+    # the slope per decade of both methods is the reference's, 0.1
+    assert all(abs(float(summary[m][5].split(" ± ")[0]) - 0.1) < 0.01 for m in ("close", "far"))
+    far_points = [float(line.split(" | ")[-1].strip(" |")) for line in lines if line.startswith("| far") and line.count("|") == 7]
+    assert len(far_points) == 3 and all(d >= 10 - 1e-9 for d in far_points)

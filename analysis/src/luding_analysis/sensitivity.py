@@ -167,3 +167,40 @@ def map_figure(points: Sequence[MapPoint], out: Path, stem: str, caption: str) -
                                                               if (Path(r) / "provenance.json").is_file() else None))
                                for r in runs])
     return save(fig, out, stem, caption, prov, pdf=False)
+
+
+def seed_sd(point: MapPoint, quantity: str) -> float:
+    """The scatter of one run (the seeds' standard deviation) of `quantity` at a map point."""
+    return point.sem[quantity] * math.sqrt(len(point.runs))
+
+
+def cheaper_tables(reference: Sequence[MapPoint], methods: dict[str, Sequence[MapPoint]],
+                   cost: dict[str, float], quantities: Sequence[str] = ("e(100)", "nu_min")) -> list[str]:
+    """Markdown: a cheaper method against the map's own points, value by value. A cheaper method
+    stays within the seed scatter when, at every point, its mean differs from the reference's by
+    less than one run's scatter there (the reference seeds' standard deviation), and its change per
+    decade agrees within the errors. `cost` is the mean wall time of one run per method (and for
+    "reference")."""
+    ref = {(p.case, p.value): p for p in reference}
+    lines = ["| method | cost per run [s] | speed-up | case | " + " | ".join(
+                 f"d {q} / decade (reference) | d {q} / decade (method) | largest Δ {q} / seed sd (abs)" for q in quantities)
+             + " |", "|---|---:|---:|---|" + "---:|---:|---:|" * len(quantities)]
+    detail = []
+    for name, points in methods.items():
+        for case in dict.fromkeys(p.case for p in points):
+            mine = sorted((p for p in points if p.case == case and (case, p.value) in ref), key=lambda p: p.value)
+            if not mine:
+                continue
+            theirs = [ref[(case, p.value)] for p in mine]
+            cells = []
+            for q in quantities:
+                worst = max(abs(p.mean[q] - r.mean[q]) / seed_sd(r, q) for p, r in zip(mine, theirs))
+                cells += [_fmt(*per_decade(theirs, q)), _fmt(*per_decade(mine, q)), f"{worst:.2f}"]
+            speed = cost["reference"] / cost[name] if cost.get(name) else math.nan
+            lines.append(f"| {name} | {cost.get(name, math.nan):.1f} | {speed:.1f} | {case} | " + " | ".join(cells) + " |")
+            for p, r in zip(mine, theirs):
+                detail.append(f"| {name} | {case} | {p.value:g} | " + " | ".join(
+                    f"{_fmt(r.mean[q], r.sem[q])} | {_fmt(p.mean[q], p.sem[q])} | "
+                    f"{(p.mean[q] - r.mean[q]) / seed_sd(r, q):+.2f}" for q in quantities) + " |")
+    head = "| method | case | value | " + " | ".join(f"{q} reference | {q} method | Δ / seed sd" for q in quantities) + " |"
+    return lines + ["", head, "|---|---|---:|" + "---:|---:|---:|" * len(quantities)] + detail
