@@ -190,3 +190,24 @@ def test_reduce_and_table(big_run: Path, tmp_path: Path, capsys: pytest.CaptureF
                if line.startswith("| run_two |"))
     e100 = e_fixed(out)[2][0]
     assert f"{e100:.4f}" in row and abs(e100 - 0.5374) < 0.01   # the planted curve at p = 100
+
+
+def test_reductions_from_two_threads_keep_their_own_text(big_run: Path, tmp_path: Path) -> None:
+    """The runner reduces runs from worker threads: two reductions at once each keep their fit's
+    text, and the process' stdout is still its own afterwards (an in-process redirect lost both)."""
+    import sys
+    import threading
+
+    from luding_analysis.results import reduce_run
+
+    stdout = sys.stdout
+    outs = [tmp_path / "results" / f"run_{k}" for k in range(2)]
+    threads = [threading.Thread(target=reduce_run, args=(big_run, out, {"id": out.name})) for out in outs]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for out in outs:
+        assert "two fixed windows" in (out / "fit.txt").read_text()
+        assert json.loads((out / "run.json").read_text())["fit_rc"] == 0
+    assert sys.stdout is stdout

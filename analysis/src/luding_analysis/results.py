@@ -4,14 +4,14 @@ runs the simulations and calls these; `luding-analysis reduce` and `luding-analy
 
 from __future__ import annotations
 
-import contextlib
 import gzip
-import io
 import json
 import math
 import re
 import shutil
 import statistics
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -28,13 +28,11 @@ P_NU_COLUMNS = ["Step", "Time", "nu", "e", "p", "pdk", "C", "Ek_Ep", "Ncontact",
 
 
 def _cli(argv: list[str]) -> tuple[int, str]:
-    """A luding-analysis command run in this process; its exit code and what it printed."""
-    from .cli import main
-
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
-        rc = main(argv)
-    return rc, buf.getvalue()
+    """A luding-analysis command run in its own process; its exit code and what it printed. Not in
+    this process: the runner reduces runs from several threads, and redirecting this process'
+    stdout is global (two reductions at once lost each other's text and the console's)."""
+    done = subprocess.run([sys.executable, "-m", "luding_analysis.cli", *argv], capture_output=True, text=True)
+    return done.returncode, done.stdout + done.stderr
 
 
 def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True) -> Path:
