@@ -348,13 +348,14 @@ def studies() -> dict[str, list[Spec]]:
                      for r in mapped(f"{dist} w = {w:g}", dist=dist, width=w)]
     s["map"] = list({r.id: r for name in ("map_adhesion", "map_plastic", "map_dist") for r in s[name]}.values())
     # issue 13 part 4, a cheaper path: the adhesion row of the map where it moves e(p) most (mu = 1,
-    # Luding 2008's reading) and least (mu = 0.01, coulomb net) again with dt = t_c/10, with 512
-    # spheres, and with both; each against the map's own points (make run's method, 1728 spheres)
-    cheap = {"dtF10": dict(spring="before", dtF=10), "N8": dict(N=8, **MAKE_RUN), "N8_dtF10": dict(N=8, spring="before", dtF=10)}
+    # Luding 2008's reading) and least (mu = 0.01, coulomb net) again with dt = t_c/10 (3.5x fewer
+    # steps), and the first with 512 spheres (3.4x fewer); each against the map's own points
+    # (make run's method, 1728 spheres)
+    cheap = [(dict(spring="before", dtF=10), ((1, "repulsive"), (0.01, "net"))),
+             (dict(N=8, **MAKE_RUN), ((1, "repulsive"),))]
     s["map_cheap"] = [spec(mu=mu, mur=0.1, gr=0.2, **method, coulomb=c, seed=seed, kc=kc,
-                           note=f"map, cheaper path {name}: k_c/k_2 = {kc / 100:g}, mu = {mu:g}, coulomb {c}")
-                      for name, method in cheap.items() for mu, c in ((1, "repulsive"), (0.01, "net"))
-                      for kc in (0, 10, 30, 100, 300) for seed in SEEDS3]
+                           note=f"map, cheaper path: k_c/k_2 = {kc / 100:g}, mu = {mu:g}, coulomb {c}")
+                      for method, cases in cheap for mu, c in cases for kc in (0, 10, 30, 100, 300) for seed in SEEDS3]
     # the physical reference for the growth rate: the paper's slow growth, 3 seeds of the same gases
     s["paired_slow"] = [spec(**before, dtF=25, gr=0.02, seed=seed, note="paired: slow growth g_r = 0.02 (the paper's)")
                         for seed in SEEDS3]
@@ -667,11 +668,15 @@ def map_table(st: dict[str, list[Spec]]) -> list[Path]:
              "bonds) at ν = 0.75; Bauer branches and p_x from each run's crossover search.", ""]
     lines += map_tables(points)
     runs = list({r.id: r for r in st["map"] if (result_dir(r) / "run.json").is_file()}.values())
-    walls = [wall_s(r) for r in runs]
+    by_cpu: dict[str, list[float]] = {}
+    for r in runs:
+        cpu = json.loads((result_dir(r) / "run.json").read_text()).get("machine", {}).get("cpu", "?")
+        by_cpu.setdefault(cpu, []).append(wall_s(r))
     lines += ["", "### Cost", "", f"{len(runs)} of the map's {len(st['map'])} runs are reduced here: "
-              f"{sum(walls) / 3600:.1f} h of wall time in all, {sum(walls) / max(len(walls), 1):.0f} s per run "
-              "(1 MPI rank each, two runs at a time on the 2-core VM: each had about a core; run.json's wall_s). "
-              "Whether a cheaper method would have done: `cheaper.md`."]
+              f"{sum(particle_steps(r) for r in runs) / 1e9:.1f} G particle-steps in all. Wall time (run.json, 1 MPI "
+              "rank per run, two runs at a time on a 2-core VM): " + "; ".join(
+                  f"{len(w)} runs on {cpu}, {sum(w) / 3600:.1f} h ({sum(w) / len(w):.0f} s per run)" for cpu, w in by_cpu.items())
+              + ". Whether a cheaper method would have done: `cheaper.md`."]
     (out / "table.md").write_text("\n".join(lines) + "\n")
     return [out / "table.md"] + cheaper_table(st, points, out) + map_figure(points, out, "map", "e at p = 100 (top) and the first stable ν (bottom) "
                                            "against each parameter the paper held fixed, one at a time from Table 2; "
@@ -683,39 +688,46 @@ def wall_s(r: Spec) -> float:
     return float(json.loads((result_dir(r) / "run.json").read_text()).get("wall_s", 0.0))
 
 
+def particle_steps(r: Spec) -> float:
+    """The work of a reduced run: its time steps times its particles (a cost that does not depend
+    on the machine or on what ran beside it)."""
+    return float(json.loads((result_dir(r) / "run.json").read_text()).get("steps", 0)) * r.k["N"] ** 3
+
+
 def cheaper_table(st: dict[str, list[Spec]], points: list, out: Path) -> list[Path]:
     """results/map/cheaper.md: the adhesion row again with cheaper methods (study map_cheap) against
-    the map's own points (luding_analysis.sensitivity.cheaper_tables), with each method's cost."""
+    the map's own points (luding_analysis.sensitivity.cheaper_tables), with each method's work."""
+    from luding_analysis.provenance import analysis_commit
     from luding_analysis.sensitivity import MapPoint, cheaper_tables
 
     def method(k: dict) -> str:
-        return "+".join(([f"N = {k['N']}"] if k["N"] != 12 else []) + ([f"dt = t_c/{fmt(k['dtF'])}"] if k["dtF"] else []))
+        return ", ".join(([f"{k['N'] ** 3} spheres"] if k["N"] != 12 else []) + ([f"dt = t_c/{fmt(k['dtF'])}"] if k["dtF"] else []))
+
+    def case(k: dict) -> str:
+        return f"μ = {fmt(k['mu'])}, coulomb {k['coulomb']}"
 
     groups: dict[tuple[str, str, float], list[Path]] = {}
-    walls: dict[str, list[float]] = {}
+    work: dict[str, list[float]] = {}
     for r in st["map_cheap"]:
-        if (result_dir(r) / "p_nu.csv").is_file():
-            case = f"μ = {fmt(r.k['mu'])}, coulomb {r.k['coulomb']}"
-            groups.setdefault((method(r.k), case, r.k["kc"] / 100), []).append(result_dir(r))
-            walls.setdefault(method(r.k), []).append(wall_s(r))
+        if (result_dir(r) / "run.json").is_file():   # reduced (p_nu.csv comes first)
+            groups.setdefault((method(r.k), case(r.k), r.k["kc"] / 100), []).append(result_dir(r))
+            work.setdefault(method(r.k), []).append(particle_steps(r) / 1e6)
     if not groups:
         return []
     methods: dict[str, list] = {}
-    for (name, case, value), runs in sorted(groups.items()):
-        methods.setdefault(name, []).append(MapPoint("k_c/k_2", value, case, runs).compute())
-    reference = [p for p in points if p.family == "k_c/k_2"]
-    cases = {p.case for ps in methods.values() for p in ps}
-    ref_walls = [wall_s(r) for r in st["map_adhesion"]
-                 if (result_dir(r) / "run.json").is_file() and f"μ = {fmt(r.k['mu'])}, coulomb {r.k['coulomb']}" in cases]
-    cost = {name: sum(w) / len(w) for name, w in walls.items()} | {"reference": sum(ref_walls) / len(ref_walls)}
-    from luding_analysis.provenance import analysis_commit
+    for (name, c, value), runs in sorted(groups.items()):
+        methods.setdefault(name, []).append(MapPoint("k_c/k_2", value, c, runs).compute())
+    work["reference"] = [particle_steps(r) / 1e6 for r in st["map_adhesion"] if (result_dir(r) / "run.json").is_file()]
+    cost = {name: sum(w) / len(w) for name, w in work.items()}
     lines = ["# A cheaper path for the map (study `map_cheap`, issue 13 part 4)", "",
              f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
              "`inputs/reproduce.py map_cheap` against the map's adhesion row (`map_adhesion`: make run's method, "
-             "dt = 8e-6 fixed, springs first, 1728 spheres, g_r = 0.2). Same seeds (3), unpaired (each run makes "
-             "its own gas). Seed sd: the reference seeds' standard deviation, the scatter of one run. Cost: the "
-             f"mean wall time per run (run.json; two runs at a time on the 2-core VM); reference {cost['reference']:.1f} s.", ""]
-    lines += cheaper_tables(reference, methods, cost)
+             "dt = 8e-6 fixed, springs first, 1728 spheres, g_r = 0.2). The same 3 seeds, unpaired (each run makes "
+             "its own gas). Seed sd: the reference seeds' standard deviation at that point, the scatter of one run. "
+             "Cost: the mean work of one run in million particle-steps (run.json's steps times the spheres; "
+             f"the reference's {cost['reference']:.0f} M), which does not depend on the machine; wall times "
+             "are in each run.json.", ""]
+    lines += cheaper_tables([p for p in points if p.family == "k_c/k_2"], methods, cost, "M particle-steps")
     (out / "cheaper.md").write_text("\n".join(lines) + "\n")
     return [out / "cheaper.md"]
 

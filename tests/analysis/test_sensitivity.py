@@ -59,7 +59,7 @@ def test_a_cheaper_method_is_judged_against_one_runs_scatter(tmp_path):
     reference = row("ref", 0.0)
     sd = max(p.sem["e(100)"] * math.sqrt(3) for p in reference)
     lines = cheaper_tables(reference, {"close": row("close", 0.1 * sd), "far": row("far", 10 * sd)},
-                           {"reference": 100.0, "close": 20.0, "far": 10.0}, quantities=("e(100)",))
+                           {"reference": 100.0, "close": 20.0, "far": 10.0}, "s", quantities=("e(100)",))
     summary = {line.split(" | ")[0].strip("| "): line.split(" | ") for line in lines if line.startswith(("| close", "| far"))
                and line.count("|") == 8}
     assert float(summary["close"][2]) == pytest.approx(5.0) and float(summary["far"][2]) == pytest.approx(10.0)

@@ -174,15 +174,15 @@ def seed_sd(point: MapPoint, quantity: str) -> float:
     return point.sem[quantity] * math.sqrt(len(point.runs))
 
 
-def cheaper_tables(reference: Sequence[MapPoint], methods: dict[str, Sequence[MapPoint]],
-                   cost: dict[str, float], quantities: Sequence[str] = ("e(100)", "nu_min")) -> list[str]:
+def cheaper_tables(reference: Sequence[MapPoint], methods: dict[str, Sequence[MapPoint]], cost: dict[str, float],
+                   cost_unit: str = "s", quantities: Sequence[str] = ("e(100)", "nu_min")) -> list[str]:
     """Markdown: a cheaper method against the map's own points, value by value. A cheaper method
     stays within the seed scatter when, at every point, its mean differs from the reference's by
     less than one run's scatter there (the reference seeds' standard deviation), and its change per
-    decade agrees within the errors. `cost` is the mean wall time of one run per method (and for
-    "reference")."""
+    decade agrees within the errors. `cost` is the mean cost of one run per method (and for
+    "reference"), in `cost_unit`."""
     ref = {(p.case, p.value): p for p in reference}
-    lines = ["| method | cost per run [s] | speed-up | case | " + " | ".join(
+    lines = [f"| method | cost per run [{cost_unit}] | speed-up | case | " + " | ".join(
                  f"d {q} / decade (reference) | d {q} / decade (method) | largest Δ {q} / seed sd (abs)" for q in quantities)
              + " |", "|---|---:|---:|---|" + "---:|---:|---:|" * len(quantities)]
     detail = []
@@ -197,7 +197,7 @@ def cheaper_tables(reference: Sequence[MapPoint], methods: dict[str, Sequence[Ma
                 worst = max(abs(p.mean[q] - r.mean[q]) / seed_sd(r, q) for p, r in zip(mine, theirs))
                 cells += [_fmt(*per_decade(theirs, q)), _fmt(*per_decade(mine, q)), f"{worst:.2f}"]
             speed = cost["reference"] / cost[name] if cost.get(name) else math.nan
-            lines.append(f"| {name} | {cost.get(name, math.nan):.1f} | {speed:.1f} | {case} | " + " | ".join(cells) + " |")
+            lines.append(f"| {name} | {cost.get(name, math.nan):.3g} | {speed:.1f} | {case} | " + " | ".join(cells) + " |")
             for p, r in zip(mine, theirs):
                 detail.append(f"| {name} | {case} | {p.value:g} | " + " | ".join(
                     f"{_fmt(r.mean[q], r.sem[q])} | {_fmt(p.mean[q], p.sem[q])} | "
