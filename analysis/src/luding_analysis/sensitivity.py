@@ -179,7 +179,8 @@ def cheaper_tables(reference: Sequence[MapPoint], methods: dict[str, Sequence[Ma
     """Markdown: a cheaper method against the map's own points, value by value. A cheaper method
     stays within the seed scatter when, at every point, its mean differs from the reference's by
     less than one run's scatter there (the reference seeds' standard deviation), and its change per
-    decade agrees within the errors. `cost` is the mean cost of one run per method (and for
+    decade agrees within the errors; z, the difference over its standard error, says whether a
+    shift is resolved at all with these seeds. `cost` is the mean cost of one run per method (and for
     "reference"), in `cost_unit`."""
     ref = {(p.case, p.value): p for p in reference}
     lines = [f"| method | cost per run [{cost_unit}] | speed-up | case | " + " | ".join(
@@ -201,6 +202,7 @@ def cheaper_tables(reference: Sequence[MapPoint], methods: dict[str, Sequence[Ma
             for p, r in zip(mine, theirs):
                 detail.append(f"| {name} | {case} | {p.value:g} | " + " | ".join(
                     f"{_fmt(r.mean[q], r.sem[q])} | {_fmt(p.mean[q], p.sem[q])} | "
-                    f"{(p.mean[q] - r.mean[q]) / seed_sd(r, q):+.2f}" for q in quantities) + " |")
-    head = "| method | case | value | " + " | ".join(f"{q} reference | {q} method | Δ / seed sd" for q in quantities) + " |"
-    return lines + ["", head, "|---|---|---:|" + "---:|---:|---:|" * len(quantities)] + detail
+                    f"{(p.mean[q] - r.mean[q]) / seed_sd(r, q):+.2f} | "
+                    f"{(p.mean[q] - r.mean[q]) / math.hypot(r.sem[q], p.sem[q]):+.1f}" for q in quantities) + " |")
+    head = "| method | case | value | " + " | ".join(f"{q} reference | {q} method | Δ / seed sd | z" for q in quantities) + " |"
+    return lines + ["", head, "|---|---|---:|" + "---:|---:|---:|---:|" * len(quantities)] + detail
