@@ -15,7 +15,8 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
 
 TARGET is a run id (see --list all) or a study: default, default_seeds, quick, fig1, fig2mu, fig2mur, fig3, size, details, speed,
 details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, drivers, drivers_damped, tension,
-map_adhesion, map_plastic, map_dist, map (issue 13: what the paper held fixed), map_cheap (its cheaper path), all.
+map_adhesion, map_plastic, map_dist, map (issue 13: what the paper held fixed), map_cheap (its cheaper path),
+map_check, all.
 This file is the catalogue of inputs/in.compress: its knobs and their defaults, the run ids, the
 studies, the deck's cost model and which runs go into which figure.  The driver itself (running,
 resume, progress, --check, Slurm) is luding_analysis.runner, also installed as `luding-run`
@@ -186,6 +187,10 @@ METHOD = dict(spring="before", dtF=25)
 # make run's method, the recommendation of results/speed_accuracy (the cheapest method shown below
 # 0.3 % in e at p >= 50 on paired runs): a fixed dt = 8e-6 (t_c/28 at a_0), springs first
 MAKE_RUN = dict(spring="before", dt=8e-6)
+# the map's plastic and size parts (issue 13): dt = t_c/10 as the particles grow, springs first; 3.5x
+# fewer steps than make run's method and equal to it on the map's adhesion row within the seeds'
+# errors (results/map/cheaper.md)
+MAP_FAST = dict(spring="before", dtF=10)
 
 
 def studies() -> dict[str, list[Spec]]:
@@ -335,34 +340,43 @@ def studies() -> dict[str, list[Spec]]:
                     + [spec(**pull, stargets="500", tlateral="fixed", seed=seed, note="tension, lateral sides fixed")
                        for seed in SEEDS3])
     # what the seed paper held fixed (issue 13): adhesion k_c/k_2, the plastic depth phi_f, k_1/k_2
-    # (1: no plasticity) and the size distribution, one at a time from Table 2; make run's method,
-    # 3 seeds, both readings, at mu = 1 and mu = 0.01 (mu_r = 0.1)
-    def mapped(note: str, **knobs) -> list[Spec]:
-        return [spec(mu=mu, mur=0.1, gr=0.2, **MAKE_RUN, coulomb=c, seed=seed, **knobs,
+    # (1: no plasticity) and the size distribution, one at a time from Table 2; 3 seeds, both
+    # readings, at mu = 1 and mu = 0.01 (mu_r = 0.1). Adhesion with make run's method; the plastic
+    # and size parts, each with its own Table-2 point, with MAP_FAST, which the adhesion row shows
+    # equal to make run's method within the seeds' errors (map_cheap, results/map/cheaper.md)
+    def mapped(note: str, method: dict = MAKE_RUN, **knobs) -> list[Spec]:
+        return [spec(mu=mu, mur=0.1, gr=0.2, **method, coulomb=c, seed=seed, **knobs,
                      note=f"map: {note}, mu = {mu:g}, coulomb {c}")
                 for mu in (1, 0.01) for c in ("repulsive", "net") for seed in SEEDS3]
     s["map_adhesion"] = [r for kc in (0, 10, 30, 100, 300) for r in mapped(f"k_c/k_2 = {kc / 100:g}", kc=kc)]
-    s["map_plastic"] = ([r for phif in (0.01, 0.05, 0.2) for r in mapped(f"phi_f = {phif:g}", phif=phif)]
-                        + [r for k1 in (20, 50, 100) for r in mapped(f"k_1/k_2 = {k1 / 100:g}", k1=k1)])
+    s["map_plastic"] = ([r for phif in (0.01, 0.05, 0.2) for r in mapped(f"phi_f = {phif:g}", MAP_FAST, phif=phif)]
+                        + [r for k1 in (20, 50, 100) for r in mapped(f"k_1/k_2 = {k1 / 100:g}", MAP_FAST, k1=k1)])
     s["map_dist"] = [r for dist, w in (("mono", 1), ("uniform", 1.5), ("uniform", 2), ("uniform", 3))
-                     for r in mapped(f"{dist} w = {w:g}", dist=dist, width=w)]
+                     for r in mapped(f"{dist} w = {w:g}", MAP_FAST, dist=dist, width=w)]
     s["map"] = list({r.id: r for name in ("map_adhesion", "map_plastic", "map_dist") for r in s[name]}.values())
     # issue 13 part 4, a cheaper path: the adhesion row of the map where it moves e(p) most (mu = 1,
-    # Luding 2008's reading) and least (mu = 0.01, coulomb net) again with dt = t_c/10 (3.5x fewer
+    # Luding 2008's reading) and least (mu = 0.01, coulomb net) again with MAP_FAST (3.5x fewer
     # steps), and the first with 512 spheres (3.4x fewer); each against the map's own points
     # (make run's method, 1728 spheres)
-    cheap = [(dict(spring="before", dtF=10), ((1, "repulsive"), (0.01, "net"))),
-             (dict(N=8, **MAKE_RUN), ((1, "repulsive"),))]
+    cheap = [(MAP_FAST, ((1, "repulsive"), (0.01, "net"))), (dict(N=8, **MAKE_RUN), ((1, "repulsive"),))]
     s["map_cheap"] = [spec(mu=mu, mur=0.1, gr=0.2, **method, coulomb=c, seed=seed, kc=kc,
                            note=f"map, cheaper path: k_c/k_2 = {kc / 100:g}, mu = {mu:g}, coulomb {c}")
                       for method, cases in cheap for mu, c in cases for kc in (0, 10, 30, 100, 300) for seed in SEEDS3]
+    # the plastic and size parts with make run's method where they ran with it before the switch to
+    # MAP_FAST (this VM is 2x slower than the last): their check off the adhesion row
+    s["map_check"] = ([spec(mu=1, mur=0.1, gr=0.2, **MAKE_RUN, seed=seed, phif=0.01,
+                            note="map check, make run's method: phi_f = 0.01, mu = 1, coulomb repulsive") for seed in SEEDS3]
+                      + [spec(mu=1, mur=0.1, gr=0.2, **MAKE_RUN, seed=seed, dist="uniform", width=1.5,
+                              note="map check, make run's method: uniform w = 1.5, mu = 1, coulomb repulsive") for seed in SEEDS3]
+                      + [spec(mu=1, mur=0.1, gr=0.2, **MAKE_RUN, coulomb="net", seed=4711, dist="uniform", width=1.5,
+                              note="map check, make run's method: uniform w = 1.5, mu = 1, coulomb net (one seed)")])
     # the physical reference for the growth rate: the paper's slow growth, 3 seeds of the same gases
     s["paired_slow"] = [spec(**before, dtF=25, gr=0.02, seed=seed, note="paired: slow growth g_r = 0.02 (the paper's)")
                         for seed in SEEDS3]
     seen, every = set(), []
     for name in ("default", "default_seeds", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
                  "fig2mur_fast", "fig2mu_fast", "fig2_net", "paired", "paired_slow",
-                 "paired_dense", "drivers", "drivers_damped", "tension", "map", "map_cheap"):
+                 "paired_dense", "drivers", "drivers_damped", "tension", "map", "map_cheap", "map_check"):
         for r in s[name]:
             if r.id not in seen:
                 seen.add(r.id)
@@ -641,28 +655,31 @@ def map_table(st: dict[str, list[Spec]]) -> list[Path]:
     from luding_analysis.provenance import analysis_commit
     from luding_analysis.sensitivity import MapPoint, map_figure, map_tables
 
-    families = (("k_c/k_2", "map_adhesion", lambda k: k["kc"] / 100, lambda k: True),
-                ("φ_f", "map_plastic", lambda k: k["phif"], lambda k: k["k1"] == DEFAULTS["k1"]),
-                ("k_1/k_2", "map_plastic", lambda k: k["k1"] / 100, lambda k: k["phif"] == DEFAULTS["phif"]),
-                ("a_max/a_min (uniform)", "map_dist", lambda k: k["width"], lambda k: True))
-    points = []
-    for family, study, value, member in families:
-        groups: dict[tuple[str, float], list[Path]] = {}
+    # each parameter from its own study, Table 2's point with that study's method
+    study_of = {"k_c/k_2": "map_adhesion", "φ_f": "map_plastic", "k_1/k_2": "map_plastic",
+                "a_max/a_min (uniform)": "map_dist"}
+    groups: dict[tuple[str, str, float], list[Path]] = {}
+    for family, study in study_of.items():
         for r in st[study]:
-            if member(r.k) and (result_dir(r) / "p_nu.csv").is_file():
+            if (result_dir(r) / "run.json").is_file():   # reduced
                 case = f"μ = {fmt(r.k['mu'])}, coulomb {r.k['coulomb']}"
-                runs = groups.setdefault((case, value(r.k)), [])
-                if result_dir(r) not in runs:   # Table 2's own point is in a study twice (phi_f and k_1)
-                    runs.append(result_dir(r))
-        points += [MapPoint(family, v, case, runs).compute() for (case, v), runs in sorted(groups.items())]
+                for value in (v for f, v in map_coordinates(r.k) if f == family):
+                    runs = groups.setdefault((family, case, value), [])
+                    if result_dir(r) not in runs:   # Table 2's own point is in map_plastic twice (phi_f and k_1)
+                        runs.append(result_dir(r))
+    order = list(study_of)
+    points = [MapPoint(f, v, c, runs).compute()
+              for (f, c, v), runs in sorted(groups.items(), key=lambda g: (order.index(g[0][0]), g[0][1], g[0][2]))]
     if not points:
         return []
     out = runner.RESULTS / "map"
     out.mkdir(parents=True, exist_ok=True)
     lines = ["# What the seed paper held fixed, mapped (studies `map_adhesion`, `map_plastic`, `map_dist`)", "",
              f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
-             "`inputs/reproduce.py map` (deck `inputs/in.compress`, make run's method: dt = 8e-6, springs first; "
-             "g_r = 0.2, 1728 spheres, μ_r = 0.1; one parameter changed from Table 2 at a time). Mean ± standard "
+             "`inputs/reproduce.py map` (deck `inputs/in.compress`; g_r = 0.2, 1728 spheres, μ_r = 0.1; one parameter "
+             "changed from Table 2 at a time). k_c/k_2 with make run's method (dt = 8e-6 fixed, springs first); φ_f, "
+             "k_1/k_2 and the size distribution, each with its own Table-2 point, with dt = t_c/10 (springs first), "
+             "which gives the adhesion row's slopes within their errors (`cheaper.md`). Mean ± standard "
              "error over the seeds. e and C at p from the quasi-static loading states (E_k/E_p < 0.1); ν_min: the "
              "first quasi-static loading state with p >= 1; crystal(0.75): the crystal-like fraction (q6, 7 of 12 "
              "bonds) at ν = 0.75; Bauer branches and p_x from each run's crossover search.", ""]
@@ -678,7 +695,7 @@ def map_table(st: dict[str, list[Spec]]) -> list[Path]:
                   f"{len(w)} runs on {cpu}, {sum(w) / 3600:.1f} h ({sum(w) / len(w):.0f} s per run)" for cpu, w in by_cpu.items())
               + ". Whether a cheaper method would have done: `cheaper.md`."]
     (out / "table.md").write_text("\n".join(lines) + "\n")
-    return [out / "table.md"] + cheaper_table(st, points, out) + map_figure(points, out, "map", "e at p = 100 (top) and the first stable ν (bottom) "
+    return [out / "table.md"] + cheaper_table(st, out) + map_figure(points, out, "map", "e at p = 100 (top) and the first stable ν (bottom) "
                                            "against each parameter the paper held fixed, one at a time from Table 2; "
                                            "3 seeds, bars: standard errors; both readings, μ = 1 and 0.01 (μ_r = 0.1).")
 
@@ -694,40 +711,55 @@ def particle_steps(r: Spec) -> float:
     return float(json.loads((result_dir(r) / "run.json").read_text()).get("steps", 0)) * r.k["N"] ** 3
 
 
-def cheaper_table(st: dict[str, list[Spec]], points: list, out: Path) -> list[Path]:
-    """results/map/cheaper.md: the adhesion row again with cheaper methods (study map_cheap) against
-    the map's own points (luding_analysis.sensitivity.cheaper_tables), with each method's work."""
+def map_coordinates(k: dict) -> list[tuple[str, float]]:
+    """Where a run of the map lies: (parameter, value) for the one parameter it changes from
+    Table 2, or, for Table 2's own point, its value on every parameter."""
+    moved = [(name, value(k)) for name, knob, value in MAP_AXES if k[knob] != DEFAULTS[knob]]
+    return moved or [(name, value(k)) for name, _, value in MAP_AXES]
+
+
+# the map's parameters: their names in the tables, the knob, the value shown
+MAP_AXES = (("k_c/k_2", "kc", lambda k: k["kc"] / 100), ("φ_f", "phif", lambda k: k["phif"]),
+            ("k_1/k_2", "k1", lambda k: k["k1"] / 100), ("a_max/a_min (uniform)", "dist", lambda k: k["width"]))
+
+
+def cheaper_table(st: dict[str, list[Spec]], out: Path) -> list[Path]:
+    """results/map/cheaper.md: make run's method (the adhesion row, map_check) against MAP_FAST and
+    512 spheres wherever both ran (luding_analysis.sensitivity.cheaper_tables), with each method's work."""
     from luding_analysis.provenance import analysis_commit
     from luding_analysis.sensitivity import MapPoint, cheaper_tables
 
     def method(k: dict) -> str:
-        return ", ".join(([f"{k['N'] ** 3} spheres"] if k["N"] != 12 else []) + ([f"dt = t_c/{fmt(k['dtF'])}"] if k["dtF"] else []))
+        if k["dt"] == MAKE_RUN["dt"] and not k["dtF"]:
+            return "reference" if k["N"] == 12 else f"{k['N'] ** 3} spheres"
+        return f"dt = t_c/{fmt(k['dtF'])}"
 
-    def case(k: dict) -> str:
-        return f"μ = {fmt(k['mu'])}, coulomb {k['coulomb']}"
-
-    groups: dict[tuple[str, str, float], list[Path]] = {}
+    groups: dict[tuple[str, str, str, float], list[Path]] = {}
     work: dict[str, list[float]] = {}
-    for r in st["map_cheap"]:
+    runs = {r.id: r for name in ("map_adhesion", "map_check", "map_cheap", "map_plastic", "map_dist") for r in st[name]}
+    for r in runs.values():
         if (result_dir(r) / "run.json").is_file():   # reduced (p_nu.csv comes first)
-            groups.setdefault((method(r.k), case(r.k), r.k["kc"] / 100), []).append(result_dir(r))
+            case = f"μ = {fmt(r.k['mu'])}, coulomb {r.k['coulomb']}"
+            for family, value in map_coordinates(r.k):
+                groups.setdefault((method(r.k), family, case, value), []).append(result_dir(r))
             work.setdefault(method(r.k), []).append(particle_steps(r) / 1e6)
-    if not groups:
+    points: dict[str, list] = {}
+    for (name, family, case, value), rs in sorted(groups.items()):
+        points.setdefault(name, []).append(MapPoint(family, value, case, rs).compute())
+    if "reference" not in points or len(points) < 2:
         return []
-    methods: dict[str, list] = {}
-    for (name, c, value), runs in sorted(groups.items()):
-        methods.setdefault(name, []).append(MapPoint("k_c/k_2", value, c, runs).compute())
-    work["reference"] = [particle_steps(r) / 1e6 for r in st["map_adhesion"] if (result_dir(r) / "run.json").is_file()]
     cost = {name: sum(w) / len(w) for name, w in work.items()}
-    lines = ["# A cheaper path for the map (study `map_cheap`, issue 13 part 4)", "",
+    lines = ["# A cheaper path for the map (issue 13 part 4)", "",
              f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
-             "`inputs/reproduce.py map_cheap` against the map's adhesion row (`map_adhesion`: make run's method, "
-             "dt = 8e-6 fixed, springs first, 1728 spheres, g_r = 0.2). The same 3 seeds, unpaired (each run makes "
-             "its own gas). Seed sd: the reference seeds' standard deviation at that point, the scatter of one run. "
-             "Cost: the mean work of one run in million particle-steps (run.json's steps times the spheres; "
-             f"the reference's {cost['reference']:.0f} M), which does not depend on the machine; wall times "
-             "are in each run.json.", ""]
-    lines += cheaper_tables([p for p in points if p.family == "k_c/k_2"], methods, cost, "M particle-steps")
+             "`inputs/reproduce.py map_adhesion map_check map_cheap map_plastic map_dist`. Reference: make run's method "
+             "(dt = 8e-6 fixed, springs first, 1728 spheres, g_r = 0.2): the adhesion row and the points of `map_check`. "
+             "Against it: dt = t_c/10 (springs first, 1728 spheres; the plastic and size parts of the map ran with it) "
+             "and 512 spheres (make run's method). The same seeds (3, unless a table says fewer), unpaired (each run makes "
+             "its own gas). Seed sd: the reference seeds' standard deviation at that point, the scatter of one run; "
+             "z: the difference over its standard error. Cost: the mean work of one run in million particle-steps "
+             f"(run.json's steps times the spheres; the reference's {cost['reference']:.0f} M), which does not depend "
+             "on the machine; wall times are in each run.json.", ""]
+    lines += cheaper_tables(points.pop("reference"), points, cost, "M particle-steps")
     (out / "cheaper.md").write_text("\n".join(lines) + "\n")
     return [out / "cheaper.md"]
 

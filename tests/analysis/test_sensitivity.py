@@ -61,12 +61,13 @@ def test_a_cheaper_method_is_judged_against_one_runs_scatter(tmp_path):
     lines = cheaper_tables(reference, {"close": row("close", 0.1 * sd), "far": row("far", 10 * sd)},
                            {"reference": 100.0, "close": 20.0, "far": 10.0}, "s", quantities=("e(100)",))
     rows = [line.split(" | ") for line in lines if line.startswith(("| close", "| far"))]
-    summary = {r[0].strip("| "): r for r in rows if not r[1].startswith("μ")}   # the detail rows name the case second
+    summary = {r[0].strip("| "): r for r in rows if r[3] == "k_c/k_2"}   # the detail rows name the parameter second
     assert float(summary["close"][2]) == pytest.approx(5.0) and float(summary["far"][2]) == pytest.approx(10.0)
+    assert summary["close"][3] == "k_c/k_2" and int(summary["close"][5]) == 3
     assert float(summary["close"][-1].strip(" |")) < 3 < float(summary["far"][-1].strip(" |"))
     # the slope per decade of both methods is the reference's, 0.1
-    assert all(abs(float(summary[m][5].split(" ± ")[0]) - 0.1) < 0.01 for m in ("close", "far"))
-    far_points = [float(r[-2]) for r in rows if r[0] == "| far" and r[1].startswith("μ")]
+    assert all(abs(float(summary[m][7].split(" ± ")[0]) - 0.1) < 0.01 for m in ("close", "far"))
+    far_points = [float(r[-2]) for r in rows if r[0] == "| far" and r[1] == "k_c/k_2"]
     assert len(far_points) == 3 and all(d >= 10 - 1e-9 for d in far_points)
     # and it is resolved: the difference is many of its standard errors (z)
-    assert all(float(r[-1].strip(" |")) > 5 for r in rows if r[0] == "| far" and r[1].startswith("μ"))
+    assert all(float(r[-1].strip(" |")) > 5 for r in rows if r[0] == "| far" and r[1] == "k_c/k_2")

@@ -176,33 +176,37 @@ def seed_sd(point: MapPoint, quantity: str) -> float:
 
 def cheaper_tables(reference: Sequence[MapPoint], methods: dict[str, Sequence[MapPoint]], cost: dict[str, float],
                    cost_unit: str = "s", quantities: Sequence[str] = ("e(100)", "nu_min")) -> list[str]:
-    """Markdown: a cheaper method against the map's own points, value by value. A cheaper method
-    stays within the seed scatter when, at every point, its mean differs from the reference's by
-    less than one run's scatter there (the reference seeds' standard deviation), and its change per
-    decade agrees within the errors; z, the difference over its standard error, says whether a
-    shift is resolved at all with these seeds. `cost` is the mean cost of one run per method (and for
-    "reference"), in `cost_unit`."""
-    ref = {(p.case, p.value): p for p in reference}
-    lines = [f"| method | cost per run [{cost_unit}] | speed-up | case | " + " | ".join(
+    """Markdown: a cheaper method against the map's own points, value by value (points match by
+    parameter, case and value; a reference point needs two seeds, a line two points). A cheaper method stays within the
+    seed scatter when, at every point, its mean differs from the reference's by less than one run's
+    scatter there (the reference seeds' standard deviation), and its change per decade agrees within
+    the errors; z, the difference over its standard error, says whether a shift is resolved at all
+    with these seeds. `cost` is the mean cost of one run per method (and for "reference"), in
+    `cost_unit`."""
+    ref = {(p.family, p.case, p.value): p for p in reference if len(p.runs) > 1}
+    lines = [f"| method | cost per run [{cost_unit}] | speed-up | parameter | case | points | " + " | ".join(
                  f"d {q} / decade (reference) | d {q} / decade (method) | largest Δ {q} / seed sd (abs)" for q in quantities)
-             + " |", "|---|---:|---:|---|" + "---:|---:|---:|" * len(quantities)]
+             + " |", "|---|---:|---:|---|---|---:|" + "---:|---:|---:|" * len(quantities)]
     detail = []
     for name, points in methods.items():
-        for case in dict.fromkeys(p.case for p in points):
-            mine = sorted((p for p in points if p.case == case and (case, p.value) in ref), key=lambda p: p.value)
-            if not mine:
+        for family, case in dict.fromkeys((p.family, p.case) for p in points):
+            mine = sorted((p for p in points if (p.family, p.case) == (family, case) and (family, case, p.value) in ref),
+                          key=lambda p: p.value)
+            if len(mine) < 2:   # Table 2's point alone (it lies on every parameter's line)
                 continue
-            theirs = [ref[(case, p.value)] for p in mine]
+            theirs = [ref[(family, case, p.value)] for p in mine]
             cells = []
             for q in quantities:
                 worst = max(abs(p.mean[q] - r.mean[q]) / seed_sd(r, q) for p, r in zip(mine, theirs))
                 cells += [_fmt(*per_decade(theirs, q)), _fmt(*per_decade(mine, q)), f"{worst:.2f}"]
             speed = cost["reference"] / cost[name] if cost.get(name) else math.nan
-            lines.append(f"| {name} | {cost.get(name, math.nan):.3g} | {speed:.1f} | {case} | " + " | ".join(cells) + " |")
+            lines.append(f"| {name} | {cost.get(name, math.nan):.3g} | {speed:.1f} | {family} | {case} | {len(mine)} | "
+                         + " | ".join(cells) + " |")
             for p, r in zip(mine, theirs):
-                detail.append(f"| {name} | {case} | {p.value:g} | " + " | ".join(
+                detail.append(f"| {name} | {family} | {case} | {p.value:g} | " + " | ".join(
                     f"{_fmt(r.mean[q], r.sem[q])} | {_fmt(p.mean[q], p.sem[q])} | "
                     f"{(p.mean[q] - r.mean[q]) / seed_sd(r, q):+.2f} | "
                     f"{(p.mean[q] - r.mean[q]) / math.hypot(r.sem[q], p.sem[q]):+.1f}" for q in quantities) + " |")
-    head = "| method | case | value | " + " | ".join(f"{q} reference | {q} method | Δ / seed sd | z" for q in quantities) + " |"
-    return lines + ["", head, "|---|---|---:|" + "---:|---:|---:|---:|" * len(quantities)] + detail
+    head = "| method | parameter | case | value | " + " | ".join(f"{q} reference | {q} method | Δ / seed sd | z"
+                                                             for q in quantities) + " |"
+    return lines + ["", head, "|---|---|---|---:|" + "---:|---:|---:|---:|" * len(quantities)] + detail
