@@ -363,12 +363,15 @@ def studies() -> dict[str, list[Spec]]:
                            note=f"map, cheaper path: k_c/k_2 = {kc / 100:g}, mu = {mu:g}, coulomb {c}")
                       for method, cases in cheap for mu, c in cases for kc in (0, 10, 30, 100, 300) for seed in SEEDS3]
     # the plastic and size parts with make run's method where they ran with it before the switch to
-    # MAP_FAST (this VM is 2x slower than the last): their check off the adhesion row
-    s["map_check"] = ([spec(mu=1, mur=0.1, gr=0.2, **MAKE_RUN, seed=seed, phif=0.01,
-                            note="map check, make run's method: phi_f = 0.01, mu = 1, coulomb repulsive") for seed in SEEDS3]
-                      + [spec(mu=1, mur=0.1, gr=0.2, **MAKE_RUN, seed=seed, dist="uniform", width=1.5,
-                              note="map check, make run's method: uniform w = 1.5, mu = 1, coulomb repulsive") for seed in SEEDS3]
-                      + [spec(mu=1, mur=0.1, gr=0.2, **MAKE_RUN, coulomb="net", seed=4711, dist="uniform", width=1.5,
+    # MAP_FAST (this VM is 2x slower than the last), and at both ends of those axes at mu = 1 in
+    # Luding 2008's reading: the check of MAP_FAST off the adhesion row
+    check = dict(mu=1, mur=0.1, gr=0.2, **MAKE_RUN)
+    s["map_check"] = ([spec(**check, seed=seed, **knobs, note=f"map check, make run's method: {label}, mu = 1, coulomb repulsive")
+                       for label, knobs in (("phi_f = 0.01", dict(phif=0.01)), ("phi_f = 0.2", dict(phif=0.2)),
+                                            ("uniform w = 1.5", dict(dist="uniform", width=1.5)),
+                                            ("uniform w = 3", dict(dist="uniform", width=3)))
+                       for seed in SEEDS3]
+                      + [spec(**check, coulomb="net", seed=4711, dist="uniform", width=1.5,
                               note="map check, make run's method: uniform w = 1.5, mu = 1, coulomb net (one seed)")])
     # the physical reference for the growth rate: the paper's slow growth, 3 seeds of the same gases
     s["paired_slow"] = [spec(**before, dtF=25, gr=0.02, seed=seed, note="paired: slow growth g_r = 0.02 (the paper's)")
@@ -697,7 +700,9 @@ def map_table(st: dict[str, list[Spec]]) -> list[Path]:
     (out / "table.md").write_text("\n".join(lines) + "\n")
     return [out / "table.md"] + cheaper_table(st, out) + map_figure(points, out, "map", "e at p = 100 (top) and the first stable ν (bottom) "
                                            "against each parameter the paper held fixed, one at a time from Table 2; "
-                                           "3 seeds, bars: standard errors; both readings, μ = 1 and 0.01 (μ_r = 0.1).")
+                                           "3 seeds, bars: standard errors; both readings, μ = 1 and 0.01 (μ_r = 0.1); "
+                                           "k_c/k_2 with make run's method (dt = 8e-6), the others with dt = t_c/10 "
+                                           "(equal on the adhesion row within the errors, map/cheaper.md).")
 
 
 def wall_s(r: Spec) -> float:
