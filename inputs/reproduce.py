@@ -656,7 +656,7 @@ def map_table(st: dict[str, list[Spec]]) -> list[Path]:
     reading the seeds' e(100), e(1000), nu_min, C, crystal-like fraction and Bauer branches, the
     ranking by change per decade (luding_analysis.sensitivity), and the summary figure."""
     from luding_analysis.provenance import analysis_commit
-    from luding_analysis.sensitivity import MapPoint, map_figure, map_tables
+    from luding_analysis.sensitivity import MapPoint, map_csv, map_figure, map_tables
 
     # each parameter from its own study, Table 2's point with that study's method
     study_of = {"k_c/k_2": "map_adhesion", "φ_f": "map_plastic", "k_1/k_2": "map_plastic",
@@ -685,7 +685,8 @@ def map_table(st: dict[str, list[Spec]]) -> list[Path]:
              "which gives the adhesion row's slopes within their errors (`cheaper.md`). Mean ± standard "
              "error over the seeds. e and C at p from the quasi-static loading states (E_k/E_p < 0.1); ν_min: the "
              "first quasi-static loading state with p >= 1; crystal(0.75): the crystal-like fraction (q6, 7 of 12 "
-             "bonds) at ν = 0.75; Bauer branches and p_x from each run's crossover search.", ""]
+             "bonds) at ν = 0.75; Bauer branches and p_x from each run's crossover search. Every point with e at "
+             "the paper's seven fixed pressures too: `points.csv`.", ""]
     lines += map_tables(points)
     runs = list({r.id: r for r in st["map"] if (result_dir(r) / "run.json").is_file()}.values())
     by_cpu: dict[str, list[float]] = {}
@@ -698,7 +699,7 @@ def map_table(st: dict[str, list[Spec]]) -> list[Path]:
                   f"{len(w)} runs on {cpu}, {sum(w) / 3600:.1f} h ({sum(w) / len(w):.0f} s per run)" for cpu, w in by_cpu.items())
               + ". Whether a cheaper method would have done: `cheaper.md`."]
     (out / "table.md").write_text("\n".join(lines) + "\n")
-    return [out / "table.md"] + cheaper_table(st, out) + map_figure(points, out, "map", "e at p = 100 (top) and the first stable ν (bottom) "
+    return [out / "table.md", map_csv(points, out / "points.csv")] + cheaper_table(st, out) + map_figure(points, out, "map", "e at p = 100 (top) and the first stable ν (bottom) "
                                            "against each parameter the paper held fixed, one at a time from Table 2; "
                                            "3 seeds, bars: standard errors; both readings, μ = 1 and 0.01 (μ_r = 0.1); "
                                            "k_c/k_2 with make run's method (dt = 8e-6), the others with dt = t_c/10 "

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from conftest import write_p_nu
-from luding_analysis.sensitivity import MapPoint, cheaper_tables, map_figure, map_tables, per_decade, run_quantities
+from luding_analysis.sensitivity import (MapPoint, cheaper_tables, map_csv, map_figure, map_tables, per_decade,
+                                         run_quantities)
 
 def reduced_run(root: Path, name: str, offset: float, seed: int) -> Path:
     """p_nu.csv of a run with e(p) = 0.6 - 0.05 ln(p/100) + offset (+ noise) for p in [0.5, 3000]."""
@@ -25,6 +26,8 @@ def test_one_run_quantities(tmp_path):
     e_at_1 = 0.6 - 0.05 * math.log(1 / 100)
     assert q["nu_min"] == pytest.approx(1 / (1 + e_at_1), abs=2e-3)   # the first state with p >= 1
     assert q["C(100)"] == pytest.approx(6.0) and math.isnan(q["crystal(0.75)"]) and math.isnan(q["p_x"])
+    for p in (20, 50, 200, 500, 1500):   # e at the paper's fixed pressures (for the map's csv)
+        assert q[f"e({p})"] == pytest.approx(0.6 - 0.05 * math.log(p / 100), abs=2e-3)
 
 
 def test_a_known_slope_per_decade_and_the_ranking(tmp_path):
@@ -43,6 +46,12 @@ def test_a_known_slope_per_decade_and_the_ranking(tmp_path):
     lines = map_tables(points)
     ranking = [line for line in lines if line.startswith("| 1 |")]
     assert ranking and "k_c/k_2" in ranking[0]
+    table = map_csv(points, tmp_path / "points.csv")
+    import csv
+    rows = list(csv.DictReader(open(table)))
+    assert len(rows) == len(points) and rows[0]["parameter"] == "k_c/k_2" and rows[0]["seeds"] == "3"
+    w3 = next(r for r in rows if r["parameter"] == "w" and r["value"] == "3")
+    assert float(w3["e(20) mean"]) == pytest.approx(0.6 - 0.05 * math.log(0.2) + 0.01 * math.log10(3), abs=3e-3)
     made = map_figure(points, tmp_path / "out", "map", "caption")
     assert (tmp_path / "out" / "map.png").is_file() and made
 

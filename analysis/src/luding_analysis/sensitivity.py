@@ -16,12 +16,15 @@ import numpy as np
 
 from .curves import e_at, first_stable
 from .ensembles import loading_states
+from .paper import FIXED_PRESSURES
 from .tables import read_csv
 
 PRESSURES = (100.0, 1000.0)
 # the quantities of one run, in the order of the table
 QUANTITIES = ("e(100)", "e(1000)", "nu_min", "C(100)", "C(1000)", "crystal(0.75)", "e0 low", "n_s low",
               "e0 high", "n_s high", "p_x")
+# e at the paper's fixed pressures: in the csv of the map's points, not in its tables
+E_FIXED = tuple(f"e({p:g})" for p in FIXED_PRESSURES)
 
 
 def run_quantities(result: Path) -> dict[str, float]:
@@ -32,9 +35,9 @@ def run_quantities(result: Path) -> dict[str, float]:
     s = loading_states(result)
     order = np.argsort(s["p"])
     out = {}
-    for q, col in (("e", "e"), ("C", "C")):
-        vals = e_at(s["p"][order], s[col][order], PRESSURES, 0.1)
-        out[f"{q}(100)"], out[f"{q}(1000)"] = float(vals[0]), float(vals[1])
+    for q, pressures in (("e", PRESSURES + FIXED_PRESSURES), ("C", PRESSURES)):
+        for pressure, v in zip(pressures, e_at(s["p"][order], s[q][order], pressures, 0.1)):
+            out[f"{q}({pressure:g})"] = float(v)
     c = read_csv(result / "p_nu.csv")
     keep = (c["phase"] == 1) & (c["Ek_Ep"] < 0.1) & (c["p"] > 0)
     fs = first_stable(c["nu"][keep], c["p"][keep])
@@ -74,7 +77,7 @@ class MapPoint:
 
     def compute(self) -> "MapPoint":
         rows = [run_quantities(r) for r in self.runs]
-        for q in QUANTITIES:
+        for q in rows[0]:
             v = np.array([row[q] for row in rows], dtype=float)
             v = v[np.isfinite(v)]
             self.mean[q] = float(v.mean()) if len(v) else math.nan
@@ -167,6 +170,19 @@ def map_figure(points: Sequence[MapPoint], out: Path, stem: str, caption: str) -
                                                               if (Path(r) / "provenance.json").is_file() else None))
                                for r in runs])
     return save(fig, out, stem, caption, prov, pdf=False)
+
+
+def map_csv(points: Sequence[MapPoint], path: Path) -> Path:
+    """Every map point in one csv: parameter, case, value, seeds, then mean and standard error of
+    each quantity (e at the paper's fixed pressures too)."""
+    names = list(E_FIXED) + [q for q in QUANTITIES if q not in E_FIXED]
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["parameter", "case", "value", "seeds"] + [f"{q} {stat}" for q in names for stat in ("mean", "sem")])
+        for p in points:
+            w.writerow([p.family, p.case, f"{p.value:g}", len(p.runs)]
+                       + [f"{x:.6g}" for q in names for x in (p.mean[q], p.sem[q])])
+    return path
 
 
 def seed_sd(point: MapPoint, quantity: str) -> float:
