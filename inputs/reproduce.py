@@ -748,7 +748,8 @@ def cheaper_table(st: dict[str, list[Spec]], out: Path) -> list[Path]:
             case = f"μ = {fmt(r.k['mu'])}, coulomb {r.k['coulomb']}"
             for family, value in map_coordinates(r.k):
                 groups.setdefault((method(r.k), family, case, value), []).append(result_dir(r))
-            work.setdefault(method(r.k), []).append(particle_steps(r) / 1e6)
+            if r.k["dist"] == "mono":   # a polydisperse run takes more steps (dt follows the lightest pair)
+                work.setdefault(method(r.k), []).append(particle_steps(r) / 1e6)
     points: dict[str, list] = {}
     for (name, family, case, value), rs in sorted(groups.items()):
         points.setdefault(name, []).append(MapPoint(family, value, case, rs).compute())
@@ -762,8 +763,8 @@ def cheaper_table(st: dict[str, list[Spec]], out: Path) -> list[Path]:
              "Against it: dt = t_c/10 (springs first, 1728 spheres; the plastic and size parts of the map ran with it) "
              "and 512 spheres (make run's method). The same seeds (3, unless a table says fewer), unpaired (each run makes "
              "its own gas). Seed sd: the reference seeds' standard deviation at that point, the scatter of one run; "
-             "z: the difference over its standard error. Cost: the mean work of one run in million particle-steps "
-             f"(run.json's steps times the spheres; the reference's {cost['reference']:.0f} M), which does not depend "
+             "z: the difference over its standard error. Cost: the mean work of one monodisperse run in million "
+             f"particle-steps (run.json's steps times the spheres; the reference's {cost['reference']:.0f} M), which does not depend "
              "on the machine; wall times are in each run.json.", ""]
     lines += cheaper_tables(points.pop("reference"), points, cost, "M particle-steps")
     (out / "cheaper.md").write_text("\n".join(lines) + "\n")
