@@ -142,6 +142,8 @@ def map_tables(points: Sequence[MapPoint]) -> list[str]:
 def map_figure(points: Sequence[MapPoint], out: Path, stem: str, caption: str) -> list[Path]:
     """e(100) (top row) and nu_min (bottom row) against each parameter, one column per family, one
     line per case, seed standard errors as bars."""
+    from matplotlib.ticker import NullFormatter
+
     from .figures import plt, save
     from .provenance import product_provenance, read_provenance
 
@@ -159,9 +161,14 @@ def map_figure(points: Sequence[MapPoint], out: Path, stem: str, caption: str) -
                                       ms=3, lw=1, capsize=2, color=f"C{i}", label=case if (row, j) == (0, 0) else None)
         axes[0][j].set_title(family, fontsize=9)
         axes[1][j].set_xlabel(family)
-        if min(p.value for p in points if p.family == family) > 0:
-            for row in (0, 1):
+        values = sorted({p.value for p in points if p.family == family})
+        for row in (0, 1):
+            if values[0] > 0:
                 axes[row][j].set_xscale("log")
+            else:   # the limit 0 (no adhesion) beside a log scale
+                axes[row][j].set_xscale("symlog", linthresh=min(v for v in values if v > 0))
+            axes[row][j].xaxis.set_minor_formatter(NullFormatter())   # short ranges: no crowded minor labels
+            axes[row][j].set_xticks(values, [f"{v:g}" for v in values])
     axes[0][0].set_ylabel("e at p = 100")
     axes[1][0].set_ylabel("ν of the first stable state")
     axes[0][0].legend(fontsize=6)
