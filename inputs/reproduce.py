@@ -665,9 +665,8 @@ def map_table(st: dict[str, list[Spec]]) -> list[Path]:
     for family, study in study_of.items():
         for r in st[study]:
             if (result_dir(r) / "run.json").is_file():   # reduced
-                case = f"μ = {fmt(r.k['mu'])}, coulomb {r.k['coulomb']}"
                 for value in (v for f, v in map_coordinates(r.k) if f == family):
-                    runs = groups.setdefault((family, case, value), [])
+                    runs = groups.setdefault((family, map_case(r.k), value), [])
                     if result_dir(r) not in runs:   # Table 2's own point is in map_plastic twice (phi_f and k_1)
                         runs.append(result_dir(r))
     order = list(study_of)
@@ -688,13 +687,12 @@ def map_table(st: dict[str, list[Spec]]) -> list[Path]:
              "bonds) at ν = 0.75; Bauer branches and p_x from each run's crossover search. Every point with e at "
              "the paper's seven fixed pressures too: `points.csv`.", ""]
     lines += map_tables(points)
-    runs = list({r.id: r for r in st["map"] if (result_dir(r) / "run.json").is_file()}.values())
+    infos = {r.id: (r, run_info(r)) for r in st["map"] if (result_dir(r) / "run.json").is_file()}
     by_cpu: dict[str, list[float]] = {}
-    for r in runs:
-        cpu = json.loads((result_dir(r) / "run.json").read_text()).get("machine", {}).get("cpu", "?")
-        by_cpu.setdefault(cpu, []).append(wall_s(r))
-    lines += ["", "### Cost", "", f"{len(runs)} of the map's {len(st['map'])} runs are reduced here: "
-              f"{sum(particle_steps(r) for r in runs) / 1e9:.1f} G particle-steps in all. Wall time (run.json, 1 MPI "
+    for r, info in infos.values():
+        by_cpu.setdefault(info.get("machine", {}).get("cpu", "?"), []).append(float(info.get("wall_s", 0.0)))
+    lines += ["", "### Cost", "", f"{len(infos)} of the map's {len(st['map'])} runs are reduced here: "
+              f"{sum(particle_steps(r, info) for r, info in infos.values()) / 1e9:.1f} G particle-steps in all. Wall time (run.json, 1 MPI "
               "rank per run, two runs at a time on a 2-core VM): " + "; ".join(
                   f"{len(w)} runs on {cpu}, {sum(w) / 3600:.1f} h ({sum(w) / len(w):.0f} s per run)" for cpu, w in by_cpu.items())
               + ". Whether a cheaper method would have done: `cheaper.md`."]
@@ -706,15 +704,20 @@ def map_table(st: dict[str, list[Spec]]) -> list[Path]:
                                            "(equal on the adhesion row within the errors, map/cheaper.md).")
 
 
-def wall_s(r: Spec) -> float:
-    """The wall time of a reduced run (results/<run>/run.json)."""
-    return float(json.loads((result_dir(r) / "run.json").read_text()).get("wall_s", 0.0))
+def run_info(r: Spec) -> dict:
+    """A reduced run's results/<run>/run.json."""
+    return json.loads((result_dir(r) / "run.json").read_text())
 
 
-def particle_steps(r: Spec) -> float:
+def particle_steps(r: Spec, info: dict) -> float:
     """The work of a reduced run: its time steps times its particles (a cost that does not depend
     on the machine or on what ran beside it)."""
-    return float(json.loads((result_dir(r) / "run.json").read_text()).get("steps", 0)) * r.k["N"] ** 3
+    return float(info.get("steps", 0)) * r.k["N"] ** 3
+
+
+# the map's parameters: their names in the tables, the knob, the value shown
+MAP_AXES = (("k_c/k_2", "kc", lambda k: k["kc"] / 100), ("φ_f", "phif", lambda k: k["phif"]),
+            ("k_1/k_2", "k1", lambda k: k["k1"] / 100), ("a_max/a_min (uniform)", "dist", lambda k: k["width"]))
 
 
 def map_coordinates(k: dict) -> list[tuple[str, float]]:
@@ -724,9 +727,9 @@ def map_coordinates(k: dict) -> list[tuple[str, float]]:
     return moved or [(name, value(k)) for name, _, value in MAP_AXES]
 
 
-# the map's parameters: their names in the tables, the knob, the value shown
-MAP_AXES = (("k_c/k_2", "kc", lambda k: k["kc"] / 100), ("φ_f", "phif", lambda k: k["phif"]),
-            ("k_1/k_2", "k1", lambda k: k["k1"] / 100), ("a_max/a_min (uniform)", "dist", lambda k: k["width"]))
+def map_case(k: dict) -> str:
+    """The friction and reading of a map run, as its tables name them."""
+    return f"μ = {fmt(k['mu'])}, coulomb {k['coulomb']}"
 
 
 def cheaper_table(st: dict[str, list[Spec]], out: Path) -> list[Path]:
@@ -745,11 +748,10 @@ def cheaper_table(st: dict[str, list[Spec]], out: Path) -> list[Path]:
     runs = {r.id: r for name in ("map_adhesion", "map_check", "map_cheap", "map_plastic", "map_dist") for r in st[name]}
     for r in runs.values():
         if (result_dir(r) / "run.json").is_file():   # reduced (p_nu.csv comes first)
-            case = f"μ = {fmt(r.k['mu'])}, coulomb {r.k['coulomb']}"
             for family, value in map_coordinates(r.k):
-                groups.setdefault((method(r.k), family, case, value), []).append(result_dir(r))
+                groups.setdefault((method(r.k), family, map_case(r.k), value), []).append(result_dir(r))
             if r.k["dist"] == "mono":   # a polydisperse run takes more steps (dt follows the lightest pair)
-                work.setdefault(method(r.k), []).append(particle_steps(r) / 1e6)
+                work.setdefault(method(r.k), []).append(particle_steps(r, run_info(r)) / 1e6)
     points: dict[str, list] = {}
     for (name, family, case, value), rs in sorted(groups.items()):
         points.setdefault(name, []).append(MapPoint(family, value, case, rs).compute())

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import math
 from pathlib import Path
 
@@ -47,7 +48,6 @@ def test_a_known_slope_per_decade_and_the_ranking(tmp_path):
     ranking = [line for line in lines if line.startswith("| 1 |")]
     assert ranking and "k_c/k_2" in ranking[0]
     table = map_csv(points, tmp_path / "points.csv")
-    import csv
     rows = list(csv.DictReader(open(table)))
     assert len(rows) == len(points) and rows[0]["parameter"] == "k_c/k_2" and rows[0]["seeds"] == "3"
     w3 = next(r for r in rows if r["parameter"] == "w" and r["value"] == "3")

@@ -35,7 +35,7 @@ def run_quantities(result: Path) -> dict[str, float]:
     s = loading_states(result)
     order = np.argsort(s["p"])
     out = {}
-    for q, pressures in (("e", PRESSURES + FIXED_PRESSURES), ("C", PRESSURES)):
+    for q, pressures in (("e", tuple(sorted(set(PRESSURES + FIXED_PRESSURES)))), ("C", PRESSURES)):
         for pressure, v in zip(pressures, e_at(s["p"][order], s[q][order], pressures, 0.1)):
             out[f"{q}({pressure:g})"] = float(v)
     c = read_csv(result / "p_nu.csv")
@@ -200,12 +200,12 @@ def seed_sd(point: MapPoint, quantity: str) -> float:
 def cheaper_tables(reference: Sequence[MapPoint], methods: dict[str, Sequence[MapPoint]], cost: dict[str, float],
                    cost_unit: str = "s", quantities: Sequence[str] = ("e(100)", "nu_min")) -> list[str]:
     """Markdown: a cheaper method against the map's own points, value by value (points match by
-    parameter, case and value; a reference point needs two seeds, a line two points). A cheaper method stays within the
-    seed scatter when, at every point, its mean differs from the reference's by less than one run's
-    scatter there (the reference seeds' standard deviation), and its change per decade agrees within
-    the errors; z, the difference over its standard error, says whether a shift is resolved at all
-    with these seeds. `cost` is the mean cost of one run per method (and for "reference"), in
-    `cost_unit`."""
+    parameter, case and value; a reference point needs two seeds, a line two points). A cheaper
+    method stays within the seed scatter when, at every point, its mean differs from the
+    reference's by less than one run's scatter there (the reference seeds' standard deviation), and
+    its change per decade agrees within the errors; z, the difference over its standard error, says
+    whether a shift is resolved at all with these seeds. `cost` is the mean cost of one run per
+    method (and for "reference"), in `cost_unit`."""
     ref = {(p.family, p.case, p.value): p for p in reference if len(p.runs) > 1}
     lines = [f"| method | cost per run [{cost_unit}] | speed-up | parameter | case | points | " + " | ".join(
                  f"d {q} / decade (reference) | d {q} / decade (method) | largest Δ {q} / seed sd (abs)" for q in quantities)
