@@ -7,6 +7,8 @@
 
 #include "fix_dt_contact.h"
 
+#include "luding_coeffs.h"
+
 #include "error.h"
 #include "force.h"
 #include "modify.h"
@@ -23,7 +25,7 @@ FixDtContact::FixDtContact(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), fraction(0.0), dtmax(0.0), pair(nullptr)
 {
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix dt/contact", error);
-  fraction = utils::numeric(FLERR, arg[3], false, lmp);
+  fraction = Luding::number(lmp, "Fix dt/contact", "F", arg[3]);
   if (fraction < 10.0)
     error->all(FLERR, "Fix dt/contact: F = {} is too small: dt = t_c/F must resolve a contact, use "
                "F >= 10 (the paper's fixed dt is t_c/113 at the start)", arg[3]);
@@ -33,10 +35,10 @@ FixDtContact::FixDtContact(LAMMPS *lmp, int narg, char **arg) :
     const std::string key = arg[iarg];
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix dt/contact " + key, error);
     if (key == "every") {
-      nevery = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      nevery = Luding::integer(lmp, "Fix dt/contact", key, arg[iarg + 1]);
       if (nevery < 1) error->all(FLERR, "Fix dt/contact: every {} must be a positive integer", arg[iarg + 1]);
     } else if (key == "max") {
-      dtmax = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      dtmax = Luding::number(lmp, "Fix dt/contact", key, arg[iarg + 1]);
       if (dtmax <= 0.0) error->all(FLERR, "Fix dt/contact: max {} must be > 0", arg[iarg + 1]);
     } else {
       error->all(FLERR, "Fix dt/contact: unknown keyword {} (expected every or max)", key);

@@ -7,6 +7,10 @@
 
 #include "fix_grow.h"
 
+#include "fix_wall_luding.h"
+#include "luding_coeffs.h"
+#include "pair_luding.h"
+
 #include "atom.h"
 #include "atom_vec.h"
 #include "citeme.h"
@@ -18,8 +22,8 @@
 #include "math_const.h"
 #include "memory.h"
 #include "neighbor.h"
+#include "modify.h"
 #include "pair.h"
-#include "pair_luding.h"
 #include "update.h"
 
 #include <algorithm>
@@ -64,7 +68,7 @@ FixGrow::FixGrow(LAMMPS *lmp, int narg, char **arg) :
   if (lmp->citeme) lmp->citeme->add(cite_fix_grow);
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix grow", error);
 
-  rate = utils::numeric(FLERR, arg[3], false, lmp);
+  rate = Luding::number(lmp, "Fix grow", "RATE", arg[3]);
   if (rate == 0.0)
     error->all(FLERR, "Fix grow: RATE must be nonzero (positive grows, negative shrinks), got {}",
                arg[3]);
@@ -76,7 +80,7 @@ FixGrow::FixGrow(LAMMPS *lmp, int narg, char **arg) :
     const std::string key = arg[iarg];
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix grow " + key, error);
     if (key == "numax" || key == "numin") {
-      const double nu = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      const double nu = Luding::number(lmp, "Fix grow", key, arg[iarg + 1]);
       if (!(nu > 0.0 && nu < 1.0))
         error->all(FLERR, "Fix grow: {} {} must lie in (0, 1): it is a volume fraction", key,
                    arg[iarg + 1]);
@@ -84,7 +88,7 @@ FixGrow::FixGrow(LAMMPS *lmp, int narg, char **arg) :
       else have_numin = true;
       target = nu;
     } else if (key == "every") {
-      nevery = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      nevery = Luding::integer(lmp, "Fix grow", key, arg[iarg + 1]);
       if (nevery < 1) error->all(FLERR, "Fix grow: every {} must be a positive integer", arg[iarg + 1]);
     } else {
       error->all(FLERR, "Fix grow: unknown keyword {} (expected numax, numin or every)", key);
@@ -473,7 +477,7 @@ void FixGrow::grow_event()
 
   const double mmin = mminref * std::exp(3.0 * lnscale);
   if (!growing || std::fabs(mmin / mmin_check - 1.0) > MASS_CHECK_FRACTION) {
-    notify_pair();
+    notify_guards();
     mmin_check = mmin;
   }
   if (!growing && comm->me == 0)
@@ -533,11 +537,13 @@ void FixGrow::record_build()
 }
 
 /* ----------------------------------------------------------------------
-   sizes and masses changed: let pair luding re-check its time step
-   (collective; every rank reaches here at the same step)
+   sizes and masses changed: let pair luding and every luding wall re-check
+   the time step (collective; every rank reaches here at the same step)
 ------------------------------------------------------------------------- */
 
-void FixGrow::notify_pair()
+void FixGrow::notify_guards()
 {
   if (auto *p = dynamic_cast<PairLuding *>(force->pair_match("^luding", 0))) p->check_timestep();
+  for (auto *fix : modify->get_fix_by_style("^wall/luding"))
+    if (auto *wall = dynamic_cast<FixWallLuding *>(fix)) wall->check_timestep();
 }

@@ -77,7 +77,7 @@ class FixGrow : public Fix {
   void grow_event();
   void check_neighbor_safety();
   void record_build();
-  void notify_pair();
+  void notify_guards();
   bool reached(double nu, double slack) const;
 };
 

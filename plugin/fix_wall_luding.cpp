@@ -16,6 +16,7 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "group.h"
 #include "input.h"
 #include "math_const.h"
 #include "memory.h"
@@ -56,8 +57,7 @@ const char *mode_name(int mode)
 
 FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), region_motion_lost(false), region_has_velocity(false), region_moving(false),
-    wiggle(false),
-    shear(false),
+    region_before{0.0, 0.0, 0.0, 0.0, 0.0}, region_restored(false), wiggle(false), shear(false),
     motion_axis(0), amplitude(0.0), period(0.0), vshear(0.0), time_origin(0), from_pair(false),
     given_modes(0), modes(-1), history_modes(-1), spring_first_arg(-1), coulomb_net_arg(-1),
     guard_arg(-1), scheme{0.0, false, false}, guard_stops(true), nslot(0), slots(nullptr),
@@ -76,6 +76,7 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
     iarg = read_coeffs(lmp, "fix wall/luding", narg, arg, iarg, true, given_coeffs, given_modes);
     if (given_coeffs.cutoff != 0.0)
       error->all(FLERR, "fix wall/luding: the cutoff block has no meaning for a wall");
+    check_plastic_depth(lmp, "fix wall/luding", given_coeffs, PLASTIC_DEPTH_MAX_WALL, "against a wall");
   } else {
     error->all(FLERR, "fix wall/luding: expected the coefficient blocks (normal ...) or 'pair', got '{}'",
                first);
@@ -84,19 +85,19 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
   if (iarg >= narg) error->all(FLERR, "fix wall/luding: a wall style is required (xplane, yplane, "
                                "zplane, zcylinder or region)");
   const std::string style = arg[iarg];
-  auto parse_bound = [&](const char *word, Bound &b) {
+  auto parse_bound = [&](const char *word, const char *name, Bound &b) {
     const std::string text = word;
     if (text == "NULL") return;
     b.given = true;
     if (utils::strmatch(text, "^v_")) b.variable = text.substr(2);
-    else b.value = utils::numeric(FLERR, text, false, lmp);
+    else b.value = number(lmp, "fix wall/luding " + style, name, word);
   };
   if (style == "xplane" || style == "yplane" || style == "zplane") {
     if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding " + style, error);
     wallstyle = (style == "xplane") ? XPLANE : (style == "yplane") ? YPLANE : ZPLANE;
     axis = static_cast<int>(wallstyle);
-    parse_bound(arg[iarg + 1], lo);
-    parse_bound(arg[iarg + 2], hi);
+    parse_bound(arg[iarg + 1], "lo", lo);
+    parse_bound(arg[iarg + 2], "hi", hi);
     if (!lo.given && !hi.given)
       error->all(FLERR, "fix wall/luding {}: lo and hi are both NULL: no wall", style);
     if (lo.given && hi.given && lo.variable.empty() && hi.variable.empty() && lo.value >= hi.value)
@@ -107,7 +108,7 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding zcylinder", error);
     wallstyle = ZCYLINDER;
     axis = 2;
-    cylinder_radius = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    cylinder_radius = number(lmp, "fix wall/luding zcylinder", "radius", arg[iarg + 1]);
     if (cylinder_radius <= 0.0)
       error->all(FLERR, "fix wall/luding zcylinder: radius must be > 0, got {}", cylinder_radius);
     nslot = 1;
@@ -130,15 +131,15 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
     if (key == "wiggle") {
       if (iarg + 4 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding wiggle", error);
       motion_axis = parse_axis(error, "wiggle", arg[iarg + 1]);
-      amplitude = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-      period = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+      amplitude = number(lmp, "fix wall/luding wiggle", "amplitude", arg[iarg + 2]);
+      period = number(lmp, "fix wall/luding wiggle", "period", arg[iarg + 3]);
       if (period <= 0.0) error->all(FLERR, "fix wall/luding: wiggle period must be > 0, got {}", period);
       wiggle = true;
       iarg += 4;
     } else if (key == "shear") {
       if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding shear", error);
       motion_axis = parse_axis(error, "shear", arg[iarg + 1]);
-      vshear = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      vshear = number(lmp, "fix wall/luding shear", "velocity", arg[iarg + 2]);
       shear = true;
       iarg += 3;
     } else {
@@ -235,9 +236,13 @@ void FixWallLuding::init()
     for (int i = 0; i < atom->nlocal; i++)
       if (atom->mask[i] & groupbit) local[atom->type[i]] = 1;
     MPI_Allreduce(local.data(), present.data(), ntypes + 1, MPI_INT, MPI_MAX, world);
-    for (int t = 1; t <= ntypes; t++)
-      if (present[t] && !pair->has_type_coeffs(t))
+    for (int t = 1; t <= ntypes; t++) {
+      if (!present[t]) continue;
+      if (!pair->has_type_coeffs(t))
         error->all(FLERR, "fix wall/luding pair: pair_style luding has no coefficients for type {} {}", t, t);
+      check_plastic_depth(lmp, fmt::format("fix wall/luding pair (type {} {} of pair_style luding)", t, t),
+                          coeffs[t], PLASTIC_DEPTH_MAX_WALL, "against a wall");
+    }
   }
 
   // the scheme follows the pair style unless this fix says otherwise
@@ -282,6 +287,7 @@ void FixWallLuding::init()
                        "velocity starts from rest", region_id);
       now->reset_vel();
       region_has_velocity = false;
+      region_restored = false;
     }
     region = now;
     region_motion_lost = false;
@@ -293,7 +299,32 @@ void FixWallLuding::setup(int vflag)
   overlaps = DeepOverlaps();
   last_guard_message.clear();
   check_timestep();
+  if (region) warn_if_nobody_inside();
   post_force(vflag);
+}
+
+/* ----------------------------------------------------------------------
+   A region wall acts on the particles inside the region (its side): with the
+   other side given by mistake it acts on none, silently.  Say so when particles
+   of the group exist and none is on the wall's side.
+------------------------------------------------------------------------- */
+
+void FixWallLuding::warn_if_nobody_inside()
+{
+  region->prematch();
+  double **x = atom->x;
+  bigint counts[2] = {0, 0}, total[2];    // in the group, and of them inside the region
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    counts[0]++;
+    if (region->match(x[i][0], x[i][1], x[i][2])) counts[1]++;
+  }
+  MPI_Allreduce(counts, total, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (total[0] > 0 && total[1] == 0 && comm->me == 0)
+    error->warning(FLERR, "Fix wall/luding: none of the {} particles of group {} is inside region {} "
+                   "(side {}): the wall acts on particles inside the region only; is the region's "
+                   "side the right one?", total[0], group->names[igroup], region_id,
+                   region->interior ? "in" : "out");
 }
 
 void FixWallLuding::reset_dt()
@@ -492,15 +523,34 @@ void FixWallLuding::post_force(int /*vflag*/)
   // the set-up force evaluation must not advance the history
   const bool advance = !update->setupflag;
   scheme.dt = update->dt;
-  if (region) {
-    region->prematch();
-    // the region's velocity is the difference of its displacement over the last step; the
-    // set-up force reuses it (a run's init would otherwise make it zero there) once there is one
-    region_moving = region->dynamic_check();
-    if (region_moving && (advance || !region_has_velocity)) region->set_velocity();
-    region_has_velocity = true;
-  }
+  if (region) update_region_velocity(advance);
   with_modes(modes, [&](auto m) { eval<decltype(m)::value>(advance); });
+}
+
+/* ----------------------------------------------------------------------
+   A region's velocity is the difference of its displacement (and angle, and size) over the
+   last step (Region::set_velocity).  A step advances it; the set-up force of a later run
+   reuses the last one (a run's init would otherwise make it zero there); after a restart the
+   state one step before the file's is put back, so that the region computes the velocity it
+   had when the file was written.
+------------------------------------------------------------------------- */
+
+void FixWallLuding::update_region_velocity(bool advance)
+{
+  region->prematch();
+  region_moving = region->dynamic_check();
+  if (!region_moving) return;
+  if (region_restored) {
+    memcpy(region->prev, region_before, sizeof(region_before));
+    region->vel_timestep = -1;
+    region->set_velocity();
+    region_restored = false;
+  } else if (advance || !region_has_velocity) {
+    // another fix may have advanced the region this step: then its state before is gone
+    if (region->vel_timestep != update->ntimestep) memcpy(region_before, region->prev, sizeof(region_before));
+    region->set_velocity();
+  }
+  region_has_velocity = true;
 }
 
 template <int MODES> void FixWallLuding::eval(bool advance)
@@ -641,17 +691,25 @@ int FixWallLuding::maxsize_restart()
 }
 
 /* ----------------------------------------------------------------------
-   global restart: the history layout, the state of variable walls, and a moving region's
-   velocity and last displacement
+   global restart: a format word, the history layout, the state of variable walls, the origin
+   of a wiggle, a moving region's state one step before the last and its own restart data (its
+   last displacement).  Files of the earlier layout (no format word: their first value is the
+   history layout, >= 0) are read, but a moving region's motion starts again from rest.
 ------------------------------------------------------------------------- */
+
+namespace {
+constexpr double WALL_RESTART_FORMAT = -20261217.0;
+constexpr int WALL_RESTART_VALUES = 9 + 5;    // before the region's own data
+constexpr int WALL_RESTART_VALUES_BEFORE = 10;
+}    // namespace
 
 void FixWallLuding::write_restart(FILE *fp)
 {
-  const double *vregion = region ? region->v : nullptr;
-  const double values[] = {static_cast<double>(history_modes), lo.previous, lo.velocity,
-                           lo.known ? 1.0 : 0.0, hi.previous, hi.velocity, hi.known ? 1.0 : 0.0,
-                           vregion ? vregion[0] : 0.0, vregion ? vregion[1] : 0.0,
-                           vregion ? vregion[2] : 0.0};
+  double values[WALL_RESTART_VALUES] = {WALL_RESTART_FORMAT, static_cast<double>(history_modes),
+                                        lo.previous, lo.velocity, lo.known ? 1.0 : 0.0,
+                                        hi.previous, hi.velocity, hi.known ? 1.0 : 0.0,
+                                        static_cast<double>(time_origin)};
+  for (int k = 0; k < REGION_STATE; k++) values[9 + k] = region_before[k];
   int region_size = 0;
   if (region) region->length_restart_string(region_size);
   const int size = sizeof(values) + region_size;
@@ -664,20 +722,24 @@ void FixWallLuding::write_restart(FILE *fp)
 
 void FixWallLuding::restart(char *buf)
 {
-  double values[10];
-  memcpy(values, buf, sizeof(values));
-  history_modes = static_cast<int>(values[0]);
-  lo.previous = values[1];
-  lo.velocity = values[2];
-  lo.known = values[3] != 0.0;
-  hi.previous = values[4];
-  hi.velocity = values[5];
-  hi.known = values[6] != 0.0;
-  int offset = sizeof(values);
-  if (region && !region->restart(buf, offset)) region_motion_lost = true;
-  if (region && !region_motion_lost) {
-    // the region's velocity at the last step, for the first set-up force
-    for (int d = 0; d < 3; d++) region->v[d] = values[7 + d];
-    region_has_velocity = true;
+  double values[WALL_RESTART_VALUES];
+  memcpy(values, buf, sizeof(double));
+  const bool current = values[0] == WALL_RESTART_FORMAT;
+  const int nvalues = current ? WALL_RESTART_VALUES : WALL_RESTART_VALUES_BEFORE;
+  memcpy(values, buf, nvalues * sizeof(double));
+  const double *v = current ? values + 1 : values;
+  history_modes = static_cast<int>(v[0]);
+  lo.previous = v[1];
+  lo.velocity = v[2];
+  lo.known = v[3] != 0.0;
+  hi.previous = v[4];
+  hi.velocity = v[5];
+  hi.known = v[6] != 0.0;
+  if (current) {
+    time_origin = static_cast<bigint>(values[8]);
+    for (int k = 0; k < REGION_STATE; k++) region_before[k] = values[9 + k];
   }
+  int offset = nvalues * sizeof(double);
+  if (region && (!region->restart(buf, offset) || !current)) region_motion_lost = true;
+  region_restored = region && !region_motion_lost;
 }

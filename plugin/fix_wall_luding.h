@@ -29,6 +29,9 @@ class FixWallLuding : public Fix {
   void restart(char *) override;
   double compute_vector(int) override;
   void reset_dt() override;
+  // re-check the time step against the current masses; fixes that change masses call
+  // this (collective)
+  void check_timestep();
 
   double memory_usage() override;
   void grow_arrays(int) override;
@@ -63,6 +66,13 @@ class FixWallLuding : public Fix {
   bool region_motion_lost;    // the restart file did not hold this region's last displacement
   bool region_has_velocity;   // the region's velocity was computed at a step of this fix
   bool region_moving;         // the region moves (asked once per step, not per atom)
+  // the region's displacement, angle and size one step before its last velocity update: with
+  // the last ones (the region's own restart data) they give back its velocity, angular velocity,
+  // rotation point and shape velocity exactly after a restart (Region::set_velocity recomputes
+  // them); size_restart of Region is 5
+  static constexpr int REGION_STATE = 5;
+  double region_before[REGION_STATE];
+  bool region_restored;       // region_before came from a restart file, not yet applied
 
   bool wiggle, shear;
   int motion_axis;
@@ -108,7 +118,8 @@ class FixWallLuding : public Fix {
   int find_contacts(int i, const Placed &w, WallContact *found);
   double *slot_of(int i, int id);
   template <int MODES> void eval(bool advance);
-  void check_timestep();
+  void update_region_velocity(bool advance);
+  void warn_if_nobody_inside();
   int parse_scheme_keyword(int iarg, int narg, char **arg);
 };
 

@@ -9,6 +9,7 @@
 #include "lammps.h"
 #include "utils.h"
 
+#include <cmath>
 #include <limits>
 
 using namespace LAMMPS_NS;
@@ -116,4 +117,29 @@ void Luding::set_derived(Coeffs &c)
   // delta*_max = k2 / (k2 - k1) phi_f 2 a12; without plasticity it is never reached
   c.plastic_depth = (c.k2 > c.k1) ? c.k2 / (c.k2 - c.k1) * c.phi_f
                                   : std::numeric_limits<double>::infinity();
+}
+
+void Luding::check_plastic_depth(LAMMPS *lmp, const std::string &command, const Coeffs &c,
+                                 double max_depth, const std::string &where)
+{
+  // without plasticity (k1 = k2) the limit is never reached: infinite depth
+  if (std::isinf(c.plastic_depth) || c.plastic_depth <= max_depth) return;
+  lmp->error->all(FLERR, "{}: normal phi_f {} with k1 {} and k2 {} puts the plastic limit "
+                  "delta*_max = {:.4g} x 2 a12 beyond the particle radius {}; meaningful values "
+                  "are phi_f <= (1 - k1/k2) x {} = {:.4g} (typically 0.01 to 0.2)", command, c.phi_f,
+                  c.k1, c.k2, c.plastic_depth, where, max_depth, (1.0 - c.k1 / c.k2) * max_depth);
+}
+
+double Luding::number(LAMMPS *lmp, const std::string &command, const std::string &keyword, const char *word)
+{
+  if (!utils::is_double(word))
+    lmp->error->all(FLERR, "{}: {} expects a number, got '{}'", command, keyword, word);
+  return utils::numeric(FLERR, word, false, lmp);
+}
+
+int Luding::integer(LAMMPS *lmp, const std::string &command, const std::string &keyword, const char *word)
+{
+  if (!utils::is_integer(word))
+    lmp->error->all(FLERR, "{}: {} expects an integer, got '{}'", command, keyword, word);
+  return utils::inumeric(FLERR, word, false, lmp);
 }

@@ -29,6 +29,22 @@ namespace Luding {
   // the coefficients derived from the given ones (the plastic depth)
   void set_derived(Coeffs &c);
 
+  // The plastic limit delta*_max = plastic_depth * 2 a12 must lie within the smaller radius,
+  // or the law is used where it means nothing.  2 a12 over the smaller radius is 1 for equal
+  // spheres, up to 2 for unequal ones, and 2 against a wall: the largest plastic depth for
+  // equal spheres and for walls.
+  constexpr double PLASTIC_DEPTH_MAX_SPHERES = 1.0;
+  constexpr double PLASTIC_DEPTH_MAX_WALL = 0.5;
+  // an error naming phi_f and its meaningful range when c's plastic depth exceeds max_depth;
+  // where says what the limit is for ("between equal spheres", "against a wall")
+  void check_plastic_depth(LAMMPS *lmp, const std::string &command, const Coeffs &c, double max_depth,
+                           const std::string &where);
+
+  // a keyword's value as a number (integer), with an error naming the command and the keyword
+  // when it is none (LAMMPS' own message names neither)
+  double number(LAMMPS *lmp, const std::string &command, const std::string &keyword, const char *word);
+  int integer(LAMMPS *lmp, const std::string &command, const std::string &keyword, const char *word);
+
 }    // namespace Luding
 }    // namespace LAMMPS_NS
 

@@ -168,6 +168,7 @@ void PairLuding::coeff(int narg, char **arg)
   Coeffs c;
   int blocks = 0;
   read_coeffs(lmp, "pair_coeff luding", narg, arg, 2, false, c, blocks);
+  check_plastic_depth(lmp, "pair_coeff luding", c, PLASTIC_DEPTH_MAX_SPHERES, "of equal spheres");
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
@@ -245,8 +246,42 @@ void PairLuding::set_max_radii()
     }
   const double *radius = atom->radius;
   const int *type = atom->type;
-  for (int i = 0; i < atom->nlocal; i++) local[type[i]] = MAX(local[type[i]], radius[i]);
+  std::vector<double> smallest(n, std::numeric_limits<double>::infinity());
+  for (int i = 0; i < atom->nlocal; i++) {
+    local[type[i]] = MAX(local[type[i]], radius[i]);
+    smallest[type[i]] = MIN(smallest[type[i]], radius[i]);
+  }
   MPI_Allreduce(local.data(), maxrad, n, MPI_DOUBLE, MPI_MAX, world);
+  minrad.assign(n, 0.0);
+  MPI_Allreduce(smallest.data(), minrad.data(), n, MPI_DOUBLE, MPI_MIN, world);
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff refuses a plastic limit beyond the radius of equal spheres; between
+   unequal ones it lies deeper (2 a12 / a_small = 2 a_big / (a_small + a_big)):
+   warn once when the sizes present put it beyond the smaller radius
+------------------------------------------------------------------------- */
+
+void PairLuding::warn_deep_plastic_limit(int i, int j)
+{
+  const int n = atom->ntypes + 1;
+  if (plastic_warned.size() != static_cast<std::size_t>(n * n)) plastic_warned.assign(n * n, 0);
+  const double depth = coeff_of(i, j).plastic_depth;
+  if (plastic_warned[i * n + j] || std::isinf(depth) || depth <= PLASTIC_DEPTH_MAX_SPHERES / 2.0) return;
+  // the smallest sphere of one type against the largest of the other
+  double worst = 0.0, small = 0.0, big = 0.0;
+  for (const auto &[s, b] : {std::pair<double, double>{minrad[i], maxrad[j]}, {minrad[j], maxrad[i]}}) {
+    if (!std::isfinite(s) || b <= 0.0) continue;
+    const double reach = depth * 2.0 * b / (s + b);    // delta*_max over the smaller radius
+    if (reach > worst) worst = reach, small = s, big = b;
+  }
+  if (worst <= 1.0) return;
+  plastic_warned[i * n + j] = 1;
+  if (comm->me == 0)
+    error->warning(FLERR, "Pair luding: the plastic limit of types {} {} (phi_f {}) lies {:.3g} times "
+                   "the smaller radius deep between spheres of radii {:.4g} and {:.4g}: the law is "
+                   "not meant for such overlaps; use phi_f <= {:.4g} for this size ratio", i, j,
+                   coeff_of(i, j).phi_f, worst, small, big, coeff_of(i, j).phi_f / worst);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -279,6 +314,7 @@ void PairLuding::mix(int i, int j)
 double PairLuding::init_one(int i, int j)
 {
   if (setflag[i][j] == 0) mix(i, j);
+  warn_deep_plastic_limit(i, j);
   double cut = MAX(maxrad[i] + maxrad[j], coeff_of(i, j).cutoff);
   if (cut == 0.0) {
     // no particle of these types (yet): any positive cutoff keeps the bins sane

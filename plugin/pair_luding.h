@@ -63,6 +63,8 @@ class PairLuding : public Pair {
   std::vector<Luding::Coeffs> coeffs;    // (ntypes+1)^2, indexed by type pair
   std::vector<int> pair_modes;           // modes of each type pair given or mixed
   double *maxrad;                        // largest radius a type can reach
+  std::vector<double> minrad;            // smallest radius of a type present (infinite: none)
+  std::vector<char> plastic_warned;      // type pairs whose plastic limit was found too deep
   class FixNeighHistory *fix_history;
   std::string history_id;
 
@@ -81,6 +83,7 @@ class PairLuding : public Pair {
   void allocate();
   void mix(int, int);
   void set_max_radii();
+  void warn_deep_plastic_limit(int, int);
 
   int size_history;    // doubles of history per contact
 
