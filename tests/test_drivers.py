@@ -64,6 +64,57 @@ def test_box_particles_keep_the_final_size_and_mass(box_run):
     assert not re.search(r"^fix\s+grow\s+all\s+grow", log, re.M)   # no growth in the box path
 
 
+def atoms(lmp) -> dict:
+    """The local atoms' state by id (one rank)."""
+    n = lmp.extract_global("nlocal")
+    order = np.argsort(lmp.numpy.extract_atom("id")[:n])
+    return {name: np.array(lmp.numpy.extract_atom(name)[:n], dtype=float)[order]
+            for name in ("x", "v", "omega", "radius", "rmass")}
+
+
+def test_box_start_is_the_gas_in_units_of_the_final_size(lmp):
+    """drive_box.in's start phase carries the gas made at a_0 to the final radius a_f: positions
+    (about the box centre) and velocities times s = a_f/a_0, radii a_f, masses at the material
+    density (s^3 times), angular velocities unchanged; so every dimensionless quantity of the gas
+    (nu, the Mach-like v dt/a, the rotation) is the same."""
+    n, spacing, a0, numax, rho = 4, SPACING, A0, NUMAX, 2000.0
+    L = n * spacing
+    lmp.commands_string(f"""
+        units si
+        atom_style sphere
+        boundary p p p
+        region box block 0 {L} 0 {L} 0 {L} units box
+        create_box 1 box
+        lattice sc {spacing} origin 0.5 0.5 0.5
+        create_atoms 1 box
+        displace_atoms all random {0.1 * spacing} {0.1 * spacing} {0.1 * spacing} 9 units box
+        set type 1 diameter {2 * a0} density {rho}
+        velocity all create 1e-3 5 dist gaussian mom yes rot no
+        variable wx atom 100*(random(-1,1,3))
+        set type 1 omega v_wx -50 25
+        variable a0 equal {a0}
+        variable numax equal {numax}
+        variable spacing equal {spacing}
+        variable N equal {n}
+        variable rho equal {rho}
+        variable phase string start
+    """)
+    gas = atoms(lmp)
+    assert len(gas["radius"]) == n ** 3
+    lmp.command(f"include {ROOT / 'inputs' / 'drive_box.in'}")
+    scaled = atoms(lmp)
+    s = A_F / A0
+    centre = L / 2
+    np.testing.assert_allclose(scaled["x"], centre + s * (gas["x"] - centre), rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(scaled["v"], s * gas["v"], rtol=1e-13, atol=0)
+    np.testing.assert_allclose(scaled["radius"], A_F, rtol=1e-13)
+    np.testing.assert_allclose(scaled["rmass"], rho * 4 / 3 * math.pi * A_F ** 3, rtol=1e-13)
+    np.testing.assert_allclose(scaled["rmass"], s ** 3 * gas["rmass"], rtol=1e-12)
+    np.testing.assert_array_equal(scaled["omega"], gas["omega"])
+    box = lmp.extract_box()
+    np.testing.assert_allclose(np.array(box[1]) - np.array(box[0]), s * L, rtol=1e-13)
+
+
 def test_box_on_two_ranks_is_the_serial_run(tmp_path, box_run):
     """From one dense state (the box run's restart at nu = 0.5), a few hundred steps on 1 and on
     2 MPI ranks give the same pressure and contact count to 1e-8."""

@@ -333,7 +333,7 @@ import numpy as np
 from lammps_helpers import new_lammps
 from grow_helpers import gas_scene
 lmp = new_lammps()
-scene = gas_scene(n_side=6, spacing=0.01, radius=2.5e-3, pair={pair!r}, vel=2e-7)
+scene = gas_scene(n_side=6, spacing=0.01, radius=2.5e-3, pair={pair!r}, vel=2e-7, dynamic={dynamic})
 lmp.commands_string(scene.replace("timestep 1e-4", "timestep 2e-5"))
 lmp.command("fix g all grow 10 numax 0.3")
 lmp.command("run 777")
@@ -350,12 +350,19 @@ lmp.finalize()  # MPI_Finalize: mpirun calls an exit without it abnormal
 """
 
 
-def test_ghost_radii_and_masses_follow_their_owners_under_mpi(tmp_path):
+@pytest.mark.parametrize("dynamic", [True, False])
+def test_ghost_radii_and_masses_follow_their_owners_under_mpi(tmp_path, dynamic):
+    """On 2 ranks every ghost atom has its owner's radius and mass after a growing run: the
+    contacts across the ranks see the grown particles.  An atom style whose ghosts keep their
+    first sizes (sphere 0) is refused instead."""
     script = tmp_path / "ghosts.py"
-    script.write_text(GHOST_SCRIPT.format(pair=ELASTIC))
+    script.write_text(GHOST_SCRIPT.format(pair=ELASTIC, dynamic=dynamic))
     env = {**_child_env(), "PYTHONPATH": str(ROOT / "tests")}   # the script imports the tests' helpers
     proc = subprocess.run(["mpirun", "-np", "2", sys.executable, str(script)], cwd=tmp_path,
                           capture_output=True, text=True, timeout=300, env=env)
+    if not dynamic and proc.returncode != 0:
+        assert "requires atom_style sphere 1" in proc.stdout + proc.stderr, proc.stderr[-2000:]
+        return
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     ranks = [json.loads((tmp_path / f"rank{r}.json").read_text()) for r in range(2)]
     owner = {}
