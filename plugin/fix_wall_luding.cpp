@@ -545,7 +545,14 @@ void FixWallLuding::update_region_velocity(bool advance)
     region->vel_timestep = -1;
     region->set_velocity();
     region_restored = false;
-  } else if (advance || !region_has_velocity) {
+  } else if (!region_has_velocity) {
+    // from rest: a first update takes the displacement as it is now, a second one the velocity
+    // (a single one would take the whole displacement since the origin as one step's)
+    region->set_velocity();
+    region->vel_timestep = -1;
+    memcpy(region_before, region->prev, sizeof(region_before));
+    region->set_velocity();
+  } else if (advance) {
     // another fix may have advanced the region this step: then its state before is gone
     if (region->vel_timestep != update->ntimestep) memcpy(region_before, region->prev, sizeof(region_before));
     region->set_velocity();

@@ -183,3 +183,37 @@ def test_restart_with_fix_pour_inserting(tmp_path, ranks):
     """
     straight, restarted, _ = straight_and_restarted(tmp_path, "drum", ranks=ranks, after=pour)
     assert_same_state(straight, restarted)
+
+
+OLD_WALLS = """
+    comm_modify vel yes
+    neighbor 2.5e-4 bin
+    timestep 2e-6
+    variable H equal 4.9e-4-2e-3*time
+    fix piston all wall/luding normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 zplane NULL v_H
+    variable dz equal 1e-3*time
+    region lid plane 0 0 -4.9e-4 0 0 1 side in move NULL NULL v_dz units box
+    fix floor all wall/luding normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 region lid
+    fix nve all nve/sphere
+    run 0
+    print "FORCE $(fx[1]:%.17g) $(fz[1]:%.17g) $(f_piston[4]) $(f_floor[4])"
+"""
+# what the plugin that wrote the fixture printed after `run 0` on it (a sphere of radius 5e-4
+# pressed 1e-5 deep by a piston placed by a variable and a floor region moving up at 1e-3)
+OLD_FORCE = (-6.1335150267467314e-06, -3.0012333240052791e-06)
+
+
+def test_a_restart_file_of_the_earlier_layout_is_read(tmp_path):
+    """A file written before the format word (tests/fixtures/wall_luding_before_format_2.restart):
+    the contact histories and the piston's state come back (the same tangential force), the
+    moving region's motion starts from rest, as the warning says: the floor's normal force lacks
+    exactly its viscous part gamma_n v = 2e-4 x 1e-3 (a region reset to rest took the whole
+    displacement since time 0 as one step's before)."""
+    old = Path(__file__).parent / "fixtures" / "wall_luding_before_format_2.restart"
+    (tmp_path / "old.restart").write_bytes(old.read_bytes())
+    out = run_lmp("units si\nread_restart old.restart\n" + OLD_WALLS, tmp_path).stdout
+    assert "region lid is new or not in the restart file: its velocity starts from rest" in out
+    fx, fz, n_piston, n_floor = map(float, [l for l in out.splitlines() if l.startswith("FORCE")][-1].split()[1:])
+    assert n_piston == 1 and n_floor == 1
+    assert fx == pytest.approx(OLD_FORCE[0], rel=1e-14, abs=0)
+    assert fz == pytest.approx(OLD_FORCE[1] - 2e-4 * 1e-3, rel=1e-12, abs=0)
