@@ -24,6 +24,7 @@
 #include "update.h"
 #include "variable.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -46,11 +47,6 @@ int parse_axis(Error *error, const char *keyword, const std::string &word)
   error->all(FLERR, "fix wall/luding: {} direction must be x, y or z, got '{}'", keyword, word);
   return -1;
 }
-
-const char *mode_name(int mode)
-{
-  return (mode == SLIDE) ? "tangential" : (mode == ROLL) ? "rolling" : (mode == TWIST) ? "twisting" : "normal";
-}
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -59,7 +55,7 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), region_motion_lost(false), region_has_velocity(false), region_moving(false),
     region_before{0.0, 0.0, 0.0, 0.0, 0.0}, region_restored(false), wiggle(false), shear(false),
     motion_axis(0), amplitude(0.0), period(0.0), vshear(0.0), time_origin(0), from_pair(false),
-    given_modes(0), modes(-1), history_modes(-1), spring_first_arg(-1), coulomb_net_arg(-1),
+    given_modes(0), uniform_modes(MIXED), spring_first_arg(-1), coulomb_net_arg(-1),
     guard_arg(-1), scheme{0.0, false, false}, guard_stops(true), nslot(0), slots(nullptr),
     wall_summed(false)
 {
@@ -225,11 +221,13 @@ void FixWallLuding::init()
 
   const int ntypes = atom->ntypes;
   coeffs.assign(ntypes + 1, given_coeffs);
-  modes = given_modes;
+  type_modes.assign(ntypes + 1, given_modes);
   if (from_pair) {
-    modes = pair->active_modes();
+    // each type against the wall as its own contact of pair_style luding: its blocks too
     for (int t = 1; t <= ntypes; t++) {
-      if (pair->has_type_coeffs(t)) coeffs[t] = pair->type_coeffs(t);
+      if (!pair->has_type_coeffs(t)) continue;
+      coeffs[t] = pair->type_coeffs(t);
+      type_modes[t] = pair->type_modes(t);
     }
     // every type of the group that is present needs its own coefficients
     std::vector<int> local(ntypes + 1, 0), present(ntypes + 1, 0);
@@ -258,14 +256,25 @@ void FixWallLuding::init()
                    pair_net ? "net" : "repulsive");
   scheme.dt = update->dt;
 
-  if (history_modes >= 0 && history_modes != modes) {
-    // another history layout: the stored springs mean nothing in it
+  // the types of the group present share one kernel, or each atom takes its type's
+  uniform_modes = -2;    // none yet
+  for (int t = 1; t <= ntypes; t++) {
+    if (from_pair && !pair->has_type_coeffs(t)) continue;    // no atom of the group has it
+    if (uniform_modes == -2) uniform_modes = type_modes[t];
+    else if (type_modes[t] != uniform_modes) uniform_modes = MIXED;
+  }
+  if (uniform_modes == -2) uniform_modes = given_modes;
+
+  const bool same_layouts = history_type_modes.size() == type_modes.size() &&
+      std::equal(type_modes.begin() + 1, type_modes.end(), history_type_modes.begin() + 1);
+  if (!history_type_modes.empty() && !same_layouts) {
+    // a contact's history is laid out by its type's modes: with others it means nothing
     if (comm->me == 0)
       error->warning(FLERR, "fix wall/luding: the blocks changed between runs: all wall contacts "
                      "start again without history");
     for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
   }
-  history_modes = modes;
+  history_type_modes = type_modes;
 
   for (Bound *b : {&lo, &hi}) {
     if (b->variable.empty()) continue;
@@ -334,10 +343,9 @@ void FixWallLuding::reset_dt()
 }
 
 /* ----------------------------------------------------------------------
-   Time-step guard for the wall contact: the modes of pair_style luding with
-   the wall's infinite mass, m12 = m_i (sliding 1/m + a^2/I, rolling and
-   torsion (a'_ij/a)^2 a^2/I = 4 a^2/I, a'_ij = 2a'), for the lightest
-   particle of each type in the group.
+   Time-step guard (luding_guard.h) for each type's contact with the wall,
+   on the lightest particle of the type in the group (the wall's mass is
+   infinite: m12 = m, and the lever a'_ij = 2a').
 ------------------------------------------------------------------------- */
 
 void FixWallLuding::check_timestep()
@@ -349,46 +357,15 @@ void FixWallLuding::check_timestep()
     if (atom->mask[i] & groupbit) local[atom->type[i]] = MIN(local[atom->type[i]], atom->rmass[i]);
   MPI_Allreduce(local.data(), mmin.data(), n, MPI_DOUBLE, MPI_MIN, world);
 
-  const double dt = update->dt;
-  double worst_ratio = 0.0;
-  std::string worst;
-  for (int t = 1; t < n; t++) {
-    if (mmin[t] == NONE) continue;
-    const Coeffs &c = coeffs[t];
-    const double inv_m = 1.0 / mmin[t];
-    const struct { int mode; double k, gamma, inv_mass; } springs[] = {
-        {0, MAX(c.k2, c.kc), c.gamma_n, inv_m},
-        {SLIDE, c.slide.k, c.slide.gamma, (1.0 + A2_OVER_I_TIMES_M) * inv_m},
-        {ROLL, c.roll.k, c.roll.gamma, 4.0 * A2_OVER_I_TIMES_M * inv_m},
-        {TWIST, c.twist.k, c.twist.gamma, 4.0 * A2_OVER_I_TIMES_M * inv_m}};
-    for (const auto &s : springs) {
-      if (s.mode && !(modes & s.mode)) continue;
-      const double omega0 = std::sqrt(s.k * s.inv_mass);
-      const double zeta = 0.5 * s.gamma * s.inv_mass / omega0;
-      const bool lagged = s.mode != 0 && !scheme.spring_first;
-      const double dt_stable = stable_step(omega0, zeta, lagged);
-      const double ratio = (dt_stable > 0.0) ? dt / dt_stable : std::numeric_limits<double>::infinity();
-      if (ratio > worst_ratio) {
-        worst_ratio = ratio;
-        worst = fmt::format("{} mode of type {} against the wall (period {:.4g}, damping ratio {:.3g}, "
-                            "stable below dt = {:.4g}{})", mode_name(s.mode), t,
-                            MathConst::MY_2PI / omega0, zeta, dt_stable,
-                            lagged ? "; 'spring_update before' removes the spring lag" : "");
-      }
-    }
-  }
-  if (worst.empty()) return;
-  const bool integrates = (update->whichflag == 1) && (update->nsteps > 0);
-  if (worst_ratio >= 1.0 && integrates && guard_stops)
-    error->all(FLERR, "Fix wall/luding: timestep {} makes the wall contacts unstable: {}; use a "
-               "smaller timestep, or 'guard warn' to run anyway", dt, worst);
-  std::string message;
-  if (worst_ratio >= 1.0)
-    message = fmt::format("Fix wall/luding: timestep {} would make the wall contacts unstable: {}", dt, worst);
-  else if (worst_ratio > 0.9)
-    message = fmt::format("Fix wall/luding: timestep {} is close to the stability limit: {}", dt, worst);
-  if (!message.empty() && message != last_guard_message && comm->me == 0) error->warning(FLERR, message);
-  last_guard_message = message;
+  std::vector<Oscillator> modes;
+  for (int t = 1; t < n; t++)
+    if (mmin[t] != NONE)
+      add_oscillators(coeffs[t], type_modes[t], wall_masses(1.0 / mmin[t]),
+                      fmt::format("type {} against the wall", t), modes);
+  static const GuardStyle style{"Fix wall/luding",
+                                "'spring_update before' (on this fix, or on pair_style luding, which it follows)",
+                                "'guard warn' on this fix"};
+  Luding::check_timestep(lmp, style, modes, update->dt, scheme.spring_first, guard_stops, last_guard_message);
 }
 
 /* ----------------------------------------------------------------------
@@ -524,7 +501,8 @@ void FixWallLuding::post_force(int /*vflag*/)
   const bool advance = !update->setupflag;
   scheme.dt = update->dt;
   if (region) update_region_velocity(advance);
-  with_modes(modes, [&](auto m) { eval<decltype(m)::value>(advance); });
+  if (uniform_modes == MIXED) eval<MIXED>(advance);
+  else with_modes(uniform_modes, [&](auto m) { eval<decltype(m)::value>(advance); });
 }
 
 /* ----------------------------------------------------------------------
@@ -600,7 +578,14 @@ template <int MODES> void FixWallLuding::eval(bool advance)
       const Motion motion{v[i], wc.v, omega[i], still};
       double fc[3], ti[3], tj[3];
       Report report;
-      Luding::contact<MODES, FORCES>(coeffs[type[i]], touch, motion, slot + 1, scheme, fc, ti, tj, report);
+      const Coeffs &coeff = coeffs[type[i]];
+      if constexpr (MODES == MIXED) {
+        with_modes(type_modes[type[i]], [&](auto m) {
+          contact<decltype(m)::value, FORCES>(coeff, touch, motion, slot + 1, scheme, fc, ti, tj, report);
+        });
+      } else {
+        contact<MODES, FORCES>(coeff, touch, motion, slot + 1, scheme, fc, ti, tj, report);
+      }
       for (int d = 0; d < 3; d++) {
         f[i][d] += fc[d];
         torque[i][d] += ti[d];
@@ -698,54 +683,69 @@ int FixWallLuding::maxsize_restart()
 }
 
 /* ----------------------------------------------------------------------
-   global restart: a format word, the history layout, the state of variable walls, the origin
-   of a wiggle, a moving region's state one step before the last and its own restart data (its
-   last displacement).  Files of the earlier layout (no format word: their first value is the
-   history layout, >= 0) are read, but a moving region's motion starts again from rest.
+   global restart: a format word, the state of variable walls, the origin of a
+   wiggle, a moving region's state one step before the last, the history
+   layout of each type (its modes), then the region's own restart data (its
+   last displacement).  Files of the earlier layout (no format word: their
+   first value is the one history layout of all types, >= 0) are read, but a
+   moving region in them starts again from rest.
 ------------------------------------------------------------------------- */
 
 namespace {
 constexpr double WALL_RESTART_FORMAT = -20261217.0;
-constexpr int WALL_RESTART_VALUES = 9 + 5;    // before the region's own data
-constexpr int WALL_RESTART_VALUES_BEFORE = 10;
+constexpr int WALL_RESTART_HEAD = 14;            // values before the per-type layouts
+constexpr int WALL_RESTART_VALUES_BEFORE = 10;   // the earlier layout, before the region's data
 }    // namespace
 
 void FixWallLuding::write_restart(FILE *fp)
 {
-  double values[WALL_RESTART_VALUES] = {WALL_RESTART_FORMAT, static_cast<double>(history_modes),
-                                        lo.previous, lo.velocity, lo.known ? 1.0 : 0.0,
-                                        hi.previous, hi.velocity, hi.known ? 1.0 : 0.0,
-                                        static_cast<double>(time_origin)};
-  for (int k = 0; k < REGION_STATE; k++) values[9 + k] = region_before[k];
+  std::vector<double> values = {WALL_RESTART_FORMAT, lo.previous, lo.velocity, lo.known ? 1.0 : 0.0,
+                                hi.previous, hi.velocity, hi.known ? 1.0 : 0.0,
+                                static_cast<double>(time_origin), static_cast<double>(atom->ntypes)};
+  values.insert(values.end(), region_before, region_before + REGION_STATE);
+  for (int t = 1; t <= atom->ntypes; t++)
+    values.push_back(history_type_modes.empty() ? -1.0 : static_cast<double>(history_type_modes[t]));
   int region_size = 0;
   if (region) region->length_restart_string(region_size);
-  const int size = sizeof(values) + region_size;
+  const int size = values.size() * sizeof(double) + region_size;
   if (comm->me == 0) {
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(values, sizeof(values), 1, fp);
+    fwrite(values.data(), sizeof(double), values.size(), fp);
     if (region) region->write_restart(fp);    // its last displacement, for its velocity
   }
 }
 
 void FixWallLuding::restart(char *buf)
 {
-  double values[WALL_RESTART_VALUES];
-  memcpy(values, buf, sizeof(double));
-  const bool current = values[0] == WALL_RESTART_FORMAT;
-  const int nvalues = current ? WALL_RESTART_VALUES : WALL_RESTART_VALUES_BEFORE;
-  memcpy(values, buf, nvalues * sizeof(double));
-  const double *v = current ? values + 1 : values;
-  history_modes = static_cast<int>(v[0]);
-  lo.previous = v[1];
-  lo.velocity = v[2];
-  lo.known = v[3] != 0.0;
-  hi.previous = v[4];
-  hi.velocity = v[5];
-  hi.known = v[6] != 0.0;
+  auto value = [&](int k) {
+    double v;
+    memcpy(&v, buf + k * sizeof(double), sizeof(double));
+    return v;
+  };
+  const bool current = value(0) == WALL_RESTART_FORMAT;
+  const int b = 1;    // the bounds' state: after the format word, or the earlier layout's one layout
+  lo.previous = value(b);
+  lo.velocity = value(b + 1);
+  lo.known = value(b + 2) != 0.0;
+  hi.previous = value(b + 3);
+  hi.velocity = value(b + 4);
+  hi.known = value(b + 5) != 0.0;
+  const int ntypes = atom->ntypes;
+  int nvalues = WALL_RESTART_VALUES_BEFORE;
   if (current) {
-    time_origin = static_cast<bigint>(values[8]);
-    for (int k = 0; k < REGION_STATE; k++) region_before[k] = values[9 + k];
+    time_origin = static_cast<bigint>(value(7));
+    for (int k = 0; k < REGION_STATE; k++) region_before[k] = value(9 + k);
+    const int nfile = static_cast<int>(value(8));
+    if (nfile != ntypes)
+      error->all(FLERR, "fix wall/luding: the restart file has {} atom types, this run {}", nfile, ntypes);
+    history_type_modes.assign(ntypes + 1, -1);
+    for (int t = 1; t <= ntypes; t++) history_type_modes[t] = static_cast<int>(value(WALL_RESTART_HEAD + t - 1));
+    nvalues = WALL_RESTART_HEAD + ntypes;
+  } else {
+    history_type_modes.assign(ntypes + 1, static_cast<int>(value(0)));
   }
+  // a file written before any run holds no layout: nothing stored to misread
+  if (history_type_modes[1] < 0) history_type_modes.clear();
   int offset = nvalues * sizeof(double);
   if (region && (!region->restart(buf, offset) || !current)) region_motion_lost = true;
   region_restored = region && !region_motion_lost;

@@ -84,8 +84,10 @@ class FixWallLuding : public Fix {
   Luding::Coeffs given_coeffs;
   int given_modes;
   std::vector<Luding::Coeffs> coeffs;    // per type, filled at init
-  int modes;                             // Mode bits in use (history layout)
-  int history_modes;                     // layout the stored history was written with
+  std::vector<int> type_modes;           // per type: Mode bits of its blocks (its history layout)
+  std::vector<int> history_type_modes;   // the layouts the stored histories were written with
+  static constexpr int MIXED = -1;       // uniform_modes when the types differ: a kernel per atom
+  int uniform_modes;                     // the one mode set of all types, or MIXED
 
   // the scheme: from pair_style luding unless a keyword says otherwise
   int spring_first_arg, coulomb_net_arg, guard_arg;    // -1: not given

@@ -29,33 +29,18 @@
 
 using namespace LAMMPS_NS;
 using namespace Luding;
-using MathConst::MY_2PI;
 
 namespace {
-// a time step above this fraction of the shortest contact period earns a warning
-constexpr double PERIOD_FRACTION_WARN = 1.0 / 20.0;
-// ... and so does one above this fraction of a mode's stability limit
-constexpr double STABLE_FRACTION_WARN = 0.9;
-
-// the guard's name for the adhesive branch, checked like a mode (not a Mode bit of the kernel)
-constexpr int ADHESIVE = 8;
-
-const char *mode_name(int mode)
+const char *mode_block(int mode)
 {
-  switch (mode) {
-    case ADHESIVE: return "adhesive branch of the normal";
-    case SLIDE: return "tangential";
-    case ROLL: return "rolling";
-    case TWIST: return "twisting";
-    default: return "normal";
-  }
+  return (mode == SLIDE) ? "tangential" : (mode == ROLL) ? "rolling" : "twisting";
 }
 
 std::string modes_text(int modes)
 {
   std::string text = "normal";
   for (int mode : {SLIDE, ROLL, TWIST})
-    if (modes & mode) text += std::string(" ") + mode_name(mode);
+    if (modes & mode) text += std::string(" ") + mode_block(mode);
   return text;
 }
 }    // namespace
@@ -74,7 +59,7 @@ static const char cite_pair_luding[] =
 /* ---------------------------------------------------------------------- */
 
 PairLuding::PairLuding(LAMMPS *lmp) :
-    Pair(lmp), modes(-1), guard_stops(true), spring_first(false), coulomb_net(false), maxrad(nullptr), fix_history(nullptr)
+    Pair(lmp), layout_modes(-1), uniform_modes(MIXED), guard_stops(true), spring_first(false), coulomb_net(false), maxrad(nullptr), fix_history(nullptr)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pair_luding);
   single_enable = 1;
@@ -191,42 +176,78 @@ void PairLuding::init_style()
   if (comm->ghost_velocity == 0)
     error->all(FLERR, "Pair luding requires ghost atoms to store velocities: use comm_modify vel yes");
 
-  // all type pairs share one set of modes, so one history layout serves all
-  const int n = atom->ntypes + 1;
-  modes = -1;
-  for (int i = 1; i < n; i++)
-    for (int j = i; j < n; j++) {
-      if (!setflag[i][j]) continue;
-      const int m = pair_modes[i * n + j];
-      if (modes < 0) modes = m;
-      else if (m != modes)
-        error->all(FLERR, "Pair luding: type pair {} {} uses blocks '{}' but others use '{}'; "
-                   "all type pairs must use the same blocks", i, j, modes_text(m), modes_text(modes));
-    }
-  if (modes < 0) error->all(FLERR, "All pair coeffs are not set");
-  size_history = history_size(modes);
+  set_pair_modes();
+  size_history = history_size(layout_modes);
 
   neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_HISTORY);
 
+  // the stored springs are laid out by the modes of their pairs: with other modes they mean nothing
+  const int n = atom->ntypes + 1;
+  std::string changed;
+  if (!history_pair_modes.empty())
+    for (int i = 1; i < n && changed.empty(); i++)
+      for (int j = i; j < n && changed.empty(); j++)
+        if (history_pair_modes[i * n + j] != pair_modes[i * n + j])
+          changed = fmt::format("types {} {}: '{}', before '{}'", i, j, modes_text(pair_modes[i * n + j]),
+                                modes_text(history_pair_modes[i * n + j]));
   const std::string args = " all NEIGH_HISTORY " + std::to_string(size_history);
   if (fix_history == nullptr) {
+    if (!changed.empty())
+      error->all(FLERR, "Pair luding: the blocks differ from the restart file's ({}): its contact "
+                 "histories would be misread; give the file's blocks, or start from a data file", changed);
     fix_history = dynamic_cast<FixNeighHistory *>(
         modify->replace_fix(history_id + "_DUMMY", history_id + args, 1));
   } else {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->get_fix_by_id(history_id));
     if (!fix_history) error->all(FLERR, "Pair luding: could not find its history fix {}", history_id);
-    if (fix_history->get_dnum() != size_history) {
-      // another history layout: the old springs mean nothing in it
+    if (!changed.empty()) {
       if (comm->me == 0)
-        error->warning(FLERR, "Pair luding: the blocks changed between runs (now '{}'): all "
-                       "contacts start again without history", modes_text(modes));
+        error->warning(FLERR, "Pair luding: the blocks changed between runs ({}): all contacts start "
+                       "again without history", changed);
       modify->delete_fix(history_id);
       fix_history = dynamic_cast<FixNeighHistory *>(modify->add_fix(history_id + args, 1));
     }
   }
   fix_history->pair = this;
+  history_pair_modes = pair_modes;
 
   set_max_radii();
+}
+
+/* ----------------------------------------------------------------------
+   the modes of every type pair: given by pair_coeff, or mixed from two types
+   with the same blocks (unlike blocks need their own pair_coeff I J); the
+   history layout is the union of them all
+------------------------------------------------------------------------- */
+
+void PairLuding::set_pair_modes()
+{
+  const int n = atom->ntypes + 1;
+  layout_modes = -1;
+  uniform_modes = MIXED;
+  bool one_set = true;
+  for (int i = 1; i < n; i++)
+    for (int j = i; j < n; j++) {
+      int m = pair_modes[i * n + j];
+      if (!setflag[i][j]) {
+        // LAMMPS refuses the run when a type has no coefficients at all
+        if (!setflag[i][i] || !setflag[j][j]) continue;
+        const int mi = pair_modes[i * n + i], mj = pair_modes[j * n + j];
+        if (mi != mj)
+          error->all(FLERR, "Pair luding: types {} and {} use different blocks ('{}' and '{}'): their "
+                     "contact cannot be mixed; give it with 'pair_coeff {} {} normal ...' and the blocks it "
+                     "needs", i, j, modes_text(mi), modes_text(mj), i, j);
+        m = pair_modes[i * n + j] = pair_modes[j * n + i] = mi;
+      }
+      if (layout_modes < 0) {
+        layout_modes = uniform_modes = m;
+      } else {
+        one_set &= (m == uniform_modes);
+        layout_modes |= m;
+      }
+    }
+  if (layout_modes < 0) error->all(FLERR, "All pair coeffs are not set");
+  if (!one_set) uniform_modes = MIXED;
 }
 
 /* ----------------------------------------------------------------------
@@ -288,8 +309,7 @@ void PairLuding::warn_deep_plastic_limit(int i, int j)
 
 void PairLuding::mix(int i, int j)
 {
-  // init_style() has made sure that all type pairs given use the same blocks
-  const int n = atom->ntypes + 1;
+  // init_style() has made sure that the two types use the same blocks
   const Coeffs &a = coeff_of(i, i), &b = coeff_of(j, j);
   auto geo = [](double x, double y) { return std::sqrt(x * y); };
   auto geo_friction = [&](const Friction &x, const Friction &y) {
@@ -308,7 +328,6 @@ void PairLuding::mix(int i, int j)
   c.cutoff = 0.5 * (a.cutoff + b.cutoff);    // cutoffs are sums of radii: mix like diameters
   set_derived(c);
   coeff_of(i, j) = coeff_of(j, i) = c;
-  pair_modes[i * n + j] = pair_modes[j * n + i] = pair_modes[i * n + i];
 }
 
 double PairLuding::init_one(int i, int j)
@@ -338,147 +357,39 @@ void PairLuding::reset_dt()
 }
 
 /* ----------------------------------------------------------------------
-   Time-step guard.  Each mode is a damped oscillator of stiffness k and
-   damping gamma on an effective mass (normal: m12; sliding: m12 with the
-   rolling of both spheres, 2/7 m12; rolling and torsion: I a^-2 = 2/5 m12).
-   Velocity Verlet as LAMMPS runs it (forces from half-step velocities) is
-   stable for omega0 dt < 2 (sqrt(1 + zeta^2) - zeta), zeta = gamma / (2 m omega0).
+   Time-step guard (luding_guard.h): each mode of each type pair present, on
+   the smallest masses of the two types.
 ------------------------------------------------------------------------- */
 
-std::vector<PairLuding::Oscillator> PairLuding::oscillators()
+std::vector<Oscillator> PairLuding::oscillators()
 {
   std::vector<Oscillator> result;
-  if (!allocated || modes < 0) return result;
+  if (!allocated || layout_modes < 0) return result;
   const int n = atom->ntypes + 1;
   constexpr double NONE = std::numeric_limits<double>::max();
   std::vector<double> local(n, NONE), mmin(n);
-  for (int i = 0; i < atom->nlocal; i++)
-    local[atom->type[i]] = MIN(local[atom->type[i]], atom->rmass[i]);
+  for (int i = 0; i < atom->nlocal; i++) local[atom->type[i]] = MIN(local[atom->type[i]], atom->rmass[i]);
   MPI_Allreduce(local.data(), mmin.data(), n, MPI_DOUBLE, MPI_MIN, world);
 
   for (int i = 1; i < n; i++)
     for (int j = i; j < n; j++) {
       if (mmin[i] == NONE || mmin[j] == NONE) continue;
-      const Coeffs &c = coeff_of(i, j);
-      const double inv_m12 = 1.0 / mmin[i] + 1.0 / mmin[j];
-      // the adhesive branch f = -kc delta pulls harder the deeper the contact: a growth
-      // rate sqrt(kc / m12) that the step must resolve as it resolves the k2 oscillation
-      const struct { int mode; double k, gamma, inv_mass; } springs[] = {
-          {0, c.k2, c.gamma_n, inv_m12},
-          {ADHESIVE, c.kc, 0.0, inv_m12},
-          {SLIDE, c.slide.k, c.slide.gamma, (1.0 + A2_OVER_I_TIMES_M) * inv_m12},
-          {ROLL, c.roll.k, c.roll.gamma, A2_OVER_I_TIMES_M * inv_m12},
-          {TWIST, c.twist.k, c.twist.gamma, A2_OVER_I_TIMES_M * inv_m12}};
-      for (const auto &s : springs) {
-        if (s.mode == ADHESIVE ? s.k <= c.k2 : (s.mode && !(modes & s.mode))) continue;
-        const double omega0 = std::sqrt(s.k * s.inv_mass);
-        result.push_back({s.mode, i, j, omega0, 0.5 * s.gamma * s.inv_mass / omega0, s.inv_mass});
-      }
+      add_oscillators(coeff_of(i, j), pair_modes[i * n + j], sphere_masses(1.0 / mmin[i] + 1.0 / mmin[j]),
+                      fmt::format("types {} {}", i, j), result);
     }
   return result;
 }
 
 double PairLuding::contact_time()
 {
-  double shortest = std::numeric_limits<double>::infinity();
-  for (const auto &o : oscillators())
-    if (o.mode == 0 && o.zeta < 1.0)
-      shortest = MIN(shortest, MathConst::MY_PI / (o.omega0 * std::sqrt(1.0 - o.zeta * o.zeta)));
-  return shortest;
-}
-
-namespace {
-// pair_coeff block that holds a mode's viscosity
-const char *block_name(int mode)
-{
-  return (mode == SLIDE) ? "tangential" : (mode == ROLL) ? "rolling" : (mode == TWIST) ? "twisting" : "normal";
-}
-}    // namespace
-
-/* ----------------------------------------------------------------------
-   The ways out of an unstable mode at this dt.  With x = omega0 dt / 2 the
-   step is stable for 0 <= z < (1 - x^2) / (2 x), z the damping ratio left
-   after the spring lag (zeta - x when lagged): a viscosity gamma = 2 zeta
-   omega0 / inv_mass in that window helps where x < 1; the adhesive branch has
-   no viscosity of its own.
-------------------------------------------------------------------------- */
-
-std::string PairLuding::remedies(const Oscillator &o, double dt) const
-{
-  const bool lagged = (o.mode & (SLIDE | ROLL | TWIST)) != 0 && !spring_first;
-  std::vector<std::string> ways;
-  if (lagged)
-    ways.push_back(fmt::format("'pair_style luding spring_update before' (stable below dt = {:.4g})",
-                               stable_step(o.omega0, o.zeta, false)));
-  const double x = 0.5 * o.omega0 * dt;
-  if (o.mode != ADHESIVE && x < 1.0) {
-    const double zeta_lo = lagged ? x : 0.0;
-    const double zeta_hi = zeta_lo + (1.0 - x * x) / (2.0 * x);
-    const double to_gamma = 2.0 * o.omega0 / o.inv_mass;
-    ways.push_back(fmt::format("a {} viscosity gamma {} {:.4g} (now {:.4g})", block_name(o.mode),
-                               (o.zeta < zeta_lo) ? "above" : "below",
-                               to_gamma * ((o.zeta < zeta_lo) ? zeta_lo : zeta_hi),
-                               to_gamma * o.zeta));
-  }
-  if (o.mode == ADHESIVE) ways.emplace_back("kc no larger than k2");
-  const double dt_stable = stable_step(o.omega0, o.zeta, lagged);
-  if (dt_stable > 0.0) ways.push_back(fmt::format("a timestep below {:.4g}", dt_stable));
-  ways.emplace_back("'pair_style luding guard warn' to run anyway");
-  std::string text = ways.front();
-  for (std::size_t k = 1; k < ways.size(); k++)
-    text += ((k + 1 == ways.size()) ? ", or " : ", ") + ways[k];
-  return text;
+  return Luding::contact_time(oscillators());
 }
 
 void PairLuding::check_timestep()
 {
-  const double dt = update->dt;
-  double worst_ratio = 0.0;    // dt over its stability limit
-  double shortest_period = std::numeric_limits<double>::max();
-  std::string worst, way_out, overdamped, lag_note;
-  for (const auto &o : oscillators()) {
-    const bool lagged = (o.mode & (SLIDE | ROLL | TWIST)) != 0 && !spring_first;
-    const double dt_stable = stable_step(o.omega0, o.zeta, lagged);
-    const double period = MY_2PI / o.omega0;
-    const double ratio = (dt_stable > 0.0) ? dt / dt_stable : std::numeric_limits<double>::infinity();
-    if (ratio > worst_ratio) {
-      worst_ratio = ratio;
-      worst = fmt::format("{} mode of types {} {} (period {:.4g}, damping ratio {:.3g}{}, "
-                          "stable below dt = {:.4g})", mode_name(o.mode), o.itype, o.jtype, period,
-                          o.zeta, lagged ? fmt::format(", {:.3g} after the spring lag",
-                                                       o.zeta - 0.5 * o.omega0 * dt) : "",
-                          dt_stable);
-      way_out = remedies(o, dt);
-    }
-    shortest_period = MIN(shortest_period, period);
-    if (o.zeta > 1.0 && overdamped.empty())
-      overdamped = fmt::format("{} mode of types {} {} is overdamped (damping ratio {:.3g})",
-                               mode_name(o.mode), o.itype, o.jtype, o.zeta);
-    if (lagged && lag_note.empty() && o.zeta > 0.0)
-      lag_note = fmt::format("Pair luding: the spring update leaves the {} mode of types {} {} "
-                             "{:.0f}% of its viscosity at this timestep\n", mode_name(o.mode),
-                             o.itype, o.jtype, 100.0 * MAX(0.0, 1.0 - 0.5 * o.omega0 * dt / o.zeta));
-  }
-  if (worst.empty()) return;
-  // only a run that integrates is stopped (run 0 and minimize merely evaluate)
-  const bool integrates = (update->whichflag == 1) && (update->nsteps > 0);
-  if (worst_ratio >= 1.0 && integrates && guard_stops)
-    error->all(FLERR, "Pair luding: timestep {} makes the integration unstable: {}; remedies: {}", dt,
-               worst, way_out);
-
-  std::string message;
-  if (worst_ratio >= 1.0)
-    message = fmt::format("Pair luding: timestep {} would make the integration unstable: {}", dt, worst);
-  else if (dt > PERIOD_FRACTION_WARN * shortest_period || worst_ratio > STABLE_FRACTION_WARN)
-    message = fmt::format("Pair luding: timestep {} is large: {}; use dt below {:.4g} "
-                          "(1/20 of the period)", dt, worst, PERIOD_FRACTION_WARN * shortest_period);
-  if (!overdamped.empty()) message += (message.empty() ? "Pair luding: " : "; ") + overdamped;
-  // say each finding once, not at every re-check
-  if (message + lag_note != last_guard_message && comm->me == 0) {
-    if (!message.empty()) error->warning(FLERR, message);
-    if (!lag_note.empty()) utils::logmesg(lmp, lag_note);
-  }
-  last_guard_message = message + lag_note;
+  static const GuardStyle style{"Pair luding", "'pair_style luding spring_update before'",
+                                "'pair_style luding guard warn'"};
+  Luding::check_timestep(lmp, style, oscillators(), update->dt, spring_first, guard_stops, last_guard_message);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -520,13 +431,7 @@ void PairLuding::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   SerialSink sink{this};
-  const int tally = tally_mode();
-  with_modes(modes, [&](auto m) {
-    constexpr int MODES = decltype(m)::value;
-    if (tally == EV_TALLY) eval<MODES, EV_TALLY>(0, list->inum, atom->f, atom->torque, sink);
-    else if (tally == GLOBAL_VIRIAL) eval<MODES, GLOBAL_VIRIAL>(0, list->inum, atom->f, atom->torque, sink);
-    else eval<MODES, NO_TALLY>(0, list->inum, atom->f, atom->torque, sink);
-  });
+  eval_range(0, list->inum, atom->f, atom->torque, sink);
   report_overlap(sink.overlaps, sink.worst);
 }
 
@@ -549,7 +454,7 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
   const double radsum = radius[i] + radius[j];
   for (int m = 0; m < single_extra; m++) svector[m] = 0.0;
   fforce = 0.0;
-  if (rsq >= radsum * radsum || modes < 0) return 0.0;
+  if (rsq >= radsum * radsum || layout_modes < 0) return 0.0;
 
   // find this contact's history in the pair's neighbor list of i
   double history[8] = {0.0};
@@ -568,7 +473,8 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
   Report r;
   const Coeffs &c = coeff_of(itype, jtype);
   const Scheme scheme{update->dt, spring_first, coulomb_net};
-  with_modes(modes, [&](auto m) { contact<decltype(m)::value, REPORT>(c, touch, motion, history, scheme, fc, ti, tj, r); });
+  with_modes(pair_modes[itype * (atom->ntypes + 1) + jtype],
+             [&](auto m) { contact<decltype(m)::value, REPORT>(c, touch, motion, history, scheme, fc, ti, tj, r); });
   fforce = r.fn / std::sqrt(rsq);
   const double values[] = {r.delta, r.delta_max, r.fn, r.ft, r.fr, r.fo,
                            double((r.sliding & SLIDE) != 0), double((r.sliding & ROLL) != 0),
@@ -583,9 +489,10 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
    keep their values; the sliding spring flips with the relative velocity
 ------------------------------------------------------------------------- */
 
-void PairLuding::transfer_history(double *source, double *target, int, int)
+void PairLuding::transfer_history(double *source, double *target, int itype, int jtype)
 {
   for (int k = 0; k < size_history; k++) target[k] = source[k];
+  const int modes = pair_modes[itype * (atom->ntypes + 1) + jtype];
   if (modes & SLIDE)
     for (int d = 0; d < 3; d++) target[slide_slot(modes) + d] = -source[slide_slot(modes) + d];
 }
@@ -666,6 +573,9 @@ void PairLuding::read_restart(FILE *fp)
       coeff_of(j, i) = c;
       pair_modes[j * n + i] = pair_modes[i * n + j];
     }
+  // the contact histories in the file are laid out by these modes
+  set_pair_modes();
+  history_pair_modes = pair_modes;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -50,18 +50,24 @@ class PairLuding : public Pair {
   // what fix wall/luding takes from the pair style (after init_style())
   const Luding::Coeffs &type_coeffs(int itype) const { return coeff_of(itype, itype); }
   bool has_type_coeffs(int itype) const { return allocated && setflag[itype][itype]; }
-  int active_modes() const { return modes; }
+  int type_modes(int itype) const { return pair_modes[itype * (atom->ntypes + 1) + itype]; }
   bool springs_first() const { return spring_first; }
   bool net_coulomb() const { return coulomb_net; }
   bool guard_is_error() const { return guard_stops; }
 
  protected:
-  int modes;    // Luding::Mode bits shared by all type pairs, -1 until known
+  // Each type pair has its own modes (Luding::Mode bits of its blocks).  One history record
+  // serves all: as wide as the union of all pairs' modes (layout_modes); a pair uses its first
+  // history_size(its modes) slots, laid out by its own modes, and never the rest.
+  static constexpr int MIXED = -1;    // uniform_modes of a mixture: a kernel per pair
+  int layout_modes;     // union of the pairs' modes, -1 until known
+  int uniform_modes;    // the one mode set of every pair, or MIXED (chosen per pair)
   bool guard_stops;    // an unstable time step is an error (else a warning)
   bool spring_first;   // friction springs advance before the force (else after)
   bool coulomb_net;    // Coulomb limit from the net normal force (else its repulsive part)
   std::vector<Luding::Coeffs> coeffs;    // (ntypes+1)^2, indexed by type pair
-  std::vector<int> pair_modes;           // modes of each type pair given or mixed
+  std::vector<int> pair_modes;           // modes of each type pair given or mixed (-1: none yet)
+  std::vector<int> history_pair_modes;   // the modes the stored contact histories were made with
   double *maxrad;                        // largest radius a type can reach
   std::vector<double> minrad;            // smallest radius of a type present (infinite: none)
   std::vector<char> plastic_warned;      // type pairs whose plastic limit was found too deep
@@ -86,19 +92,13 @@ class PairLuding : public Pair {
   void warn_deep_plastic_limit(int, int);
 
   int size_history;    // doubles of history per contact
+  void set_pair_modes();
 
   struct SerialSink;
 
-  // one contact mode of one type pair as a damped oscillator, for the smallest
+  // every contact mode of every type pair present as a damped oscillator, for the smallest
   // masses present (collective)
-  struct Oscillator {
-    int mode, itype, jtype;
-    double omega0, zeta;    // undamped frequency and damping ratio
-    double inv_mass;        // of the mode's effective mass
-  };
-  std::vector<Oscillator> oscillators();
-  // what makes an unstable mode stable at timestep dt, for the guard's message
-  std::string remedies(const Oscillator &o, double dt) const;
+  std::vector<Luding::Oscillator> oscillators();
 
   // what a step tallies besides forces: nothing, energy and virial as LAMMPS asks
   // (ev_tally), or only the global virial (a pressure without energy: a barostat's
@@ -111,11 +111,31 @@ class PairLuding : public Pair {
   }
 
   // loop over the neighbors of ilist[iifrom..iito): forces into f and torque,
-  // energy, virial and overlap reports into sink (serial or per thread)
+  // energy, virial and overlap reports into sink (serial or per thread), with the
+  // kernel of MODES, or (MIXED) of each pair's own modes
   template <int MODES, int TALLY, class Sink>
   void eval(int iifrom, int iito, double **f, double **torque, Sink &sink);
+  // eval with the tally this step needs and the kernel(s) of the pairs' modes
+  template <class Sink> void eval_range(int iifrom, int iito, double **f, double **torque, Sink &sink);
   void report_overlap(bigint count, double worst);
 };
+
+/* ---------------------------------------------------------------------- */
+
+template <class Sink>
+void PairLuding::eval_range(int iifrom, int iito, double **f, double **torque, Sink &sink)
+{
+  const int tally = tally_mode();
+  auto run = [&](auto m) {
+    constexpr int MODES = decltype(m)::value;
+    if (tally == EV_TALLY) eval<MODES, EV_TALLY>(iifrom, iito, f, torque, sink);
+    else if (tally == GLOBAL_VIRIAL) eval<MODES, GLOBAL_VIRIAL>(iifrom, iito, f, torque, sink);
+    else eval<MODES, NO_TALLY>(iifrom, iito, f, torque, sink);
+  };
+  // one mode set (the common case) is one kernel for the whole loop, as if it were the only one
+  if (uniform_modes == MIXED) run(std::integral_constant<int, MIXED>());
+  else Luding::with_modes(uniform_modes, run);
+}
 
 /* ---------------------------------------------------------------------- */
 
@@ -131,7 +151,8 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
   const Luding::Scheme scheme{update->dt, spring_first, coulomb_net};
   // the set-up force evaluation must not advance the history
   const bool advance = !update->setupflag;
-  constexpr int nh = Luding::history_size(MODES);
+  const int nh = size_history;    // the record of every pair (a pair uses its first slots)
+  constexpr int NH_MAX = Luding::history_size(Luding::SLIDE | Luding::ROLL | Luding::TWIST);
   const int ntp1 = atom->ntypes + 1;
 
   const int *ilist = list->ilist;
@@ -165,7 +186,7 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
       }
       touch[jj] = 1;
 
-      double scratch[nh];
+      double scratch[NH_MAX];
       if (!advance) {
         for (int k = 0; k < nh; k++) scratch[k] = history[k];
         history = scratch;
@@ -174,8 +195,16 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
       const Luding::Motion motion{v[i], v[j], omega[i], omega[j]};
       double fc[3], ti[3], tj[3];
       Luding::Report report;
-      Luding::contact<MODES, TALLY == EV_TALLY ? Luding::ENERGY : Luding::FORCES>(
-          coeffs[itype * ntp1 + type[j]], touch_ij, motion, history, scheme, fc, ti, tj, report);
+      constexpr int OUTPUT = (TALLY == EV_TALLY) ? Luding::ENERGY : Luding::FORCES;
+      const int ij = itype * ntp1 + type[j];
+      if constexpr (MODES == MIXED) {
+        Luding::with_modes(pair_modes[ij], [&](auto m) {
+          Luding::contact<decltype(m)::value, OUTPUT>(coeffs[ij], touch_ij, motion, history, scheme, fc, ti,
+                                                      tj, report);
+        });
+      } else {
+        Luding::contact<MODES, OUTPUT>(coeffs[ij], touch_ij, motion, history, scheme, fc, ti, tj, report);
+      }
 
       for (int d = 0; d < 3; d++) {
         f[i][d] += fc[d];

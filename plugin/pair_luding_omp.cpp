@@ -61,14 +61,7 @@ void PairLudingOMP::compute(int eflag, int vflag)
     ev_setup_thr(eflag, vflag, nall, eatom, vatom, nullptr, thr);
 
     ThreadSink sink{this, thr};
-    const int tally = tally_mode();
-    Luding::with_modes(modes, [&](auto m) {
-      constexpr int MODES = decltype(m)::value;
-      double **f = thr->get_f(), **torque = thr->get_torque();
-      if (tally == EV_TALLY) eval<MODES, EV_TALLY>(ifrom, ito, f, torque, sink);
-      else if (tally == GLOBAL_VIRIAL) eval<MODES, GLOBAL_VIRIAL>(ifrom, ito, f, torque, sink);
-      else eval<MODES, NO_TALLY>(ifrom, ito, f, torque, sink);
-    });
+    eval_range(ifrom, ito, thr->get_f(), thr->get_torque(), sink);
 #if defined(_OPENMP)
 #pragma omp critical
 #endif

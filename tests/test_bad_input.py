@@ -261,6 +261,6 @@ def test_shrinking_particles_make_the_wall_recheck_its_time_step(tmp_path):
     out = run_lmp(deck, tmp_path, check=False)
     text = out.stdout + out.stderr
     assert out.returncode != 0, text[-2000:]
-    step = re.search(r"Fix wall/luding: timestep \S+ makes the wall contacts unstable: normal mode of type "
+    step = re.search(r"Fix wall/luding: timestep \S+ makes the integration unstable: normal mode of type "
                      r"\d against the wall", text)
     assert step, text[-2000:]

@@ -312,7 +312,7 @@ write_dump all local changed.txt c_pl[1] c_pl[2] modify format float %.17g
 run 100
 """
     proc = run_lmp(deck.format(same=FULL), tmp_path)
-    assert "WARNING: Pair luding: the blocks changed between runs (now 'normal tangential')" in proc.stdout
+    assert "WARNING: Pair luding: the blocks changed between runs (types 1 1: 'normal tangential', before" in proc.stdout
     read = lambda name: np.loadtxt(tmp_path / name, skiprows=9)  # noqa: E731
     kept, same, changed = read("kept.txt"), read("same.txt"), read("changed.txt")
     contact = kept[:, 0] > 0
@@ -369,7 +369,7 @@ def test_unlike_types_mix_geometrically(lmp):
 
 @pytest.mark.parametrize("coeffs, message", [
     ("pair_coeff 1 1 normal 10 100 0 0.05 0\npair_coeff 2 2 normal 40 100 0 0.05 0 tangential 20 0 1 1",
-     "type pair 2 2 uses blocks 'normal tangential' but others use 'normal'"),
+     r"types 1 and 2 use different blocks \('normal' and 'normal tangential'\)"),
     ("pair_coeff 1 1 normal 10 100 0 0.05 0", "All pair coeffs are not set"),
 ])
 def test_unlike_types_errors(coeffs, message):

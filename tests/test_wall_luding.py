@@ -336,8 +336,31 @@ def test_time_step_guard_uses_the_wall_mass(tmp_path, factor, fails):
                   tmp_path, check=False)
     assert (out.returncode != 0) == fails, out.stdout[-2000:]
     if fails:
-        assert re.search(r"Fix wall/luding: timestep \S+ makes the wall contacts unstable: normal mode of "
+        assert re.search(r"Fix wall/luding: timestep \S+ makes the integration unstable: normal mode of "
                          r"type 1 against the wall", out.stdout + out.stderr), out.stdout[-2000:]
+
+
+@pytest.mark.parametrize("blocks, dt, named", [
+    # an undamped, lagged friction spring: the order and a viscosity above k dt help (as for a pair)
+    ("normal 20 100 0 0.05 0 tangential 1000 0 1 1", 1e-7,
+     [r"makes the integration unstable: tangential mode of type 1 against the wall",
+      r"remedies: 'spring_update before' \(on this fix, or on pair_style luding, which it follows\) "
+      r"\(stable below dt = {stable:.4g}\)", r"a tangential viscosity gamma above 0.0001 \(now 0\)",
+      r"or 'guard warn' on this fix to run anyway"]),
+    # the adhesive branch is checked as its own mode (kc > k2), with the pair's remedy
+    ("normal 20 100 10000 0.05 0", 3e-5,
+     [r"adhesive branch of the normal mode of type 1 against the wall", r"remedies: kc no larger than k2"]),
+])
+def test_time_step_guard_names_the_pair_styles_remedies(tmp_path, blocks, dt, named):
+    """The wall's guard is the pair style's (one guard): the same modes, the same remedies, on the
+    wall's masses (sliding on 3.5/m: stable with the springs first below dt = 2/sqrt(3.5 k/m))."""
+    m = RHO * 4 / 3 * math.pi * A**3
+    stable = 2 / math.sqrt(3.5 * 1000 / m)
+    out = run_lmp(lone_sphere(f"timestep {dt}\nfix wall all wall/luding {blocks} zplane 0 NULL"), tmp_path,
+                  check=False)
+    error = next((line for line in out.stdout.splitlines() if line.startswith("ERROR")), "")
+    for pattern in named:
+        assert re.search(pattern.format(stable=stable), error), error or out.stdout[-2000:]
 
 
 # ----------------------------------------------------------- the deck, MPI and restart
