@@ -111,7 +111,7 @@ def straight_and_restarted(tmp_path: Path, scene: str, *, ranks: int = 1, before
     b.mkdir()
     restart = a / "half.restart"
     run_lmp(first_part(scene, before) + f"""
-        write_restart {restart}
+        write_restart {restart} noinit
         {after}
         run {HALF}
         {dump(a / "end.dump")}
