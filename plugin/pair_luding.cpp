@@ -456,14 +456,19 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
   fforce = 0.0;
   if (rsq >= radsum * radsum || layout_modes < 0) return 0.0;
 
-  // find this contact's history in the pair's neighbor list of i
-  double history[8] = {0.0};
-  const int *jlist = list->firstneigh[i];
-  for (int jj = 0; jj < list->numneigh[i]; jj++)
-    if ((jlist[jj] & NEIGHMASK) == j) {
-      memcpy(history, &fix_history->firstvalue[i][size_history * jj], size_history * sizeof(double));
-      break;
-    }
+  // find this contact's history in the pair's neighbor list: under i, or (the caller's list
+  // may hold the pair the other way round) under j, seen from i
+  double history[history_size(SLIDE | ROLL | TWIST)] = {0.0};
+  auto find = [&](int a, int b) -> const double * {
+    if (a >= atom->nlocal) return nullptr;    // only owned atoms have lists
+    const int *jlist = list->firstneigh[a];
+    for (int jj = 0; jj < list->numneigh[a]; jj++)
+      if ((jlist[jj] & NEIGHMASK) == b) return &fix_history->firstvalue[a][size_history * jj];
+    return nullptr;
+  };
+  if (const double *stored = find(i, j)) memcpy(history, stored, size_history * sizeof(double));
+  else if (const double *swapped = find(j, i))
+    transfer_history(const_cast<double *>(swapped), history, jtype, itype);
 
   double **x = atom->x;
   const double del[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};

@@ -212,3 +212,28 @@ def test_a_wall_takes_each_types_blocks(tmp_path):
     # not vacuous: the type-2 sphere feels the wall's friction torques, the type-1 sphere none
     torque = lambda k: max(abs(frame[c][k]) for frame in mix for c in ("tqx", "tqy", "tqz"))  # noqa: E731
     assert torque(1) > 0 and torque(0) == 0
+
+
+def test_pair_local_reports_each_pair_with_its_modes_on_any_rank_count(tmp_path):
+    """compute pair/local (single()) shows each contact's state with its pair's modes: the 1-1
+    pair no friction, the 1-2 pair sliding only, the 2-2 pair all three; the same on 2 ranks as on
+    1 (its list may hold a pair the other way round from the pair style's: the history is found
+    under the other atom and seen from the first, not taken as fresh)."""
+    local = ("compute pl all pair/local p1 p2 p3 p4 p5 p6\ncompute pp all property/local patom1 patom2\n"
+             f"run {STEPS // 2}\nrun 0 post no\nwrite_dump all local {{path}} c_pp[1] c_pp[2] c_pl[1] c_pl[2] "
+             "c_pl[3] c_pl[4] c_pl[5] c_pl[6] modify format float %.17g\n")
+    rows = {}
+    for ranks in (1, 2):
+        d = tmp_path / f"np{ranks}"
+        d.mkdir()
+        run_lmp(HEAD.format(newton="off") + scene(list(PAIRS), one_type=False) + local.format(path=d / "pl.txt"),
+                d, np=ranks)
+        table = np.atleast_2d(np.loadtxt(d / "pl.txt", skiprows=9))
+        rows[ranks] = {tuple(sorted(map(int, r[:2]))): r[2:] for r in table}
+    assert rows[1].keys() == rows[2].keys() == {(1, 2), (3, 4), (5, 6)}
+    for key in rows[1]:
+        np.testing.assert_allclose(rows[2][key], rows[1][key], rtol=1e-12, err_msg=str(key))
+    delta, delta_max, fn, ft, fr, fo = rows[1][(1, 2)]   # the 1-1 pair: plastic, remembers a deeper delta
+    assert delta_max > delta * (1 + 1e-6) and ft == fr == fo == 0
+    assert rows[1][(5, 6)][3] > 0 and rows[1][(5, 6)][4] == rows[1][(5, 6)][5] == 0   # 1-2: sliding only
+    assert np.all(rows[1][(3, 4)][3:] > 0)                                             # 2-2: all three
