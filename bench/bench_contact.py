@@ -4,7 +4,7 @@ subset of its modes, its OpenMP variant), of LAMMPS' granular styles and of
 LIGGGHTS' luding and hooke/hysteresis models on one dense, contact-rich state,
 measured side by side in one run.
 
-    python bench/bench_contact.py [--steps 2000] [--repeats 3] [--out FILE]
+    python bench/bench_contact.py [--steps 2000] [--repeats 3] [--only NAME ...] [--baseline DIR] [--out FILE]
 
 The state: 1728 spheres on a jittered 12^3 lattice, 6% wider than its spacing
 (nu = 0.62), relaxed under background damping until about 5.5 contacts per
@@ -12,12 +12,15 @@ particle remain.  Every variant then reads the same data file (LIGGGHTS: the
 same positions, radii and velocities through inputs/liggghts/write_data.py, its
 coefficients from the same mapping as the peer decks) and runs the same steps; the runs are alternated and repeated, and the table gives the median and
 the spread (min-max) of the loop time per particle-step and its ratio to the
-full Luding model.  This is a benchmark, not a test: nothing asserts on time.
+full Luding model.  --baseline DIR adds the full model with the plugin built in DIR (another
+commit's build, e.g. the last landed one) as one more variant, alternated with the rest: a change's
+cost on the same state, side by side.  This is a benchmark, not a test: nothing asserts on time.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import statistics
 import subprocess
@@ -181,7 +184,18 @@ def pair_commands(name: str) -> tuple[str, list[str], int]:
     return f"pair_style {style}\npair_coeff * * {coeff}", extra, ranks
 
 
-def time_variant(name: str, data: Path, steps: int, workdir: Path, natoms: int) -> float:
+BASELINE = "luding full, baseline plugin"
+
+
+def time_variant(name: str, data: Path, steps: int, workdir: Path, natoms: int, baseline: Path | None = None) -> float:
+    if name == BASELINE:
+        # the same deck with LAMMPS_PLUGIN_PATH pointing at the other build
+        saved = os.environ["LAMMPS_PLUGIN_PATH"]
+        os.environ["LAMMPS_PLUGIN_PATH"] = str(baseline)
+        try:
+            return time_variant("luding full", data, steps, workdir, natoms)
+        finally:
+            os.environ["LAMMPS_PLUGIN_PATH"] = saved
     style, coeff, _, _ = VARIANTS[name]
     if style == "liggghts":
         model, torsion = coeff.split()
@@ -206,9 +220,14 @@ def main() -> int:
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--only", nargs="*", help="variant names to run (default: all)")
+    parser.add_argument("--baseline", type=Path, help="a folder with another build of ludingplugin.so")
     parser.add_argument("--out", type=Path, help="also write the table (Markdown) here")
     args = parser.parse_args()
     names = args.only or list(VARIANTS)
+    if args.baseline:
+        if not (args.baseline / "ludingplugin.so").is_file():
+            parser.error(f"--baseline {args.baseline}: no ludingplugin.so there")
+        names.append(BASELINE)
     if not shutil.which("liggghts"):
         skipped = [n for n in names if VARIANTS[n][0] == "liggghts"]
         names = [n for n in names if n not in skipped]
@@ -224,7 +243,7 @@ def main() -> int:
         samples: dict[str, list[float]] = {n: [] for n in names}
         for _ in range(args.repeats):  # alternate: every variant once per round
             for name in names:
-                samples[name].append(time_variant(name, data, args.steps, workdir, natoms))
+                samples[name].append(time_variant(name, data, args.steps, workdir, natoms, args.baseline))
 
     reference = statistics.median(samples["luding full"])
     lines = [f"Machine: {machine.describe()}",
@@ -236,7 +255,12 @@ def main() -> int:
         s = samples[name]
         med = statistics.median(s)
         lines.append(f"| {name} | {med:.1f} | {min(s):.1f}-{max(s):.1f} | {med / reference:.2f} |")
-    report(lines, args.out, f"python bench/bench_contact.py --steps {args.steps} --repeats {args.repeats}")
+    command = f"python bench/bench_contact.py --steps {args.steps} --repeats {args.repeats}"
+    if args.only:
+        command += " --only " + " ".join(f"'{n}'" for n in args.only)
+    if args.baseline:
+        command += f" --baseline {args.baseline}"
+    report(lines, args.out, command)
     return 0
 
 

@@ -16,6 +16,7 @@
 #include "pair.h"
 #include "update.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -117,6 +118,16 @@ class PairLuding : public Pair {
   void eval(int iifrom, int iito, double **f, double **torque, Sink &sink);
   // eval with the tally this step needs and the kernel(s) of the pairs' modes
   template <class Sink> void eval_range(int iifrom, int iito, double **f, double **torque, Sink &sink);
+  // a mixture's contacts in touch this step, by their pair's modes (one store per thread)
+  struct PendingContact {
+    int i, j;
+    double *history;
+  };
+  static std::array<std::vector<PendingContact>, 8> &pending_contacts()
+  {
+    thread_local std::array<std::vector<PendingContact>, 8> pending;
+    return pending;
+  }
   void report_overlap(bigint count, double worst);
 };
 
@@ -161,6 +172,54 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
 
+  constexpr int OUTPUT = (TALLY == EV_TALLY) ? Luding::ENERGY : Luding::FORCES;
+
+  // one contact in touch with the kernel of modes M: forces, torques, tallies
+  auto evaluate = [&](auto modes_c, int i, int j, double *history, const double *del, double rsq) {
+    constexpr int M = decltype(modes_c)::value;
+    double scratch[NH_MAX];
+    if (!advance) {
+      for (int k = 0; k < nh; k++) scratch[k] = history[k];
+      history = scratch;
+    }
+    const double radi = radius[i];
+    const Luding::Touch touch_ij = Luding::sphere_touch(del, rsq, radi, radius[j]);
+    const Luding::Motion motion{v[i], v[j], omega[i], omega[j]};
+    double fc[3], ti[3], tj[3];
+    Luding::Report report;
+    Luding::contact<M, OUTPUT>(coeffs[type[i] * ntp1 + type[j]], touch_ij, motion, history, scheme, fc, ti, tj,
+                               report);
+    for (int d = 0; d < 3; d++) {
+      f[i][d] += fc[d];
+      torque[i][d] += ti[d];
+    }
+    if (newton_pair || j < nlocal)
+      for (int d = 0; d < 3; d++) {
+        f[j][d] -= fc[d];
+        torque[j][d] += tj[d];
+      }
+    const double amin = (radi < radius[j]) ? radi : radius[j];
+    if (report.delta > amin) sink.overlap(report.delta / amin);
+    if (TALLY == EV_TALLY) sink.tally(i, j, nlocal, newton_pair, report.energy, fc, del);
+    if (TALLY == GLOBAL_VIRIAL) {
+      // as ev_tally: a pair with a ghost j counts half on each of its two ranks without newton
+      const double w = (newton_pair || j < nlocal) ? 1.0 : 0.5;
+      vir[0] += w * del[0] * fc[0];
+      vir[1] += w * del[1] * fc[1];
+      vir[2] += w * del[2] * fc[2];
+      vir[3] += w * del[0] * fc[1];
+      vir[4] += w * del[0] * fc[2];
+      vir[5] += w * del[1] * fc[2];
+    }
+  };
+
+  // A mixture gathers its contacts in touch by their pair's modes, then runs each set with its
+  // own kernel: a kernel chosen per contact inside the loop costs a mispredicted branch each
+  // (bench/mixture.py: no faster than every pair with all four modes)
+  auto &pending = pending_contacts();
+  if constexpr (MODES == MIXED)
+    for (auto &set : pending) set.clear();
+
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
@@ -185,51 +244,21 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
         continue;
       }
       touch[jj] = 1;
-
-      double scratch[NH_MAX];
-      if (!advance) {
-        for (int k = 0; k < nh; k++) scratch[k] = history[k];
-        history = scratch;
-      }
-      const Luding::Touch touch_ij = Luding::sphere_touch(del, rsq, radi, radius[j]);
-      const Luding::Motion motion{v[i], v[j], omega[i], omega[j]};
-      double fc[3], ti[3], tj[3];
-      Luding::Report report;
-      constexpr int OUTPUT = (TALLY == EV_TALLY) ? Luding::ENERGY : Luding::FORCES;
-      const int ij = itype * ntp1 + type[j];
-      if constexpr (MODES == MIXED) {
-        Luding::with_modes(pair_modes[ij], [&](auto m) {
-          Luding::contact<decltype(m)::value, OUTPUT>(coeffs[ij], touch_ij, motion, history, scheme, fc, ti,
-                                                      tj, report);
-        });
-      } else {
-        Luding::contact<MODES, OUTPUT>(coeffs[ij], touch_ij, motion, history, scheme, fc, ti, tj, report);
-      }
-
-      for (int d = 0; d < 3; d++) {
-        f[i][d] += fc[d];
-        torque[i][d] += ti[d];
-      }
-      if (newton_pair || j < nlocal)
-        for (int d = 0; d < 3; d++) {
-          f[j][d] -= fc[d];
-          torque[j][d] += tj[d];
-        }
-      const double amin = (radi < radius[j]) ? radi : radius[j];
-      if (report.delta > amin) sink.overlap(report.delta / amin);
-      if (TALLY == EV_TALLY) sink.tally(i, j, nlocal, newton_pair, report.energy, fc, del);
-      if (TALLY == GLOBAL_VIRIAL) {
-        // as ev_tally: a pair with a ghost j counts half on each of its two ranks without newton
-        const double w = (newton_pair || j < nlocal) ? 1.0 : 0.5;
-        vir[0] += w * del[0] * fc[0];
-        vir[1] += w * del[1] * fc[1];
-        vir[2] += w * del[2] * fc[2];
-        vir[3] += w * del[0] * fc[1];
-        vir[4] += w * del[0] * fc[2];
-        vir[5] += w * del[1] * fc[2];
-      }
+      if constexpr (MODES == MIXED) pending[pair_modes[itype * ntp1 + type[j]]].push_back({i, j, history});
+      else evaluate(std::integral_constant<int, MODES>(), i, j, history, del, rsq);
     }
   }
+
+  if constexpr (MODES == MIXED)
+    for (int modes = 0; modes < static_cast<int>(pending.size()); modes++) {
+      if (pending[modes].empty()) continue;
+      Luding::with_modes(modes, [&](auto m) {
+        for (const PendingContact &c : pending[modes]) {
+          const double del[3] = {x[c.i][0] - x[c.j][0], x[c.i][1] - x[c.j][1], x[c.i][2] - x[c.j][2]};
+          evaluate(m, c.i, c.j, c.history, del, del[0] * del[0] + del[1] * del[1] + del[2] * del[2]);
+        }
+      });
+    }
   if (TALLY == GLOBAL_VIRIAL) sink.add_virial(vir);
 }
 

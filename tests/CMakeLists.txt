@@ -33,3 +33,12 @@ run_check(smoke_mpi2 COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY} -log n
 
 add_test(NAME setup_refuses_bad_tarball
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_tarball_refusal.sh)
+
+# the rotating drum scene (inputs/drum): two types with their own blocks, fix pour, fix balance,
+# three rotating region walls, on 2 ranks; no atom lost, no contact deeper than a radius, every
+# type pair and the walls in contact (CTest's short variant: 2 x 500 particles)
+run_check(drum_mpi2 COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY} -log none
+                            -in ${CMAKE_CURRENT_SOURCE_DIR}/../inputs/drum/in.drum -var N 500 -var trot 2000
+          EXPECT "drum: contacts by type pair: 1-1 [0-9]+ \\(normal tangential\\), 1-2 [0-9]+ \\(normal tangential\\), 2-2 [0-9]+ \\(all four modes\\)"
+          CHECKS "atoms:1000:1000|contacts_11:1:1000|contacts_12:1:1000|contacts_22:1:1000|wall_contacts:10:1000|deep_overlaps:0:0|theta:0.3141:0.3142"
+          ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")
