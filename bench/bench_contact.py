@@ -249,12 +249,14 @@ def main() -> int:
     lines = [f"Machine: {machine.describe()}",
              f"State: 1728 spheres, nu = 0.62, {state}; {args.steps} steps, "
              f"{args.repeats} alternated repeats; loop time per particle-step",
-             "", "| variant | ns per particle-step (median) | spread (min-max) | ratio to luding full |",
-             "|---|---|---|---|"]
+             "", "| variant | ns per particle-step (median) | spread (min-max) | ratio to luding full | "
+             "ratio, median of the rounds' |", "|---|---|---|---|---|"]
     for name in names:
         s = samples[name]
         med = statistics.median(s)
-        lines.append(f"| {name} | {med:.1f} | {min(s):.1f}-{max(s):.1f} | {med / reference:.2f} |")
+        # paired by round: the runs of one round had the machine in the same state
+        paired = statistics.median(a / b for a, b in zip(s, samples["luding full"]))
+        lines.append(f"| {name} | {med:.1f} | {min(s):.1f}-{max(s):.1f} | {med / reference:.2f} | {paired:.3f} |")
     command = f"python bench/bench_contact.py --steps {args.steps} --repeats {args.repeats}"
     if args.only:
         command += " --only " + " ".join(f"'{n}'" for n in args.only)

@@ -108,8 +108,14 @@ def main() -> int:
                 pair[name].append(p)
                 walls[name].append(w)
     med = {name: statistics.median(v) for name, v in pair.items()}
-    mixed, full, plain = (med[name] for name in VARIANTS)
+    names = list(VARIANTS)
     share = counts["22"] / sum(counts.values())
+    # paired by round (the runs of one round had the machine in the same state): each variant over
+    # the mixture, and the mixture over its fraction-weighted expectation
+    ratio = {name: statistics.median(a / b for a, b in zip(pair[name], pair[names[0]])) for name in names}
+    excess = statistics.median(m / (p + share * (f - p)) - 1
+                               for m, f, p in zip(*(pair[name] for name in names)))
+    mixed, full, plain = (med[name] for name in names)
     expected = plain + share * (full - plain)
     lines = [f"Machine: {machine.describe()}",
              f"State: the drum of inputs/drum/in.drum (2 x 2000 spheres, poured and turned, read from a "
@@ -117,13 +123,13 @@ def main() -> int:
              f"2-2 {counts['22']:.0f} ({100 * share:.0f} % with all four modes); {args.steps} steps of the "
              f"rotating drum, {args.repeats} repeats alternated, one process",
              "", "| variant | pair ns per particle-step (median) | spread (min-max) | ratio to blocks per pair "
-             "| walls and fixes ns per particle-step |", "|---|---|---|---|---|"]
-    for name in VARIANTS:
+             "(median of the rounds' ratios) | walls and fixes ns per particle-step |", "|---|---|---|---|---|"]
+    for name in names:
         lines.append(f"| {name} | {med[name]:.1f} | {min(pair[name]):.1f}-{max(pair[name]):.1f} | "
-                     f"{med[name] / mixed:.3f} | {statistics.median(walls[name]):.1f} |")
+                     f"{ratio[name]:.3f} | {statistics.median(walls[name]):.1f} |")
     lines += ["", f"Fraction-weighted mean of the two kernels (normal tangential + {share:.2f} x the difference "
-                  f"to all four modes): {expected:.1f} ns; measured with blocks per pair: {mixed:.1f} ns "
-                  f"({100 * (mixed / expected - 1):+.1f} %)."]
+                  f"to all four modes): {expected:.1f} ns (medians); measured with blocks per pair {mixed:.1f} ns; "
+                  f"per round the mixture lies {100 * excess:+.1f} % from its expectation (median of the rounds)."]
     table = "\n".join(lines)
     print(table)
     if args.out:

@@ -13,11 +13,15 @@
 #include <type_traits>
 
 // the kernel is large for an inliner's taste, but inlined into its loop it
-// keeps the pair's data in registers (12% fewer instructions, callgrind)
+// keeps the pair's data in registers (12% fewer instructions, callgrind); the
+// same holds for the pair loop's per-contact lambda (LUDING_LAMBDA_INLINE:
+// without it the Table-2 scene ran 2-4% slower, bench_contact.py --baseline)
 #if defined(__GNUC__)
 #define LUDING_ALWAYS_INLINE inline __attribute__((always_inline))
+#define LUDING_LAMBDA_INLINE __attribute__((always_inline))
 #else
 #define LUDING_ALWAYS_INLINE inline
+#define LUDING_LAMBDA_INLINE
 #endif
 
 namespace LAMMPS_NS {

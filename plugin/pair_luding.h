@@ -162,7 +162,8 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
   const Luding::Scheme scheme{update->dt, spring_first, coulomb_net};
   // the set-up force evaluation must not advance the history
   const bool advance = !update->setupflag;
-  const int nh = size_history;    // the record of every pair (a pair uses its first slots)
+  // the record of every pair (a pair uses its first slots); one mode set's is known at compile time
+  const int nh = (MODES == MIXED) ? size_history : Luding::history_size(MODES);
   constexpr int NH_MAX = Luding::history_size(Luding::SLIDE | Luding::ROLL | Luding::TWIST);
   const int ntp1 = atom->ntypes + 1;
 
@@ -175,7 +176,7 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
   constexpr int OUTPUT = (TALLY == EV_TALLY) ? Luding::ENERGY : Luding::FORCES;
 
   // one contact in touch with the kernel of modes M: forces, torques, tallies
-  auto evaluate = [&](auto modes_c, int i, int j, double *history, const double *del, double rsq) {
+  auto evaluate = [&](auto modes_c, int i, int j, double *history, const double *del, double rsq) LUDING_LAMBDA_INLINE {
     constexpr int M = decltype(modes_c)::value;
     double scratch[NH_MAX];
     if (!advance) {
@@ -216,9 +217,8 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
   // A mixture gathers its contacts in touch by their pair's modes, then runs each set with its
   // own kernel: a kernel chosen per contact inside the loop costs a mispredicted branch each
   // (bench/mixture.py: no faster than every pair with all four modes)
-  auto &pending = pending_contacts();
   if constexpr (MODES == MIXED)
-    for (auto &set : pending) set.clear();
+    for (auto &set : pending_contacts()) set.clear();
 
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
@@ -244,12 +244,13 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
         continue;
       }
       touch[jj] = 1;
-      if constexpr (MODES == MIXED) pending[pair_modes[itype * ntp1 + type[j]]].push_back({i, j, history});
+      if constexpr (MODES == MIXED) pending_contacts()[pair_modes[itype * ntp1 + type[j]]].push_back({i, j, history});
       else evaluate(std::integral_constant<int, MODES>(), i, j, history, del, rsq);
     }
   }
 
-  if constexpr (MODES == MIXED)
+  if constexpr (MODES == MIXED) {
+    auto &pending = pending_contacts();
     for (int modes = 0; modes < static_cast<int>(pending.size()); modes++) {
       if (pending[modes].empty()) continue;
       Luding::with_modes(modes, [&](auto m) {
@@ -259,6 +260,7 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
         }
       });
     }
+  }
   if (TALLY == GLOBAL_VIRIAL) sink.add_virial(vir);
 }
 
