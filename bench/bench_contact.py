@@ -223,7 +223,7 @@ def main() -> int:
     parser.add_argument("--baseline", type=Path, help="a folder with another build of ludingplugin.so")
     parser.add_argument("--out", type=Path, help="also write the table (Markdown) here")
     args = parser.parse_args()
-    names = args.only or list(VARIANTS)
+    names = list(args.only or VARIANTS)
     if args.baseline:
         if not (args.baseline / "ludingplugin.so").is_file():
             parser.error(f"--baseline {args.baseline}: no ludingplugin.so there")
