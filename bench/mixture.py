@@ -12,8 +12,9 @@ a data file; every variant reads it (contacts start without history) and rotates
 the same steps on one process, alternated and repeated.  LAMMPS' timing breakdown gives the Pair
 (the pair style) and Modify (the three walls, nve, gravity) shares of the loop.  The expectation
 for the mixture is the fraction-weighted mean of the two kernels: the `normal tangential` drum
-plus the 2-2 contacts' share of the difference to the all-four-modes drum.  A benchmark, not a
-test: nothing asserts on time.
+plus the 2-2 contacts' share of the difference to the all-four-modes drum.  A fourth variant
+runs the walls without their candidate lists (`candidates no`: every particle asked at every
+step), for the walls' column.  A benchmark, not a test: nothing asserts on time.
 """
 
 from __future__ import annotations
@@ -35,12 +36,14 @@ ROUGH_MODES = "rolling 1000 0.5 0.1 0.1 twisting 1000 0.5 0.1 0.1"
 STICKY = f"normal 5000 10000 5000 0.05 10 tangential 2857 3 0.5 0.5 {ROUGH_MODES}"
 DUMMY = "rolling 1000 0.5 1e-12 1e-12 twisting 1000 0.5 1e-12 1e-12"
 
-# name -> pair_coeff lines (1 1, 1 2, 2 2)
+# name -> pair_coeff lines (1 1, 1 2, 2 2) and the walls' options
 VARIANTS = {
-    "blocks per pair (the drum's)": (PLAIN, PLAIN, STICKY),
+    "blocks per pair (the drum's)": (PLAIN, PLAIN, STICKY, ""),
     "dummy rolling and twisting on the plain type (all pairs four modes)":
-        (f"{PLAIN} {DUMMY}", f"{PLAIN} {DUMMY}", STICKY),
-    "every pair normal tangential": (PLAIN, PLAIN, STICKY.replace(f" {ROUGH_MODES}", "")),
+        (f"{PLAIN} {DUMMY}", f"{PLAIN} {DUMMY}", STICKY, ""),
+    "every pair normal tangential": (PLAIN, PLAIN, STICKY.replace(f" {ROUGH_MODES}", ""), ""),
+    # the walls asking every particle at every step (before candidate lists): the walls' column
+    "blocks per pair, walls without candidate lists": (PLAIN, PLAIN, STICKY, " candidates no"),
 }
 
 RUN = """
@@ -62,9 +65,9 @@ region       bottom_wall plane 15 15 0 0 0 1 side in rotate v_theta 15 15 0 0 0 
 region       top_wall plane 15 15 20 0 0 -1 side in rotate v_theta 15 15 0 0 0 1
 fix          1 all nve/sphere
 fix          grav all gravity 10 vector 0 -1 0
-fix          3 all wall/luding pair region curved_wall
-fix          4 all wall/luding pair region bottom_wall
-fix          5 all wall/luding pair region top_wall
+fix          3 all wall/luding pair region curved_wall{walls}
+fix          4 all wall/luding pair region bottom_wall{walls}
+fix          5 all wall/luding pair region top_wall{walls}
 timestep     0.0005
 thermo       {steps}
 run          {steps}
@@ -86,8 +89,8 @@ def prepare(workdir: Path) -> tuple[Path, dict[str, float]]:
 
 def time_variant(name: str, data: Path, steps: int, workdir: Path) -> tuple[float, float]:
     """ns per particle-step of the pair style and of the fixes (walls) in one run."""
-    c11, c12, c22 = VARIANTS[name]
-    _, log = run_deck(RUN.format(data=data, c11=c11, c12=c12, c22=c22, steps=steps), workdir)
+    c11, c12, c22, walls = VARIANTS[name]
+    _, log = run_deck(RUN.format(data=data, c11=c11, c12=c12, c22=c22, walls=walls, steps=steps), workdir)
     per_step = log.loop_seconds / (log.atoms * steps) * 1e9
     return per_step * log.timing["Pair"] / 100, per_step * log.timing["Modify"] / 100
 
@@ -114,8 +117,9 @@ def main() -> int:
     # the mixture, and the mixture over its fraction-weighted expectation
     ratio = {name: statistics.median(a / b for a, b in zip(pair[name], pair[names[0]])) for name in names}
     excess = statistics.median(m / (p + share * (f - p)) - 1
-                               for m, f, p in zip(*(pair[name] for name in names)))
-    mixed, full, plain = (med[name] for name in names)
+                               for m, f, p in zip(*(pair[name] for name in names[:3])))
+    wall_ratio = statistics.median(a / b for a, b in zip(walls[names[3]], walls[names[0]]))
+    mixed, full, plain = (med[name] for name in names[:3])
     expected = plain + share * (full - plain)
     lines = [f"Machine: {machine.describe()}",
              f"State: the drum of inputs/drum/in.drum (2 x 2000 spheres, poured and turned, read from a "
@@ -129,7 +133,8 @@ def main() -> int:
                      f"{ratio[name]:.3f} | {statistics.median(walls[name]):.1f} |")
     lines += ["", f"Fraction-weighted mean of the two kernels (normal tangential + {share:.2f} x the difference "
                   f"to all four modes): {expected:.1f} ns (medians); measured with blocks per pair {mixed:.1f} ns; "
-                  f"per round the mixture lies {100 * excess:+.1f} % from its expectation (median of the rounds)."]
+                  f"per round the mixture lies {100 * excess:+.1f} % from its expectation (median of the rounds).",
+              f"Walls and fixes without candidate lists over with them: {wall_ratio:.2f} (median of the rounds)."]
     table = "\n".join(lines)
     print(table)
     if args.out:

@@ -20,6 +20,7 @@
 #include "input.h"
 #include "math_const.h"
 #include "memory.h"
+#include "neighbor.h"
 #include "region.h"
 #include "update.h"
 #include "variable.h"
@@ -56,8 +57,8 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
     region_before{0.0, 0.0, 0.0, 0.0, 0.0}, region_restored(false), wiggle(false), shear(false),
     motion_axis(0), amplitude(0.0), period(0.0), vshear(0.0), time_origin(0), from_pair(false),
     given_modes(0), uniform_modes(MIXED), spring_first_arg(-1), coulomb_net_arg(-1),
-    guard_arg(-1), scheme{0.0, false, false}, guard_stops(true), nslot(0), slots(nullptr),
-    wall_summed(false)
+    guard_arg(-1), scheme{0.0, false, false}, guard_stops(true), nslot(0), slots(nullptr), wall_summed(false),
+    use_candidates(true), candidates_valid(false), built_at{0.0, 0.0, 0.0, 0.0}
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "Fix wall/luding requires atom style sphere (radius, rmass, omega, torque)");
@@ -188,9 +189,9 @@ FixWallLuding::~FixWallLuding()
 int FixWallLuding::parse_scheme_keyword(int iarg, int narg, char **arg)
 {
   const std::string key = arg[iarg];
-  if (key != "coulomb" && key != "spring_update" && key != "guard")
+  if (key != "coulomb" && key != "spring_update" && key != "guard" && key != "candidates")
     error->all(FLERR, "fix wall/luding: unknown keyword '{}' (expected wiggle, shear, coulomb, "
-               "spring_update or guard)", key);
+               "spring_update, guard or candidates)", key);
   if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding " + key, error);
   const std::string value = arg[iarg + 1];
   auto first_of = [&](const char *a, const char *b) {
@@ -200,6 +201,7 @@ int FixWallLuding::parse_scheme_keyword(int iarg, int narg, char **arg)
   };
   if (key == "coulomb") coulomb_net_arg = 1 - first_of("repulsive", "net");
   else if (key == "spring_update") spring_first_arg = 1 - first_of("after", "before");
+  else if (key == "candidates") use_candidates = first_of("yes", "no") == 1;
   else guard_arg = first_of("error", "warn");
   return iarg + 2;
 }
@@ -501,8 +503,71 @@ void FixWallLuding::post_force(int /*vflag*/)
   const bool advance = !update->setupflag;
   scheme.dt = update->dt;
   if (region) update_region_velocity(advance);
-  if (uniform_modes == MIXED) eval<MIXED>(advance);
-  else with_modes(uniform_modes, [&](auto m) { eval<decltype(m)::value>(advance); });
+  const Placed walls = place_walls(advance);
+  if (use_candidates && needs_new_candidates(walls)) build_candidates(walls);
+  if (uniform_modes == MIXED) eval<MIXED>(walls, advance);
+  else with_modes(uniform_modes, [&](auto m) { eval<decltype(m)::value>(walls, advance); });
+}
+
+/* ----------------------------------------------------------------------
+   Candidates: the group's particles within the skin of a wall (or holding a
+   wall contact), the only ones asked between builds.  Between neighbor-list
+   builds a particle moves less than half the skin (fix grow counts its growth
+   in), so a list that is rebuilt with the neighbor lists, and when the walls
+   moved by more than half the skin since, holds every particle that can touch
+   a wall.  A region whose shape changes is asked for every particle.
+------------------------------------------------------------------------- */
+
+std::array<double, 4> FixWallLuding::wall_position(const Placed &w) const
+{
+  if (wallstyle == REGION) return {region->dx, region->dy, region->dz, region->theta};
+  if (wallstyle == ZCYLINDER) return {0.0, 0.0, 0.0, 0.0};    // a wiggle along z or a shear leaves it
+  return {w.lo, w.hi, 0.0, 0.0};
+}
+
+bool FixWallLuding::needs_new_candidates(const Placed &w) const
+{
+  if (!candidates_valid || neighbor->ago == 0) return true;
+  if (wallstyle == REGION && region->varshape) return true;
+  const auto now = wall_position(w);
+  double moved;
+  if (wallstyle == REGION) {
+    // a turn by dtheta moves a surface point by at most dtheta times its distance from the axis,
+    // which the box's diagonal bounds
+    const double *len = domain->prd;
+    const double reach = std::sqrt(len[0] * len[0] + len[1] * len[1] + len[2] * len[2]);
+    double shift2 = 0.0;
+    for (int d = 0; d < 3; d++) shift2 += (now[d] - built_at[d]) * (now[d] - built_at[d]);
+    moved = std::sqrt(shift2) + std::fabs(now[3] - built_at[3]) * reach;
+  } else {
+    moved = std::max(std::fabs(now[0] - built_at[0]), std::fabs(now[1] - built_at[1]));
+  }
+  return moved > 0.5 * neighbor->skin;
+}
+
+void FixWallLuding::build_candidates(const Placed &w)
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const double skin = neighbor->skin;
+  candidates.clear();
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double reach = radius[i] + skin;
+    bool near = false;
+    if (wallstyle == REGION) {
+      near = region->match(x[i][0], x[i][1], x[i][2]) && region->surface(x[i][0], x[i][1], x[i][2], reach) > 0;
+    } else if (wallstyle == ZCYLINDER) {
+      near = cylinder_radius - std::sqrt(x[i][0] * x[i][0] + x[i][1] * x[i][1]) < reach;
+    } else {
+      near = (lo.given && x[i][axis] - w.lo < reach) || (hi.given && w.hi - x[i][axis] < reach);
+    }
+    // a particle with a wall history is asked until it lets go (as without candidates)
+    for (int k = 0; k < nslot && !near; k++) near = slots[i][k * SLOT] != 0.0;
+    if (near) candidates.push_back(i);
+  }
+  built_at = wall_position(w);
+  candidates_valid = true;
 }
 
 /* ----------------------------------------------------------------------
@@ -538,13 +603,12 @@ void FixWallLuding::update_region_velocity(bool advance)
   region_has_velocity = true;
 }
 
-template <int MODES> void FixWallLuding::eval(bool advance)
+template <int MODES> void FixWallLuding::eval(const Placed &walls, bool advance)
 {
   double **f = atom->f, **torque = atom->torque, **v = atom->v, **omega = atom->omega;
   const double *radius = atom->radius;
   const int *mask = atom->mask, *type = atom->type;
   const double still[3] = {0.0, 0.0, 0.0};    // the wall does not spin
-  const Placed walls = place_walls(advance);
 
   for (double &w : wall_local) w = 0.0;
   wall_summed = false;
@@ -552,7 +616,9 @@ template <int MODES> void FixWallLuding::eval(bool advance)
   double deepest = 0.0;
   std::vector<WallContact> found(nslot);
 
-  for (int i = 0; i < atom->nlocal; i++) {
+  const int n = use_candidates ? static_cast<int>(candidates.size()) : atom->nlocal;
+  for (int k = 0; k < n; k++) {
+    const int i = use_candidates ? candidates[k] : k;
     if (!(mask[i] & groupbit)) continue;
     const int nfound = find_contacts(i, walls, found.data());
 

@@ -11,6 +11,7 @@
 #include "luding_contact.h"
 #include "luding_guard.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -116,10 +117,19 @@ class FixWallLuding : public Fix {
     double lo, hi, v_lo[3], v_hi[3];
   };
   Placed place_walls(bool advance);
+
+  // the group's particles that may touch a wall before the next build (see build_candidates)
+  bool use_candidates;               // keyword candidates yes|no
+  std::vector<int> candidates;       // local indices, ascending
+  bool candidates_valid;
+  std::array<double, 4> built_at;    // the walls' position at the build (wall_position)
+  std::array<double, 4> wall_position(const Placed &w) const;
+  bool needs_new_candidates(const Placed &w) const;
+  void build_candidates(const Placed &w);
   void place_bound(Bound &b, double offset, bool advance, double &position, double *velocity);
   int find_contacts(int i, const Placed &w, WallContact *found);
   double *slot_of(int i, int id);
-  template <int MODES> void eval(bool advance);
+  template <int MODES> void eval(const Placed &walls, bool advance);
   void update_region_velocity(bool advance);
   void warn_if_nobody_inside();
   int parse_scheme_keyword(int iarg, int narg, char **arg);

@@ -217,3 +217,58 @@ def test_a_restart_file_of_the_earlier_layout_is_read(tmp_path):
     assert n_piston == 1 and n_floor == 1
     assert fx == pytest.approx(OLD_FORCE[0], rel=1e-14, abs=0)
     assert fz == pytest.approx(OLD_FORCE[1] - 2e-4 * 1e-3, rel=1e-12, abs=0)
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+@pytest.mark.parametrize("scene", ["drum", "column"])
+def test_candidate_lists_give_the_forces_of_every_particle(tmp_path, scene, ranks):
+    """Between builds the walls ask only the particles near them (rebuilt with the neighbor lists
+    and when a wall has moved by half the skin: the drum turns, the piston and the rod move): the
+    run is the one that asks every particle at every step (`candidates no`), to round-off."""
+    ends = []
+    for name, words in (("near", ""), ("all", " candidates no")):
+        d = tmp_path / name
+        d.mkdir()
+        deck = first_part(scene) + f"run {HALF}\n{dump(d / 'end.dump')}\n"
+        deck = "\n".join(line + words if "wall/luding" in line else line for line in deck.splitlines())
+        run_lmp(deck, d, np=ranks)
+        ends.append(read_dump(d / "end.dump")[-1])
+    assert_same_state(ends[1], ends[0])
+
+
+def test_candidates_follow_walls_that_move_onto_still_particles(tmp_path):
+    """Particles that do not move (no integrator: the neighbor lists are never rebuilt) and walls
+    that come to them — a piston placed by a variable, a plane region moving by a variable and one
+    turning about an axis: the candidate lists are rebuilt as the walls move, and every contact
+    the all-particle path finds is there."""
+    results = []
+    for name, words in (("near", ""), ("all", " candidates no")):
+        d = tmp_path / name
+        d.mkdir()
+        deck = HEAD + f"""
+            region box block -0.006 0.006 -0.006 0.006 -0.006 0.006 units box
+            create_box 1 box
+            lattice sc 1.2e-3 origin 0.5 0.5 0.5
+            region start block -0.0036 0.0036 -0.0036 0.0036 -0.0036 0.0036 units box
+            create_atoms 1 region start
+            set group all diameter {2 * A} density {RHO}
+            pair_style luding spring_update before
+            pair_coeff * * {BLOCKS}
+            neighbor 2e-4 bin
+            timestep {DT}
+            variable H equal 0.0040-0.2*time
+            fix piston all wall/luding pair zplane NULL v_H{words}
+            variable dx equal -0.2*time
+            region push plane 0.0040 0 0 -1 0 0 side in move v_dx NULL NULL units box
+            fix push all wall/luding pair region push{words}
+            variable th equal -20*time
+            region turn plane 0 -0.0038 0 0 1 0 side in rotate v_th 0 -0.0038 -0.006 1 0 0 units box
+            fix turn all wall/luding pair region turn{words}
+            run 1000
+            print "WALLS $(f_piston[3]:%.17g) $(f_piston[4]) $(f_push[1]:%.17g) $(f_push[4]) $(f_turn[2]:%.17g) $(f_turn[4])"
+        """
+        out = run_lmp(deck, d).stdout
+        results.append([float(v) for v in [l for l in out.splitlines() if l.startswith("WALLS")][-1].split()[1:]])
+    near, every = np.array(results[0]), np.array(results[1])
+    assert every[1] > 0 and every[3] > 0 and every[5] > 0, every   # each wall reached the particles
+    np.testing.assert_allclose(near, every, rtol=1e-12)
