@@ -59,7 +59,7 @@ static const char cite_pair_luding[] =
 /* ---------------------------------------------------------------------- */
 
 PairLuding::PairLuding(LAMMPS *lmp) :
-    Pair(lmp), layout_modes(-1), uniform_modes(MIXED), guard_stops(true), spring_first(false), coulomb_net(false), maxrad(nullptr), fix_history(nullptr)
+    Pair(lmp), layout_modes(-1), uniform_modes(MIXED), guard_stops(true), spring_first(false), coulomb_net(false), maxrad(nullptr), fix_history(nullptr), initialized_since_setup(false), had_setup(false)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pair_luding);
   single_enable = 1;
@@ -212,6 +212,7 @@ void PairLuding::init_style()
   history_pair_modes = pair_modes;
 
   set_max_radii();
+  initialized_since_setup = true;
 }
 
 /* ----------------------------------------------------------------------
@@ -346,6 +347,8 @@ double PairLuding::init_one(int i, int j)
 
 void PairLuding::setup()
 {
+  initialized_since_setup = false;
+  had_setup = true;
   overlaps = DeepOverlaps();
   last_guard_message.clear();
   check_timestep();
@@ -529,6 +532,13 @@ std::array<double *, NCOEFF> coeff_values(Coeffs &c)
 
 void PairLuding::write_restart(FILE *fp)
 {
+  // write_restart without noinit initializes and migrates the atoms first: on more than one rank
+  // LAMMPS' neighbor-history fix then stores scrambled contact histories (docs/pair_luding.md)
+  if (had_setup && initialized_since_setup && comm->nprocs > 1)
+    error->warning(FLERR, "Pair luding: write_restart on {} ranks without 'noinit' after a run: LAMMPS "
+                   "re-initializes and migrates the atoms first, which scrambles the contact histories "
+                   "it writes (and those the run continues with); write the file with 'write_restart FILE "
+                   "noinit' after a run", comm->nprocs);
   const int head[3] = {RESTART_FORMAT,
                        (guard_stops ? 1 : 0) | (spring_first ? 2 : 0) | (coulomb_net ? 4 : 0), NCOEFF};
   fwrite(head, sizeof(int), 3, fp);

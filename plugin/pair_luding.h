@@ -75,6 +75,8 @@ class PairLuding : public Pair {
   class FixNeighHistory *fix_history;
   std::string history_id;
 
+  bool initialized_since_setup;     // init_style ran after the last run's set-up (write_restart's init)
+  bool had_setup;                   // a run (or run 0) has set up: contacts may hold histories
   Luding::DeepOverlaps overlaps;    // contacts deeper than the smaller radius, this run
   std::string last_guard_message;
 

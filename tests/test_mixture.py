@@ -237,3 +237,14 @@ def test_pair_local_reports_each_pair_with_its_modes_on_any_rank_count(tmp_path)
     assert delta_max > delta * (1 + 1e-6) and ft == fr == fo == 0
     assert rows[1][(5, 6)][3] > 0 and rows[1][(5, 6)][4] == rows[1][(5, 6)][5] == 0   # 1-2: sliding only
     assert np.all(rows[1][(3, 4)][3:] > 0)                                             # 2-2: all three
+
+
+@pytest.mark.parametrize("words, warned", [("", True), (" noinit", False)])
+def test_write_restart_on_two_ranks_without_noinit_is_warned_about(tmp_path, words, warned):
+    """LAMMPS' write_restart re-initializes and migrates atoms before writing; on more than one
+    rank the contact histories come out scrambled (the run continued after it leaves the one that
+    wrote no file): the pair style says so and names noinit, which keeps them (tested above)."""
+    deck = (HEAD.format(newton="off") + scene(list(PAIRS), one_type=False) + f"run 50\n"
+            f"write_restart {tmp_path}/r.restart{words}\n")
+    out = run_lmp(deck, tmp_path, np=2).stdout
+    assert ("WARNING: Pair luding: write_restart on 2 ranks without 'noinit' after a run" in out) == warned, out[-2000:]
