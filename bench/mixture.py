@@ -25,6 +25,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+from bench_contact import report  # beside this script
 from luding_analysis import machine
 from luding_analysis.launch import child_env, run_deck
 
@@ -135,11 +136,7 @@ def main() -> int:
                   f"to all four modes): {expected:.1f} ns (medians); measured with blocks per pair {mixed:.1f} ns; "
                   f"per round the mixture lies {100 * excess:+.1f} % from its expectation (median of the rounds).",
               f"Walls and fixes without candidate lists over with them: {wall_ratio:.2f} (median of the rounds)."]
-    table = "\n".join(lines)
-    print(table)
-    if args.out:
-        args.out.write_text(f"Command: python bench/mixture.py --steps {args.steps} --repeats {args.repeats}\n\n"
-                            f"{table}\n")
+    report(lines, args.out, f"python bench/mixture.py --steps {args.steps} --repeats {args.repeats}")
     return 0
 
 

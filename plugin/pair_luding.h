@@ -60,9 +60,9 @@ class PairLuding : public Pair {
   // Each type pair has its own modes (Luding::Mode bits of its blocks).  One history record
   // serves all: as wide as the union of all pairs' modes (layout_modes); a pair uses its first
   // history_size(its modes) slots, laid out by its own modes, and never the rest.
-  static constexpr int MIXED = -1;    // uniform_modes of a mixture: a kernel per pair
+  static constexpr int MIXED = -1;    // uniform_modes of a mixture: its contacts in sets by modes
   int layout_modes;     // union of the pairs' modes, -1 until known
-  int uniform_modes;    // the one mode set of every pair, or MIXED (chosen per pair)
+  int uniform_modes;    // the one mode set of every pair, or MIXED
   bool guard_stops;    // an unstable time step is an error (else a warning)
   bool spring_first;   // friction springs advance before the force (else after)
   bool coulomb_net;    // Coulomb limit from the net normal force (else its repulsive part)
@@ -115,7 +115,7 @@ class PairLuding : public Pair {
 
   // loop over the neighbors of ilist[iifrom..iito): forces into f and torque,
   // energy, virial and overlap reports into sink (serial or per thread), with the
-  // kernel of MODES, or (MIXED) of each pair's own modes
+  // kernel of MODES, or (MIXED) each set of contacts with its pairs' modes
   template <int MODES, int TALLY, class Sink>
   void eval(int iifrom, int iito, double **f, double **torque, Sink &sink);
   // eval with the tally this step needs and the kernel(s) of the pairs' modes
@@ -125,9 +125,10 @@ class PairLuding : public Pair {
     int i, j;
     double *history;
   };
-  static std::array<std::vector<PendingContact>, 8> &pending_contacts()
+  using PendingSets = std::array<std::vector<PendingContact>, (Luding::SLIDE | Luding::ROLL | Luding::TWIST) + 1>;
+  static PendingSets &pending_contacts()
   {
-    thread_local std::array<std::vector<PendingContact>, 8> pending;
+    thread_local PendingSets pending;
     return pending;
   }
   void report_overlap(bigint count, double worst);
@@ -219,8 +220,11 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
   // A mixture gathers its contacts in touch by their pair's modes, then runs each set with its
   // own kernel: a kernel chosen per contact inside the loop costs a mispredicted branch each
   // (bench/mixture.py: no faster than every pair with all four modes)
-  if constexpr (MODES == MIXED)
-    for (auto &set : pending_contacts()) set.clear();
+  PendingSets *pending = nullptr;    // taken once: a thread-local look-up per contact is not free
+  if constexpr (MODES == MIXED) {
+    pending = &pending_contacts();
+    for (auto &set : *pending) set.clear();
+  }
 
   for (int ii = iifrom; ii < iito; ii++) {
     const int i = ilist[ii];
@@ -246,17 +250,16 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
         continue;
       }
       touch[jj] = 1;
-      if constexpr (MODES == MIXED) pending_contacts()[pair_modes[itype * ntp1 + type[j]]].push_back({i, j, history});
+      if constexpr (MODES == MIXED) (*pending)[pair_modes[itype * ntp1 + type[j]]].push_back({i, j, history});
       else evaluate(std::integral_constant<int, MODES>(), i, j, history, del, rsq);
     }
   }
 
   if constexpr (MODES == MIXED) {
-    auto &pending = pending_contacts();
-    for (int modes = 0; modes < static_cast<int>(pending.size()); modes++) {
-      if (pending[modes].empty()) continue;
+    for (int modes = 0; modes < static_cast<int>(pending->size()); modes++) {
+      if ((*pending)[modes].empty()) continue;
       Luding::with_modes(modes, [&](auto m) {
-        for (const PendingContact &c : pending[modes]) {
+        for (const PendingContact &c : (*pending)[modes]) {
           const double del[3] = {x[c.i][0] - x[c.j][0], x[c.i][1] - x[c.j][1], x[c.i][2] - x[c.j][2]};
           evaluate(m, c.i, c.j, c.history, del, del[0] * del[0] + del[1] * del[1] + del[2] * del[2]);
         }
