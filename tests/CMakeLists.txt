@@ -42,3 +42,13 @@ run_check(drum_mpi2 COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY} -log no
           EXPECT "drum: contacts by type pair: 1-1 [0-9]+ \\(normal tangential\\), 1-2 [0-9]+ \\(normal tangential\\), 2-2 [0-9]+ \\(all four modes\\)"
           CHECKS "atoms:1000:1000|contacts_11:1:1000|contacts_12:1:1000|contacts_22:1:1000|wall_contacts:10:1000|deep_overlaps:0:0|theta:0.3141:0.3142"
           ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")
+
+# the hopper scene (inputs/hopper): a small silo filled and discharged through its orifice on
+# 2 ranks; the outflow is recycled through the periodic boundary, so no sphere may be lost, mass
+# must leave, and no contact (the rim's frozen spheres included) may be deeper than a radius
+run_check(hopper_mpi2 COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY} -log none
+                              -in ${CMAKE_CURRENT_SOURCE_DIR}/../inputs/hopper/in.hopper -var R 5 -var H 8
+                              -var D 4 -var tfill 6 -var tflow 10
+          EXPECT "hopper: filled, [0-9]+ spheres"
+          CHECKS "atoms:400:800|lost:0:0|discharged:5:1000|deep_overlaps:0:0"
+          ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")
