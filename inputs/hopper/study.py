@@ -41,6 +41,10 @@ FLOW_TIME = {"4": 30, "5": 60, "6.5": 35, "8": 25, "9.5": 20}   # enough steady 
 STICKY_TIME = 25
 KC_STICKY = "10000"                               # Table 2's k_c = k2
 STICKY_SEEDS = (4711,)
+PEER_SEEDS = (4711,)
+PEERS = {"gran": "LAMMPS granular hooke + linear_history, fix wall/gran/region",
+         "lig": "LIGGGHTS 3.8.0 model luding, primitive and mesh walls"}
+LIGGGHTS_DECK = "inputs/hopper/in.hopper_liggghts"
 
 
 def catalogue() -> dict[str, dict[str, str]]:
@@ -54,6 +58,14 @@ def catalogue() -> dict[str, dict[str, str]]:
         for D in FLOW_TIME:
             runs[f"D{D}_kc{KC_STICKY}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": KC_STICKY,
                                                    "tflow": str(STICKY_TIME)}
+    for seed in PEER_SEEDS:
+        for D, t in FLOW_TIME.items():
+            if D == "4":
+                continue
+            runs[f"gran_D{D}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": "0", "tflow": str(t),
+                                          "model": "granular"}
+            runs[f"lig_D{D}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": "0", "tflow": str(t),
+                                         "program": "liggghts"}
     return runs
 
 
@@ -76,11 +88,14 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
         print(run_one(f"fill_s{knobs['seed']}", {"stage": "fill", "seed": knobs["seed"]}), flush=True)
     shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True)
-    extra = ["-var", "start", str(fill)] if knobs["stage"] == "flow" else []
-    cmd = ["mpirun", "-np", str(RANKS), "lmp", "-in", DECK, "-var", "out", str(work), "-log", str(work / "log.lammps"),
-           "-screen", "none", "-nocite"] + extra
-    for k, v in knobs.items():
-        cmd += ["-var", k, v]
+    if knobs.get("program") == "liggghts":
+        cmd = liggghts_command(work, fill, knobs)
+    else:
+        extra = ["-var", "start", str(fill)] if knobs["stage"] == "flow" else []
+        cmd = ["mpirun", "-np", str(RANKS), "lmp", "-in", DECK, "-var", "out", str(work), "-log",
+               str(work / "log.lammps"), "-screen", "none", "-nocite"] + extra
+        for k, v in knobs.items():
+            cmd += ["-var", k, v]
     proc = subprocess.run(cmd, cwd=ROOT, env=child_env(), capture_output=True, text=True)
     log = work / "log.lammps"
     if proc.returncode != 0:
@@ -89,14 +104,44 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
     dest = RESULTS / run
     dest.mkdir(parents=True, exist_ok=True)
     dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
-    version = next((line.split("(")[1].rstrip(")\n") for line in log.open() if line.startswith("LAMMPS (")), "")
-    prov = {"deck": DECK, "git_commit": git("rev-parse", "HEAD") + (" (modified)" if dirty else ""),
+    version = next((line.split("(")[1].rstrip(")\n") for line in log.open(errors="replace")
+                    if line.startswith(("LAMMPS (", "LIGGGHTS ("))), "")
+    prov = {"deck": LIGGGHTS_DECK if knobs.get("program") == "liggghts" else DECK, "git_commit": git("rev-parse", "HEAD") + (" (modified)" if dirty else ""),
             "lammps_version": version, "params": knobs, "ranks": RANKS, "machine": describe(),
             "command": " ".join(str(c).replace(str(ROOT) + "/", "") for c in cmd)}
     (dest / "provenance.json").write_text(json.dumps(prov, indent=1) + "\n")
     with open(log, "rb") as src, gzip.open(dest / "log.lammps.gz", "wb") as gz:
         shutil.copyfileobj(src, gz)
     return f"{run}: done"
+
+
+def liggghts_command(work: Path, fill: Path, knobs: dict[str, str]) -> list[str]:
+    """The filled silo as a data file (LAMMPS' write_data), the floor's mesh, and LIGGGHTS' command."""
+    data, stl = work / "filled.data", work / "plate.stl"
+    script = work / "write_data.in"
+    script.write_text(f"read_restart {fill}\nwrite_data {data} nocoeff nofix\n")
+    subprocess.run(["lmp", "-in", str(script), "-log", "none", "-screen", "none", "-nocite"], cwd=work,
+                   env=child_env(), check=True)
+    plate_stl(stl, 0.5 * float(knobs["D"]) + 0.5, 12.0 + 1.0, 6.0)
+    cmd = ["mpirun", "-np", str(RANKS), "liggghts", "-in", LIGGGHTS_DECK, "-log", str(work / "log.lammps"),
+           "-screen", "none", "-var", "data", str(data), "-var", "stl", str(stl)]
+    for k in ("D", "tflow"):
+        cmd += ["-var", k, knobs[k]]
+    return cmd
+
+
+def plate_stl(path: Path, r_in: float, r_out: float, z: float, segments: int = 192) -> None:
+    """An annulus in the plane z (ASCII STL, normals up): in.hopper's floor around its orifice."""
+    ang = np.linspace(0.0, 2 * np.pi, segments + 1)
+    inner = np.column_stack([r_in * np.cos(ang), r_in * np.sin(ang)])
+    outer = np.column_stack([r_out * np.cos(ang), r_out * np.sin(ang)])
+    lines = ["solid plate"]
+    for i in range(segments):
+        for tri in ((inner[i], outer[i], outer[i + 1]), (inner[i], outer[i + 1], inner[i + 1])):
+            lines += [" facet normal 0 0 1", "  outer loop"]
+            lines += [f"   vertex {x:.9g} {y:.9g} {z:.9g}" for x, y in tri]
+            lines += ["  endloop", " endfacet"]
+    path.write_text("\n".join(lines + ["endsolid plate"]) + "\n")
 
 
 def discharges() -> dict[str, tuple[dict[str, str], Discharge]]:
@@ -107,82 +152,130 @@ def discharges() -> dict[str, tuple[dict[str, str], Discharge]]:
     return out
 
 
+def method(knobs: dict[str, str]) -> str:
+    """luding (this plugin), or the peer's key in PEERS."""
+    if knobs.get("program") == "liggghts":
+        return "lig"
+    return "gran" if knobs.get("model") == "granular" else "luding"
+
+
+METHODS = {"luding": "pair_style luding, fix wall/luding", **PEERS}
+
+
+def orifice_means(have: dict[str, tuple[dict[str, str], Discharge]], which: str) -> list[dict]:
+    """Per orifice, W / rho_b of the flowing cohesionless runs of one method: the seed mean and its
+    standard error, or one run's value and its batch error."""
+    rows = []
+    for D in sorted({float(k["D"]) for k, _ in have.values()}):
+        runs = [q for k, q in have.values() if float(k["D"]) == D and k["kc"] == "0" and method(k) == which]
+        flowing = [q for q in runs if q.flowing]
+        if not flowing:
+            continue
+        scaled = np.array([q.rate / q.rho_b for q in flowing])
+        err = (scaled.std(ddof=1) / np.sqrt(len(scaled)) if len(scaled) > 1
+               else flowing[0].rate_err / flowing[0].rho_b)
+        rows.append({"method": which, "D": D, "seeds": f"{len(flowing)} of {len(runs)}", "W/ρ_b": float(scaled.mean()),
+                     "±": float(err), "error from": "seeds" if len(scaled) > 1 else "batches",
+                     "ρ_b": float(np.mean([q.rho_b for q in flowing])), "W": float(np.mean([q.rate for q in flowing]))})
+    return rows
+
+
 def table() -> list[Path]:
     """table.md, rates.csv and hopper.png from the runs results/hopper/ holds."""
     have = discharges()
-    rows = [{"run": r, "D": float(k["D"]), "k_c": float(k["kc"]), "seed": int(k["seed"]), "W": q.rate,
-             "W err": q.rate_err, "ρ_b": q.rho_b, "steady window": f"{q.window[0]:g}-{q.window[1]:g}",
+    rows = [{"run": r, "method": method(k), "D": float(k["D"]), "k_c": float(k["kc"]), "seed": int(k["seed"]),
+             "W": q.rate, "W err": q.rate_err, "ρ_b": q.rho_b, "steady window": f"{q.window[0]:g}-{q.window[1]:g}",
              "arched at": q.arched_at, "time to 3 %": time_to_precision(q)} for r, (k, q) in have.items()]
-    cols = ["run", "D", "k_c", "seed", "W", "W err", "ρ_b", "steady window", "arched at", "time to 3 %"]
+    cols = ["run", "method", "D", "k_c", "seed", "W", "W err", "ρ_b", "steady window", "arched at", "time to 3 %"]
     RESULTS.mkdir(parents=True, exist_ok=True)
     with open(RESULTS / "rates.csv", "w") as fh:
         fh.write(",".join(cols) + "\n")
         for row in rows:
             fh.write(",".join("" if row[c] is None else str(row[c]) for c in cols) + "\n")
-    # seed means of the flowing cohesionless runs, scaled by rho_b sqrt(g)
-    sizes = sorted({float(k["D"]) for k, _ in have.values()})
-    means = []
-    for D in sizes:
-        group = [q for k, q in have.values() if float(k["D"]) == D and k["kc"] == "0" and q.flowing]
-        n_all = sum(1 for k, _ in have.values() if float(k["D"]) == D and k["kc"] == "0")
-        if len(group) >= 2:
-            scaled = np.array([q.rate / q.rho_b for q in group])
-            means.append({"D": D, "seeds": f"{len(group)} of {n_all}", "W/ρ_b": float(scaled.mean()),
-                          "± (seeds)": float(scaled.std(ddof=1) / np.sqrt(len(group))),
-                          "ρ_b": float(np.mean([q.rho_b for q in group])),
-                          "W": float(np.mean([q.rate for q in group]))})
-    fit = fit_beverloo([m["D"] for m in means], [m["W/ρ_b"] for m in means], [m["± (seeds)"] for m in means])
-    sticky = [{"D": float(k["D"]), "seed": int(k["seed"]), "k_c": float(k["kc"]),
-               "flow": "flows" if q.flowing else f"arched at t = {q.arched_at:g}",
-               "W": q.rate} for k, q in have.values() if k["kc"] != "0"]
-    clog = [{"D": float(k["D"]), "seed": int(k["seed"]), "flow": "flows" if q.flowing else f"arched at t = {q.arched_at:g}"}
-            for k, q in have.values() if k["kc"] == "0"]
+    means = {m: orifice_means(have, m) for m in METHODS}
+    fits = {m: fit_beverloo([r["D"] for r in v], [r["W/ρ_b"] for r in v], [r["±"] for r in v])
+            for m, v in means.items() if len(v) >= 3}
+    fit_rows = [{"method": METHODS[m], "C": f.C, "± C": f.C_err, "k": f.k, "± k": f.k_err, "corr(C, k)": f.corr,
+                 "χ²/dof": f.chi2_dof} for m, f in fits.items()]
+    # the peers against this plugin on the same filled silo (seed) and orifice
+    luding = {(k["D"], k["seed"]): q for k, q in have.values() if method(k) == "luding" and k["kc"] == "0"}
+    paired = []
+    for r, (k, q) in have.items():
+        ref = luding.get((k["D"], k["seed"]))
+        if method(k) != "luding" and ref is not None and q.flowing and ref.flowing:
+            ratio = q.rate / ref.rate
+            paired.append({"run": r, "method": METHODS[method(k)], "D": float(k["D"]), "seed": int(k["seed"]),
+                           "W / W_luding": ratio,
+                           "±": ratio * float(np.hypot(q.rate_err / q.rate, ref.rate_err / ref.rate))})
+    arch = [{"D": float(k["D"]), "seed": int(k["seed"]), "k_c": float(k["kc"]),
+             "flow": "flows" if q.flowing else f"arched at t = {q.arched_at:g}", "W": q.rate}
+            for k, q in have.values() if method(k) == "luding"]
+    arch.sort(key=lambda r: (r["k_c"], r["D"], r["seed"]))
+    f = fits.get("luding")
+    verdict = (f"W = C ρ_b √g (D − k d)^{{5/2}} fitted to this plugin's seed means: **C = {f.C:.3f} ± {f.C_err:.3f}, "
+               f"k = {f.k:.2f} ± {f.k_err:.2f}** (correlation {f.corr:.2f}, χ²/dof = {f.chi2_dof:.2f}); published for "
+               f"spheres: C ≈ 0.55–0.65, k ≈ 1.3–3 (inputs/hopper/README.md)." if f else "Too few orifices for a fit.")
     lines = ["# Hopper discharge: Beverloo's law (inputs/hopper/study.py; deck inputs/hopper/in.hopper)", "",
-             f"Flat-bottomed silo of radius 12 d, filled 24 d high and kept so (the outflow is recycled through "
-             f"the periodic boundary onto the free surface); spheres d = 0.9-1.1, μ = 0.5 (walls too), Table 2's "
-             f"k1/k2, φ_f and damping ratio, k2 = 10⁴ ρ g d³... in gravity units (d = ρ = g = 1), dt = 10⁻³ with "
-             f"the springs first, `coulomb repulsive`; {RANKS} MPI ranks. W: slope of the discharged mass "
-             f"from {SKIP:g} time units after opening, error from {5} batch means. Made by "
-             f"`python inputs/hopper/study.py`; every run's command and commit are in its provenance.json.", "",
-             "## Seed means (cohesionless, flowing runs) and Beverloo's fit", "",
-             markdown(means, ["D", "seeds", "W/ρ_b", "± (seeds)", "ρ_b", "W"]), "",
-             f"W = C ρ_b √g (D − k d)^{{5/2}}: **C = {fit.C:.3f} ± {fit.C_err:.3f}, k = {fit.k:.2f} ± {fit.k_err:.2f}** "
-             f"(correlation {fit.corr:.2f}, χ²/dof = {fit.chi2_dof:.2f}); published for spheres: C ≈ 0.55–0.65, "
-             f"k ≈ 1.3–3 (README.md).", "",
-             "## Did the flow stop? Cohesionless", "", markdown(clog, ["D", "seed", "flow"]), "",
-             f"## With adhesion (k_c = {KC_STICKY}, Table 2's k_c = k2, switched on as the orifice opens)", "",
-             markdown(sticky, ["D", "seed", "k_c", "flow", "W"]), "",
+             "Flat-bottomed silo of radius 12 d, filled about 22 d high and kept so (the outflow is recycled through "
+             "the periodic boundary onto the free surface); spheres d = 0.9-1.1, μ = 0.5 (walls too), Table 2's "
+             "k1/k2, φ_f and damping ratio with k2 = 10⁴ in gravity units (d = ρ = g = 1), dt = 10⁻³ with the "
+             f"springs first, `coulomb repulsive`; {RANKS} MPI ranks. W: slope of the discharged mass from {SKIP:g} "
+             "time units after opening to the end, its error from 5 batch means (one run) or the seeds' standard "
+             "error (seed means). Made by `python inputs/hopper/study.py`; every run's command, commit and machine "
+             "are in its provenance.json.", "",
+             "## Steady flow rate per orifice (cohesionless, flowing runs)", "",
+             markdown([r for v in means.values() for r in v], ["method", "D", "seeds", "W/ρ_b", "±", "error from", "ρ_b", "W"]),
+             "", "## Beverloo's fit", "", verdict, "", markdown(fit_rows, ["method", "C", "± C", "k", "± k", "corr(C, k)", "χ²/dof"]),
+             "", "## The peers on the same filled silo (paired by seed)", "",
+             markdown(paired, ["run", "method", "D", "seed", "W / W_luding", "±"]) if paired else "No peer runs yet.", "",
+             f"## Does the flow stop? Without adhesion, and with Table 2's k_c = k2 = {KC_STICKY} (switched on as the "
+             "orifice opens)", "", markdown(arch, ["D", "seed", "k_c", "flow", "W"]), "",
              "## Every run", "", markdown(rows, cols)]
     (RESULTS / "table.md").write_text("\n".join(lines) + "\n")
-    return [RESULTS / "table.md", RESULTS / "rates.csv"] + figure(have, means, fit)
+    return [RESULTS / "table.md", RESULTS / "rates.csv"] + figure(have, means, fits)
 
 
-def figure(have: dict[str, tuple[dict[str, str], Discharge]], means: list[dict], fit) -> list[Path]:
+def figure(have: dict[str, tuple[dict[str, str], Discharge]], means: dict[str, list[dict]], fits: dict) -> list[Path]:
     import matplotlib.pyplot as plt
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    sizes = sorted({k["D"] for k, _ in have.values()}, key=float)
     for run, (k, q) in sorted(have.items()):
-        style = "-" if k["kc"] == "0" else "--"
-        left.plot(q.time - q.time[0], q.mout, style, lw=1, label=f"D = {k['D']}" + (" sticky" if k["kc"] != "0" else "")
-                  if k["seed"] == str(SEEDS[0]) else None)
+        if method(k) != "luding" or k["seed"] != str(SEEDS[0]):
+            continue
+        c = colors[sizes.index(k["D"]) % len(colors)]
+        left.plot(q.time - q.time[0], q.mout, "-" if k["kc"] == "0" else "--", color=c, lw=1,
+                  label=f"D = {k['D']}" if k["kc"] == "0" else None)
+    left.plot([], [], "k--", lw=1, label=f"with adhesion k_c = {KC_STICKY}")
     left.set_xlabel("time since opening (√(d/g))")
     left.set_ylabel("discharged mass M_out (ρ d³)")
+    left.set_title(f"seed {SEEDS[0]}", fontsize=9)
     left.legend(fontsize=7)
-    D = np.array([m["D"] for m in means])
-    right.errorbar(D, [m["W/ρ_b"] for m in means], yerr=[m["± (seeds)"] for m in means], fmt="o", label="seed means")
-    x = np.linspace(fit.k + 0.1, D.max() * 1.05, 100)
-    right.plot(x, fit.rate(x, 1.0), label=f"Beverloo: C = {fit.C:.3f}, k = {fit.k:.2f}")
-    for C, kk, ls in ((0.55, 1.3, ":"), (0.65, 3.0, "-.")):
-        right.plot(x, fit.rate(x, 1.0) * 0 + C * np.clip(x - kk, 0, None) ** 2.5, ls, color="grey", lw=0.8,
-                   label=f"C = {C}, k = {kk}")
+    marks = {"luding": "o", "gran": "s", "lig": "^"}
+    top = max(r["D"] for v in means.values() for r in v)
+    for i, (m, rows) in enumerate(means.items()):
+        if not rows:
+            continue
+        D = np.array([r["D"] for r in rows])
+        right.errorbar(D + 0.08 * (i - 1), [r["W/ρ_b"] for r in rows], yerr=[r["±"] for r in rows], fmt=marks[m],
+                       color=colors[i], ms=4, label=METHODS[m])
+        if m in fits:
+            x = np.linspace(fits[m].k + 0.05, top * 1.05, 100)
+            right.plot(x, fits[m].rate(x, 1.0), color=colors[i], lw=0.8,
+                       label=f"  Beverloo fit: C = {fits[m].C:.3f}, k = {fits[m].k:.2f}")
+    x = np.linspace(1.3, top * 1.05, 100)
+    right.fill_between(x, 0.55 * np.clip(x - 3.0, 0, None) ** 2.5, 0.65 * np.clip(x - 1.3, 0, None) ** 2.5,
+                       color="grey", alpha=0.15, label="published: C 0.55-0.65, k 1.3-3")
     right.set_xlabel("orifice D (d)")
     right.set_ylabel("W / (ρ_b √g)")
-    right.legend(fontsize=7)
+    right.legend(fontsize=6.5)
     prov = {"made_by": "inputs/hopper/study.py --table", "analysis_commit": analysis_commit(ROOT),
             "analysis_command": "python inputs/hopper/study.py --table",
             "runs": [dict(json.loads((RESULTS / r / "provenance.json").read_text()), name=r) for r in sorted(have)]}
-    return save(fig, RESULTS, "hopper", "Left: discharged mass against time (seed 4711; dashed: with adhesion). "
-                "Right: steady flow rate over ρ_b √g against the orifice (cohesionless, seed means ± standard "
-                "error) with Beverloo's fit and the published range's ends.", prov, pdf=False)
+    return save(fig, RESULTS, "hopper", "Left: discharged mass against time since the orifice opened (seed 4711; "
+                "dashed: with adhesion). Right: steady flow rate over ρ_b √g against the orifice, cohesionless "
+                "(this plugin: seed means ± standard error; the peers: one seed, ± batch error), with Beverloo's "
+                "fits and the band of the published constants.", prov, pdf=False)
 
 
 def main() -> int:

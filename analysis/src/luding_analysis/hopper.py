@@ -16,6 +16,8 @@ from .logs import read_log
 
 #: Thermo columns of the discharge (in.hopper's thermo_modify colname).
 COLUMNS = ("Time", "Mout", "rho_b", "Nsilo")
+#: LIGGGHTS has no colname: its log names them by the compute and variable (inputs/hopper/in.hopper_liggghts).
+ALIASES = {"mout": "Mout", "nsilo": "Nsilo"}
 #: The flow has stopped (arched) when the last `ARCH_WINDOW` time units discharged less than
 #: this fraction of what the first steady stretch of equal length did.
 ARCH_FRACTION = 0.02
@@ -45,7 +47,7 @@ class Discharge:
 def read_discharge(log: Path, skip: float) -> Discharge:
     """W from a discharge's log: M_out(t) fitted by a line from `skip` time units after the
     orifice opened to the end (or to where it arched)."""
-    thermo = read_log(log)
+    thermo = read_log(log, ALIASES)
     thermo.require(COLUMNS, "a silo's discharge")
     run = next(r for r in reversed(thermo.runs) if len(r) and all(c in r for c in COLUMNS))
     time, mout, rho = (np.asarray(run[c], dtype=float) for c in ("Time", "Mout", "rho_b"))

@@ -89,6 +89,7 @@ class ThermoLog:
     truncated_last_line: bool = False
     loop_steps: int = 0          # steps integrated, summed over the 'Loop time' lines
     loop_seconds: float = 0.0    # their wall time
+    loops: list[tuple[float, int, int]] = field(default_factory=list)   # each loop's (seconds, steps, atoms)
     procs: int = 0               # MPI ranks of the last 'Loop time' line
     atoms: int = 0               # atoms of the last 'Loop time' line
     wall_seconds: float = 0.0    # 'Total wall time', summed over the segments of a resumed run
@@ -292,6 +293,7 @@ def read_log(path: str | os.PathLike[str], aliases: Mapping[str, str] | None = N
                 log.loop_seconds += float(m.group(1))
                 log.procs, log.loop_steps = int(m.group(2)), log.loop_steps + int(m.group(3))
                 log.atoms = int(m.group(4))
+                log.loops.append((float(m.group(1)), int(m.group(3)), int(m.group(4))))
             close(True)
             continue
         if len(tokens) == len(raw_names):

@@ -1,0 +1,200 @@
+#!/usr/bin/env python3
+"""What region walls cost: fix wall/luding with its candidate lists, without them (every particle
+asked at every step), and LAMMPS' fix wall/gran/region (granular hooke + linear_history, the same
+stiffness, damping and friction) on the same particles, the pair style the same in every variant;
+and the hopper's whole step in Luding's law against LAMMPS' granular one.
+
+    python bench/walls.py [--steps 2000] [--repeats 3] [--out FILE]
+
+Scenes: the rotating drum of inputs/drum (2 x 2000 spheres poured and turned, read from a data
+file; three rotating region walls, few particles near them), a dense die (a monolayer of 40 x 40
+spheres of Table 2 pressed onto a plane region by a tenth of their radius and held there, no
+integrator: every particle touches the wall at every step), and the hopper of
+inputs/hopper (a filled silo of about 11 000 spheres discharging through D = 8; a side wall and a
+floor with an orifice).  The walls' cost is each variant's Modify time less that of the same run
+without walls (nve/sphere and gravity only), per particle-step; variants alternate within each
+round and ratios are taken per round (the VM's speed drifts).  One process, except the hopper
+(2 MPI ranks, as its study runs).  A benchmark, not a test: nothing asserts on time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import tempfile
+from pathlib import Path
+
+from bench_contact import report  # beside this script
+from luding_analysis import machine
+from luding_analysis.launch import child_env, run_deck
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# the drum's walls: each type with its own blocks (pair), or the pieces LAMMPS' hooke +
+# linear_history has (elastic normal spring, dashpot, sliding friction)
+DRUM_ELASTIC = "normal 10000 10000 0 0.05 10 tangential 2857 3 0.5 0.5"
+DRUM_GRANULAR = "granular hooke 10000 10 tangential linear_history 2857 0.3 0.5 damping velocity"
+DRUM_WALLS = {
+    "wall/luding pair, candidate lists": "wall/luding pair region {r}",
+    "wall/luding pair, every particle": "wall/luding pair region {r} candidates no",
+    "wall/luding normal tangential, candidate lists": f"wall/luding {DRUM_ELASTIC} region {{r}}",
+    "wall/gran/region hooke + linear_history": f"wall/gran/region {DRUM_GRANULAR} region {{r}}",
+    "no walls": None,
+}
+DRUM = """
+units        lj
+atom_style   sphere
+comm_modify  vel yes
+boundary     p p f
+read_data    {data}
+pair_style   luding spring_update before
+pair_coeff   1 1 normal 10000 10000 0 0.05 10 tangential 2857 3 0.5 0.5
+pair_coeff   1 2 normal 10000 10000 0 0.05 10 tangential 2857 3 0.5 0.5
+pair_coeff   2 2 normal 5000 10000 5000 0.05 10 tangential 2857 3 0.5 0.5 rolling 1000 0.5 0.1 0.1 twisting 1000 0.5 0.1 0.1
+neighbor     0.2 bin
+neigh_modify delay 0 every 1 check yes
+variable     theta equal 2*PI*time/20.0
+region       curved_wall cylinder z 15 15 15 0 20 side in rotate v_theta 15 15 0 0 0 1
+region       bottom_wall plane 15 15 0 0 0 1 side in rotate v_theta 15 15 0 0 0 1
+region       top_wall plane 15 15 20 0 0 -1 side in rotate v_theta 15 15 0 0 0 1
+fix          1 all nve/sphere
+fix          grav all gravity 10 vector 0 -1 0
+{walls}
+timestep     0.0005
+thermo       {steps}
+run          {steps}
+"""
+
+DIE_WALLS = {
+    "wall/luding, candidate lists": "wall/luding normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 region floor",
+    "wall/luding, every particle": "wall/luding normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 region floor candidates no",
+    "wall/gran/region hooke + linear_history": "wall/gran/region granular hooke 100 2e-4 tangential linear_history 20 0.25 1 damping velocity region floor",
+    "no walls": None,
+}
+A = 5e-4
+DIE = """
+units        lj
+atom_style   sphere
+comm_modify  vel yes
+boundary     p p f
+lattice      sc {rho}
+region       box block 0 {side} 0 {side} -0.5 0.5
+create_box   1 box
+create_atoms 1 box
+change_box   all z final -0.001 0.002 units box
+set          type 1 z {z} diameter {d} density 2000
+velocity     all create 1e-8 4711 dist gaussian
+region       floor plane 0 0 0 0 0 1 side in units box
+pair_style   luding spring_update before
+pair_coeff   * * normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1
+neighbor     2e-4 bin
+neigh_modify delay 0 every 1 check yes
+{walls}
+timestep     8e-6
+thermo       {steps}
+run          {steps}
+"""
+
+HOPPER = {
+    "luding (pair and walls), candidate lists": ["-var", "model", "luding"],
+    "luding, walls without candidate lists": ["-var", "model", "luding", "-var", "candidates", "no"],
+    "LAMMPS granular hooke + linear_history, wall/gran/region": ["-var", "model", "granular"],
+}
+
+
+def drum_data(workdir: Path) -> Path:
+    subprocess.run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/drum/in.drum"), "-var", "save", "1",
+                    "-var", "out", str(workdir), "-log", str(workdir / "log.drum"), "-nocite"],
+                   cwd=workdir, capture_output=True, text=True, env=child_env(), check=True)
+    return workdir / "data.drum"
+
+
+def hopper_fill(workdir: Path) -> Path:
+    subprocess.run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/hopper/in.hopper"), "-var", "stage", "fill",
+                    "-var", "out", str(workdir), "-log", str(workdir / "log.fill"), "-nocite"],
+                   cwd=workdir, capture_output=True, text=True, env=child_env(), check=True)
+    return workdir / "restart.filled"
+
+
+def fix_lines(template: str | None, regions: tuple[str, ...]) -> str:
+    if template is None:
+        return ""
+    return "\n".join(f"fix w{i} all {template.format(r=r)}" for i, r in enumerate(regions))
+
+
+def timed(script: str, workdir: Path, steps: int) -> tuple[float, float, float]:
+    """ns per particle-step: the loop, its Pair part, its Modify part."""
+    _, log = run_deck(script, workdir)
+    per = log.loop_seconds / (log.atoms * steps) * 1e9
+    return per, per * log.timing["Pair"] / 100, per * log.timing["Modify"] / 100
+
+
+def hopper_timed(restart: Path, extra: list[str], workdir: Path, steps: int) -> tuple[float, float, float, int]:
+    log = workdir / "log.hopper"
+    subprocess.run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/hopper/in.hopper"), "-var", "stage", "flow",
+                    "-var", "start", str(restart), "-var", "D", "8", "-var", "tflow", f"{steps * 1e-3:g}",
+                    "-log", str(log), "-screen", "none", "-nocite"] + extra,
+                   cwd=workdir, capture_output=True, text=True, env=child_env(), check=True)
+    from luding_analysis.logs import read_log
+    th = read_log(log)
+    per = th.loop_seconds / (th.atoms * steps) * 1e9   # the last loop: the discharge
+    return per, per * th.timing["Pair"] / 100, per * th.timing["Modify"] / 100, th.atoms
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--steps", type=int, default=2000)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--out", type=Path, help="also write the table (Markdown) here")
+    args = parser.parse_args()
+    drum = {n: [] for n in DRUM_WALLS}
+    die = {n: [] for n in DIE_WALLS}
+    hop = {n: [] for n in HOPPER}
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        data, restart = drum_data(work), hopper_fill(work)
+        for _ in range(args.repeats):
+            for name, template in DRUM_WALLS.items():
+                walls = fix_lines(template, ("curved_wall", "bottom_wall", "top_wall"))
+                drum[name].append(timed(DRUM.format(data=data, walls=walls, steps=args.steps), work, args.steps))
+            for name, template in DIE_WALLS.items():
+                die[name].append(timed(DIE.format(rho=1 / (2.002 * A) ** 3, side=40, z=0.9 * A, d=2 * A, steps=args.steps,
+                                                  walls=fix_lines(template, ("floor",))), work, args.steps))
+            for name, extra in HOPPER.items():
+                hop[name].append(hopper_timed(restart, extra, work, args.steps))
+
+    def wall_rows(runs: dict[str, list], reference: str) -> list[str]:
+        bare = runs["no walls"]
+        walls = {n: [r[2] - b[2] for r, b in zip(v, bare)] for n, v in runs.items() if n != "no walls"}
+        rows = []
+        for n, w in walls.items():
+            ratio = statistics.median(a / b for a, b in zip(w, walls[reference]))
+            rows.append(f"| {n} | {statistics.median(w):.1f} | {min(w):.1f}-{max(w):.1f} | {ratio:.3f} | "
+                        f"{statistics.median(r[1] for r in runs[n]):.1f} |")
+        return rows
+
+    head = ("| walls | walls ns per particle-step (Modify less the run without walls; median) | spread | "
+            "ratio to {ref} (median of the rounds) | pair ns per particle-step |")
+    ref_drum, ref_die = "wall/gran/region hooke + linear_history", "wall/gran/region hooke + linear_history"
+    lines = [f"Machine: {machine.describe()}",
+             f"{args.steps} steps per run, {args.repeats} rounds of alternated variants.", "",
+             "## The drum (inputs/drum: 4000 spheres, three rotating region walls; one process)", "",
+             head.format(ref=ref_drum), "|---|---|---|---|---|", *wall_rows(drum, ref_drum), "",
+             "## A dense die (40 x 40 spheres of Table 2 held on a plane region, every one touching it; one process)", "",
+             head.format(ref=ref_die), "|---|---|---|---|---|", *wall_rows(die, ref_die), "",
+             "## The hopper (inputs/hopper, D = 8, from the filled silo; 2 MPI ranks)", "",
+             "| contact law | loop ns per particle-step (median) | spread | ratio to luding (median of the rounds) | "
+             "pair | walls and fixes (Modify) |", "|---|---|---|---|---|---|"]
+    first = next(iter(HOPPER))
+    for n, v in hop.items():
+        ratio = statistics.median(a[0] / b[0] for a, b in zip(v, hop[first]))
+        lines.append(f"| {n} | {statistics.median(r[0] for r in v):.1f} | {min(r[0] for r in v):.1f}-"
+                     f"{max(r[0] for r in v):.1f} | {ratio:.3f} | {statistics.median(r[1] for r in v):.1f} | "
+                     f"{statistics.median(r[2] for r in v):.1f} |")
+    report(lines, args.out, f"python bench/walls.py --steps {args.steps} --repeats {args.repeats}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,186 @@
+#!/usr/bin/env python3
+"""The drum study (inputs/drum/in.drum): the dynamic angle of repose of LAMMPS' rotating drum in
+this plugin (the drum's mixture of plain and sticky grains; both types plain) and in LAMMPS'
+pair_style granular hooke + linear_history with fix wall/gran/region (both types plain, the same
+stiffness, damping and friction), three pour seeds each, and the cost per particle-step of each
+run.  Results in results/drum/ (each run's log.lammps.gz, provenance.json and angles.csv;
+table.md, drum.png).
+
+    python inputs/drum/study.py [PREFIX ...] [--list] [--table]
+
+Each run pours for 10 time units, turns gravity, and rotates the drum one turn (20 time units),
+dumping every 1000 steps into runs/drum/<run>/ (not kept: the surface angle of each frame is,
+in angles.csv).  A run whose results/drum/<run>/ holds its files and knobs is current and skipped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import gzip
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from luding_analysis.drum import drum_angles, steady_mean
+from luding_analysis.figures import save
+from luding_analysis.launch import child_env
+from luding_analysis.logs import read_log
+from luding_analysis.machine import describe
+from luding_analysis.provenance import analysis_commit
+from luding_analysis.tables import markdown
+
+ROOT = Path(__file__).resolve().parents[2]
+DECK = "inputs/drum/in.drum"
+RUNS = ROOT / "runs" / "drum"
+RESULTS = ROOT / "results" / "drum"
+RANKS = 2
+SEEDS = (1234, 2345, 3456)
+SCENE = {"tpour": "20000", "trot": "40000", "dumpevery": "1000"}
+METHODS = {
+    "mixture": ({"grains": "mixture", "model": "luding"}, "pair_style luding, the drum's mixture (type 2 sticky and rough)"),
+    "plain": ({"grains": "plain", "model": "luding"}, "pair_style luding, both types plain"),
+    "gran": ({"grains": "plain", "model": "granular"}, "LAMMPS granular hooke + linear_history, both types plain"),
+}
+
+
+def catalogue() -> dict[str, dict[str, str]]:
+    return {f"{m}_s{seed}": {**knobs, **SCENE, "seed": str(seed)} for m, (knobs, _) in METHODS.items() for seed in SEEDS}
+
+
+def is_current(run: str, knobs: dict[str, str]) -> bool:
+    prov = RESULTS / run / "provenance.json"
+    if not all((RESULTS / run / f).is_file() for f in ("provenance.json", "log.lammps.gz", "angles.csv")):
+        return False
+    return all(str(json.loads(prov.read_text())["params"].get(k)) == v for k, v in knobs.items())
+
+
+def git(*args: str) -> str:
+    return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+
+
+def run_one(run: str, knobs: dict[str, str]) -> str:
+    work = RUNS / run
+    shutil.rmtree(work, ignore_errors=True)
+    work.mkdir(parents=True)
+    cmd = ["mpirun", "-np", str(RANKS), "lmp", "-in", DECK, "-var", "out", str(work), "-log", str(work / "log.lammps"),
+           "-screen", "none", "-nocite"]
+    for k, v in knobs.items():
+        cmd += ["-var", k, v]
+    proc = subprocess.run(cmd, cwd=ROOT, env=child_env(), capture_output=True, text=True)
+    log = work / "log.lammps"
+    if proc.returncode != 0:
+        return f"{run}: FAILED\n{log.read_text()[-1500:] if log.is_file() else proc.stderr[-1500:]}"
+    dest = RESULTS / run
+    dest.mkdir(parents=True, exist_ok=True)
+    with open(dest / "angles.csv", "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["step", "angle_deg", "bins"])
+        for a in drum_angles(work / "dump.rotation.lammpstrj"):
+            writer.writerow([a.step, f"{a.angle:.4f}", a.bins])
+    dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+    prov = {"deck": DECK, "git_commit": git("rev-parse", "HEAD") + (" (modified)" if dirty else ""),
+            "lammps_version": read_log(log).version, "params": knobs, "ranks": RANKS, "machine": describe(),
+            "command": " ".join(str(c).replace(str(ROOT) + "/", "") for c in cmd)}
+    (dest / "provenance.json").write_text(json.dumps(prov, indent=1) + "\n")
+    with open(log, "rb") as src, gzip.open(dest / "log.lammps.gz", "wb") as gz:
+        shutil.copyfileobj(src, gz)
+    return f"{run}: done"
+
+
+def read_run(run: str) -> dict:
+    with open(RESULTS / run / "angles.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    angles = np.array([float(r["angle_deg"]) for r in rows])
+    steps = np.array([int(r["step"]) for r in rows])
+    mean, err = steady_mean(angles)
+    # the rotation's loop: the longest (the pour has fewer steps, the report's run 0 none)
+    seconds, steps_, atoms = max(read_log(RESULTS / run / "log.lammps.gz").loops, key=lambda loop: loop[1])
+    return {"angles": angles, "steps": steps, "mean": mean, "err": err, "ns": seconds / (atoms * steps_) * 1e9}
+
+
+def table() -> list[Path]:
+    have = {r: read_run(r) for r, k in catalogue().items() if is_current(r, k)}
+    rows, summary = [], []
+    for m, (_, label) in METHODS.items():
+        runs = {r: v for r, v in have.items() if r.startswith(f"{m}_")}
+        for r, v in runs.items():
+            rows.append({"run": r, "method": label, "angle (°)": v["mean"], "± (frames)": v["err"],
+                         "ns per particle-step": v["ns"]})
+        if runs:
+            means = np.array([v["mean"] for v in runs.values()])
+            summary.append({"method": label, "seeds": len(means), "angle (°)": float(means.mean()),
+                            "± (seeds)": float(means.std(ddof=1) / np.sqrt(len(means))) if len(means) > 1 else float("nan"),
+                            "ns per particle-step (median)": float(np.median([v["ns"] for v in runs.values()]))})
+    paired = []
+    for seed in SEEDS:
+        p, g = have.get(f"plain_s{seed}"), have.get(f"gran_s{seed}")
+        if p and g:
+            paired.append({"seed": seed, "plain − granular (°)": p["mean"] - g["mean"],
+                           "±": float(np.hypot(p["err"], g["err"])), "cost ratio granular / plain": g["ns"] / p["ns"]})
+    lines = ["# The rotating drum's dynamic angle of repose (inputs/drum/study.py; deck inputs/drum/in.drum)", "",
+             "LAMMPS' drum (examples/granular/in.pour.drum) ported: 2 × 2000 spheres of radius 0.25–0.5 poured for "
+             "10 time units, gravity turned from −z to −y, the drum (radius 15, its axis z) rotated one turn in 20 time "
+             "units (Froude number ω²R/g = 0.15: a cascading bed); Δt = 5·10⁻⁴, k = 10⁴, damping 10, μ = 0.5 "
+             "(grains and walls), `coulomb repulsive`, 2 MPI ranks. The angle: a line fitted to the bed's surface "
+             "(the 95th percentile of the heights in bins of width 1 across the middle 12 of the drum) in each "
+             "frame (every 1000 steps), averaged over the second half of the turn; ± over frames for one run, "
+             "over the three pour seeds for the means. Cost: the rotation's loop time over particles and steps, runs one after another on the otherwise idle VM (not side by "
+             "side: the VM drifts 10–30 %). Made by `python inputs/drum/study.py`.", "",
+             markdown(summary, ["method", "seeds", "angle (°)", "± (seeds)", "ns per particle-step (median)"]), "",
+             "## Paired by pour seed: this plugin against LAMMPS granular (both types plain)", "",
+             markdown(paired, ["seed", "plain − granular (°)", "±", "cost ratio granular / plain"]) if paired else "", "",
+             "## Every run", "", markdown(rows, ["run", "method", "angle (°)", "± (frames)", "ns per particle-step"])]
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    (RESULTS / "table.md").write_text("\n".join(lines) + "\n")
+    return [RESULTS / "table.md"] + figure(have)
+
+
+def figure(have: dict[str, dict]) -> list[Path]:
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, (m, (_, label)) in enumerate(METHODS.items()):
+        first = True
+        for r, v in sorted(have.items()):
+            if r.startswith(f"{m}_"):
+                turns = (v["steps"] - v["steps"][0]) * 5e-4 / 20.0
+                ax.plot(turns, v["angles"], color=colors[i], lw=0.9, label=label if first else None)
+                first = False
+    ax.set_xlabel("turns of the drum")
+    ax.set_ylabel("surface angle (°)")
+    ax.legend(fontsize=7)
+    prov = {"made_by": "inputs/drum/study.py --table", "analysis_commit": analysis_commit(ROOT),
+            "analysis_command": "python inputs/drum/study.py --table",
+            "runs": [dict(json.loads((RESULTS / r / "provenance.json").read_text()), name=r) for r in sorted(have)]}
+    return save(fig, RESULTS, "drum", "The bed's surface angle during one turn of LAMMPS' drum, three pour seeds per "
+                "method: this plugin with the drum's mixture, with both types plain, and LAMMPS granular "
+                "(hooke + linear_history, both types plain).", prov, pdf=False)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("prefixes", nargs="*", metavar="PREFIX")
+    parser.add_argument("--list", action="store_true")
+    parser.add_argument("--table", action="store_true")
+    args = parser.parse_args()
+    runs = {r: k for r, k in catalogue().items() if not args.prefixes or r.startswith(tuple(args.prefixes))}
+    if args.list:
+        for r, k in runs.items():
+            print(f"{r:16s} {'current' if is_current(r, k) else 'not run'}  {k}")
+        return 0
+    if not args.table:
+        for run, knobs in runs.items():
+            if not is_current(run, knobs):
+                print(f"[drum] {run_one(run, knobs)}", flush=True)
+    for path in table():
+        print(f"[drum] wrote {path.relative_to(ROOT)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
