@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from luding_analysis.figures import save
-from luding_analysis.hopper import Discharge, fit_beverloo, read_discharge, time_to_precision
+from luding_analysis.hopper import Discharge, fit_beverloo, read_discharge, time_to_precision, wall_time_to_precision
 from luding_analysis.launch import child_env
 from luding_analysis.machine import describe
 from luding_analysis.provenance import analysis_commit
@@ -36,7 +36,7 @@ RUNS = ROOT / "runs" / "hopper"
 RESULTS = ROOT / "results" / "hopper"
 RANKS = 2
 SEEDS = (4711, 4712, 4713)
-SKIP = 8.0                                        # time units from opening to the steady flow
+SKIP = 10.0                                       # time units from opening to the steady flow
 FLOW_TIME = {"4": 30, "5": 60, "6.5": 35, "8": 25, "9.5": 20}   # enough steady time for ~3 % each
 STICKY_TIME = 25
 KC_STICKY = "10000"                               # Table 2's k_c = k2
@@ -185,8 +185,11 @@ def table() -> list[Path]:
     have = discharges()
     rows = [{"run": r, "method": method(k), "D": float(k["D"]), "k_c": float(k["kc"]), "seed": int(k["seed"]),
              "W": q.rate, "W err": q.rate_err, "ρ_b": q.rho_b, "steady window": f"{q.window[0]:g}-{q.window[1]:g}",
-             "arched at": q.arched_at, "time to 3 %": time_to_precision(q)} for r, (k, q) in have.items()]
-    cols = ["run", "method", "D", "k_c", "seed", "W", "W err", "ρ_b", "steady window", "arched at", "time to 3 %"]
+             "arched at": q.arched_at, "steady time to 3 %": time_to_precision(q),
+             "wall s to 3 % (2 cores)": wall_time_to_precision(q), "wall s per time unit": q.seconds_per_unit}
+            for r, (k, q) in have.items()]
+    cols = ["run", "method", "D", "k_c", "seed", "W", "W err", "ρ_b", "steady window", "arched at", "steady time to 3 %",
+            "wall s to 3 % (2 cores)", "wall s per time unit"]
     RESULTS.mkdir(parents=True, exist_ok=True)
     with open(RESULTS / "rates.csv", "w") as fh:
         fh.write(",".join(cols) + "\n")

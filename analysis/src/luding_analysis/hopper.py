@@ -38,6 +38,8 @@ class Discharge:
     rate_err: float
     window: tuple[float, float]
     arched_at: float | None
+    seconds_per_unit: float = float("nan")   # wall seconds per time unit of the discharge's loop
+
 
     @property
     def flowing(self) -> bool:
@@ -55,17 +57,19 @@ def read_discharge(log: Path, skip: float) -> Discharge:
     if time[-1] - t0 < 2 * ARCH_WINDOW:
         raise AnalysisError(f"{log}: the discharge lasts {time[-1] - time[0]:g} time units, fewer than "
                             f"skip {skip:g} + {2 * ARCH_WINDOW:g}")
+    seconds, steps, _ = max(thermo.loops, key=lambda loop: loop[1]) if thermo.loops else (float("nan"), 1, 0)
+    cost = seconds / (steps * (time[1] - time[0]) / (run["Step"][1] - run["Step"][0])) if len(time) > 1 else float("nan")
     arched = arch_time(time, mout, t0)
     t1 = arched if arched is not None else time[-1]
     keep = (time >= t0) & (time <= t1)
     if arched is not None or keep.sum() < 2 * BATCHES:
         return Discharge(time, mout, float(np.mean(rho[keep])) if keep.any() else float("nan"),
-                         0.0 if arched is not None else float("nan"), float("nan"), (t0, float(t1)), arched)
+                         0.0 if arched is not None else float("nan"), float("nan"), (t0, float(t1)), arched, cost)
     rate = float(np.polyfit(time[keep], mout[keep], 1)[0])
     batches = np.array_split(np.flatnonzero(keep), BATCHES)
     rates = [np.polyfit(time[b], mout[b], 1)[0] for b in batches]
     err = float(np.std(rates, ddof=1) / np.sqrt(BATCHES))
-    return Discharge(time, mout, float(np.mean(rho[keep])), rate, err, (t0, float(t1)), None)
+    return Discharge(time, mout, float(np.mean(rho[keep])), rate, err, (t0, float(t1)), None, cost)
 
 
 def arch_time(time: np.ndarray, mout: np.ndarray, t0: float) -> float | None:
@@ -114,6 +118,15 @@ def fit_beverloo(D: Sequence[float], scaled_rate: Sequence[float], err: Sequence
     errs = np.sqrt(np.diag(cov))
     return BeverlooFit(float(p[0]), float(p[1]), float(errs[0]), float(errs[1]),
                        float(cov[0, 1] / (errs[0] * errs[1])), float(np.sum(resid ** 2) / dof))
+
+
+def wall_time_to_precision(discharge: Discharge, target: float = 0.03) -> float | None:
+    """Wall seconds from opening to W within `target`: the start-up skipped and the steady time
+    time_to_precision asks for, at the run's own speed."""
+    steady = time_to_precision(discharge, target)
+    if steady is None:
+        return None
+    return float((discharge.window[0] - discharge.time[0] + steady) * discharge.seconds_per_unit)
 
 
 def time_to_precision(discharge: Discharge, target: float = 0.03) -> float | None:
