@@ -58,7 +58,7 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
     motion_axis(0), amplitude(0.0), period(0.0), vshear(0.0), time_origin(0), from_pair(false),
     given_modes(0), uniform_modes(MIXED), spring_first_arg(-1), coulomb_net_arg(-1),
     guard_arg(-1), scheme{0.0, false, false}, guard_stops(true), nslot(0), slots(nullptr), wall_summed(false),
-    use_candidates(true), candidates_valid(false), built_at{0.0, 0.0, 0.0, 0.0}
+    use_candidates(true), candidates_valid(false), built_at{0.0, 0.0, 0.0, 0.0}, turn_reach(0.0)
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "Fix wall/luding requires atom style sphere (radius, rmass, omega, torque)");
@@ -532,13 +532,11 @@ bool FixWallLuding::needs_new_candidates(const Placed &w) const
   const auto now = wall_position(w);
   double moved;
   if (wallstyle == REGION) {
-    // a turn by dtheta moves a surface point by at most dtheta times its distance from the axis,
-    // which the box's diagonal bounds
-    const double *len = domain->prd;
-    const double reach = std::sqrt(len[0] * len[0] + len[1] * len[1] + len[2] * len[2]);
+    // a turn by dtheta moves a surface point by at most dtheta times its distance from the axis;
+    // the points that matter lie within reach of this rank's particles (turn_reach)
     double shift2 = 0.0;
     for (int d = 0; d < 3; d++) shift2 += (now[d] - built_at[d]) * (now[d] - built_at[d]);
-    moved = std::sqrt(shift2) + std::fabs(now[3] - built_at[3]) * reach;
+    moved = std::sqrt(shift2) + std::fabs(now[3] - built_at[3]) * turn_reach;
   } else {
     moved = std::max(std::fabs(now[0] - built_at[0]), std::fabs(now[1] - built_at[1]));
   }
@@ -551,9 +549,17 @@ void FixWallLuding::build_candidates(const Placed &w)
   const double *radius = atom->radius;
   const double skin = neighbor->skin;
   candidates.clear();
+  turn_reach = 0.0;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
     const double reach = radius[i] + skin;
+    if (wallstyle == REGION && region->rotateflag) {
+      // the distance from the rotation point bounds that from the axis; until the next build a
+      // particle moves by less than half the skin
+      const double *p = region->rpoint;
+      const double dx = x[i][0] - p[0], dy = x[i][1] - p[1], dz = x[i][2] - p[2];
+      turn_reach = std::max(turn_reach, std::sqrt(dx * dx + dy * dy + dz * dz) + reach + skin);
+    }
     bool near = false;
     if (wallstyle == REGION) {
       near = region->match(x[i][0], x[i][1], x[i][2]) && region->surface(x[i][0], x[i][1], x[i][2], reach) > 0;

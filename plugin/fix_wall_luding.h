@@ -123,6 +123,7 @@ class FixWallLuding : public Fix {
   std::vector<int> candidates;       // local indices, ascending
   bool candidates_valid;
   std::array<double, 4> built_at;    // the walls' position at the build (wall_position)
+  double turn_reach;                 // a turning region: this rank's particles' farthest reach from its rotation point
   std::array<double, 4> wall_position(const Placed &w) const;
   bool needs_new_candidates(const Placed &w) const;
   void build_candidates(const Placed &w);

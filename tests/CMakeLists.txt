@@ -52,3 +52,10 @@ run_check(hopper_mpi2 COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY} -log 
           EXPECT "hopper: filled, [0-9]+ spheres"
           CHECKS "atoms:400:800|lost:0:0|discharged:5:1000|deep_overlaps:0:0"
           ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")
+# the drum in LAMMPS' own granular styles (its model granular knob: both types plain)
+run_check(drum_granular_mpi2 COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY} -log none
+                                     -in ${CMAKE_CURRENT_SOURCE_DIR}/../inputs/drum/in.drum -var N 500 -var trot 2000
+                                     -var model granular -var grains plain
+          EXPECT "drum: contacts by type pair: 1-1 [0-9]+, 1-2 [0-9]+, 2-2 [0-9]+ \\(LAMMPS granular\\)"
+          CHECKS "atoms:1000:1000|theta:0.3141:0.3142"
+          ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")

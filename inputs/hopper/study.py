@@ -24,7 +24,8 @@ from pathlib import Path
 import numpy as np
 
 from luding_analysis.figures import save
-from luding_analysis.hopper import Discharge, fit_beverloo, read_discharge, time_to_precision, wall_time_to_precision
+from luding_analysis.hopper import (Discharge, fit_beverloo, read_discharge, time_to_precision, wall_time_to_precision,
+                                    write_floor_stl)
 from luding_analysis.launch import child_env
 from luding_analysis.machine import describe
 from luding_analysis.provenance import analysis_commit
@@ -122,26 +123,12 @@ def liggghts_command(work: Path, fill: Path, knobs: dict[str, str]) -> list[str]
     script.write_text(f"read_restart {fill}\nwrite_data {data} nocoeff nofix\n")
     subprocess.run(["lmp", "-in", str(script), "-log", "none", "-screen", "none", "-nocite"], cwd=work,
                    env=child_env(), check=True)
-    plate_stl(stl, 0.5 * float(knobs["D"]) + 0.5, 12.0 + 1.0, 6.0)
+    write_floor_stl(stl, 0.5 * float(knobs["D"]) + 0.5, 12.0 + 1.0, 6.0)
     cmd = ["mpirun", "-np", str(RANKS), "liggghts", "-in", LIGGGHTS_DECK, "-log", str(work / "log.lammps"),
            "-screen", "none", "-var", "data", str(data), "-var", "stl", str(stl)]
     for k in ("D", "tflow"):
         cmd += ["-var", k, knobs[k]]
     return cmd
-
-
-def plate_stl(path: Path, r_in: float, r_out: float, z: float, segments: int = 192) -> None:
-    """An annulus in the plane z (ASCII STL, normals up): in.hopper's floor around its orifice."""
-    ang = np.linspace(0.0, 2 * np.pi, segments + 1)
-    inner = np.column_stack([r_in * np.cos(ang), r_in * np.sin(ang)])
-    outer = np.column_stack([r_out * np.cos(ang), r_out * np.sin(ang)])
-    lines = ["solid plate"]
-    for i in range(segments):
-        for tri in ((inner[i], outer[i], outer[i + 1]), (inner[i], outer[i + 1], inner[i + 1])):
-            lines += [" facet normal 0 0 1", "  outer loop"]
-            lines += [f"   vertex {x:.9g} {y:.9g} {z:.9g}" for x, y in tri]
-            lines += ["  endloop", " endfacet"]
-    path.write_text("\n".join(lines + ["endsolid plate"]) + "\n")
 
 
 def discharges() -> dict[str, tuple[dict[str, str], Discharge]]:
