@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from luding_analysis.figures import save
-from luding_analysis.hopper import (Discharge, fit_beverloo, read_discharge, time_to_precision, wall_time_to_precision,
+from luding_analysis.hopper import (Discharge, fit_beverloo, fit_beverloo_C, read_discharge, time_to_precision, wall_time_to_precision,
                                     write_floor_stl)
 from luding_analysis.launch import child_env
 from luding_analysis.machine import describe
@@ -40,7 +40,14 @@ SEEDS = (4711, 4712, 4713)
 SKIP = 10.0                                       # time units from opening to the steady flow
 FLOW_TIME = {"4": 30, "5": 60, "6.5": 35, "8": 25, "9.5": 20}   # enough steady time for ~3 % each
 STICKY_TIME = 25
-KC_STICKY = "10000"                               # Table 2's k_c = k2
+# adhesion k_c -> orifices: Table 2's k_c = k2 up to the widest orifice the silo takes (D < 2R - 2),
+# weaker adhesion over the Beverloo sizes
+STICKY = {"10000": ("4", "5", "6.5", "8", "9.5", "12", "16"), "3000": ("4", "5", "6.5", "8", "9.5"),
+          "1000": ("4", "5", "6.5", "8", "9.5")}
+# Beverloo's law is fitted from D = 5 on: near the clogging limit (D/d below about 5 for spheres)
+# the flow is intermittent and the law is not expected to hold (README.md, refs. 3-4)
+FIT_MIN_D = 5.0
+K_HELD = 1.5                                      # the typical k for spheres (Nedderman et al.)
 STICKY_SEEDS = (4711,)
 PEER_SEEDS = (4711,)
 PEERS = {"gran": "LAMMPS granular hooke + linear_history, fix wall/gran/region",
@@ -56,9 +63,10 @@ def catalogue() -> dict[str, dict[str, str]]:
         for D, t in FLOW_TIME.items():
             runs[f"D{D}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": "0", "tflow": str(t)}
     for seed in STICKY_SEEDS:
-        for D in FLOW_TIME:
-            runs[f"D{D}_kc{KC_STICKY}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": KC_STICKY,
-                                                   "tflow": str(STICKY_TIME)}
+        for kc, sizes in STICKY.items():
+            for D in sizes:
+                runs[f"D{D}_kc{kc}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": kc,
+                                                "tflow": str(STICKY_TIME)}
     for seed in PEER_SEEDS:
         for D, t in FLOW_TIME.items():
             if D == "4":
@@ -124,8 +132,10 @@ def liggghts_command(work: Path, fill: Path, knobs: dict[str, str]) -> list[str]
     subprocess.run(["lmp", "-in", str(script), "-log", "none", "-screen", "none", "-nocite"], cwd=work,
                    env=child_env(), check=True)
     write_floor_stl(stl, 0.5 * float(knobs["D"]) + 0.5, 12.0 + 1.0, 6.0)
+    # no '-screen none': LIGGGHTS 3.8.0 then crashes (signal 11) writing the warning that this contact
+    # model is not in its whitelist
     cmd = ["mpirun", "-np", str(RANKS), "liggghts", "-in", LIGGGHTS_DECK, "-log", str(work / "log.lammps"),
-           "-screen", "none", "-var", "data", str(data), "-var", "stl", str(stl)]
+           "-var", "data", str(data), "-var", "stl", str(stl)]
     for k in ("D", "tflow"):
         cmd += ["-var", k, knobs[k]]
     return cmd
@@ -159,10 +169,12 @@ def orifice_means(have: dict[str, tuple[dict[str, str], Discharge]], which: str)
         if not flowing:
             continue
         scaled = np.array([q.rate / q.rho_b for q in flowing])
-        err = (scaled.std(ddof=1) / np.sqrt(len(scaled)) if len(scaled) > 1
-               else flowing[0].rate_err / flowing[0].rho_b)
+        # the seeds' standard error, but never below the runs' own (batch) errors: two or three
+        # seeds can agree by chance
+        batches = float(np.sqrt(sum((q.rate_err / q.rho_b) ** 2 for q in flowing)) / len(flowing))
+        err = max(scaled.std(ddof=1) / np.sqrt(len(scaled)), batches) if len(scaled) > 1 else batches
         rows.append({"method": which, "D": D, "seeds": f"{len(flowing)} of {len(runs)}", "W/ρ_b": float(scaled.mean()),
-                     "±": float(err), "error from": "seeds" if len(scaled) > 1 else "batches",
+                     "±": float(err), "error from": "seeds" if len(scaled) > 1 and err > batches else "batches",
                      "ρ_b": float(np.mean([q.rho_b for q in flowing])), "W": float(np.mean([q.rate for q in flowing]))})
     return rows
 
@@ -183,10 +195,15 @@ def table() -> list[Path]:
         for row in rows:
             fh.write(",".join("" if row[c] is None else str(row[c]) for c in cols) + "\n")
     means = {m: orifice_means(have, m) for m in METHODS}
+    fitted = {m: [r for r in v if r["D"] >= FIT_MIN_D] for m, v in means.items()}
     fits = {m: fit_beverloo([r["D"] for r in v], [r["W/ρ_b"] for r in v], [r["±"] for r in v])
-            for m, v in means.items() if len(v) >= 3}
-    fit_rows = [{"method": METHODS[m], "C": f.C, "± C": f.C_err, "k": f.k, "± k": f.k_err, "corr(C, k)": f.corr,
-                 "χ²/dof": f.chi2_dof} for m, f in fits.items()]
+            for m, v in fitted.items() if len(v) >= 3}
+    held = {m: fit_beverloo_C([r["D"] for r in fitted[m]], [r["W/ρ_b"] for r in fitted[m]],
+                              [r["±"] for r in fitted[m]], K_HELD) for m in fits}
+    fit_rows = [{"method": METHODS[m], "orifices": ", ".join(f"{r['D']:g}" for r in fitted[m]), "C": f.C,
+                 "± C": f.C_err, "k": f.k, "± k": f.k_err, "corr(C, k)": f.corr, "χ²/dof": f.chi2_dof,
+                 f"C at k = {K_HELD:g}": held[m][0], f"± C at k = {K_HELD:g}": held[m][1],
+                 f"χ²/dof at k = {K_HELD:g}": held[m][2]} for m, f in fits.items()]
     # the peers against this plugin on the same filled silo (seed) and orifice
     luding = {(k["D"], k["seed"]): q for k, q in have.values() if method(k) == "luding" and k["kc"] == "0"}
     paired = []
@@ -202,24 +219,27 @@ def table() -> list[Path]:
             for k, q in have.values() if method(k) == "luding"]
     arch.sort(key=lambda r: (r["k_c"], r["D"], r["seed"]))
     f = fits.get("luding")
-    verdict = (f"W = C ρ_b √g (D − k d)^{{5/2}} fitted to this plugin's seed means: **C = {f.C:.3f} ± {f.C_err:.3f}, "
-               f"k = {f.k:.2f} ± {f.k_err:.2f}** (correlation {f.corr:.2f}, χ²/dof = {f.chi2_dof:.2f}); published for "
-               f"spheres: C ≈ 0.55–0.65, k ≈ 1.3–3 (inputs/hopper/README.md)." if f else "Too few orifices for a fit.")
+    verdict = (f"W = C ρ_b √g (D − k d)^{{5/2}} fitted to this plugin's seed means for D ≥ {FIT_MIN_D:g}: "
+               f"**C = {f.C:.3f} ± {f.C_err:.3f}, k = {f.k:.2f} ± {f.k_err:.2f}** (correlation {f.corr:.2f}, "
+               f"χ²/dof = {f.chi2_dof:.2f}); with k held at {K_HELD:g}: C = {held['luding'][0]:.3f} ± "
+               f"{held['luding'][1]:.3f} (χ²/dof = {held['luding'][2]:.1f}). Published for spheres: C ≈ 0.55–0.65, "
+               f"k ≈ 1.3–3 (inputs/hopper/README.md)." if f else "Too few orifices for a fit.")
     lines = ["# Hopper discharge: Beverloo's law (inputs/hopper/study.py; deck inputs/hopper/in.hopper)", "",
              "Flat-bottomed silo of radius 12 d, filled about 22 d high and kept so (the outflow is recycled through "
              "the periodic boundary onto the free surface); spheres d = 0.9-1.1, μ = 0.5 (walls too), Table 2's "
              "k1/k2, φ_f and damping ratio with k2 = 10⁴ in gravity units (d = ρ = g = 1), dt = 10⁻³ with the "
              f"springs first, `coulomb repulsive`; {RANKS} MPI ranks. W: slope of the discharged mass from {SKIP:g} "
-             "time units after opening to the end, its error from 5 batch means (one run) or the seeds' standard "
-             "error (seed means). Made by `python inputs/hopper/study.py`; every run's command, commit and machine "
+             "time units after opening to the end, its error from 5 batch means (one run); for seed means the "
+             "seeds' standard error or, where larger, the runs' batch errors combined. Made by `python inputs/hopper/study.py`; every run's command, commit and machine "
              "are in its provenance.json.", "",
              "## Steady flow rate per orifice (cohesionless, flowing runs)", "",
              markdown([r for v in means.values() for r in v], ["method", "D", "seeds", "W/ρ_b", "±", "error from", "ρ_b", "W"]),
-             "", "## Beverloo's fit", "", verdict, "", markdown(fit_rows, ["method", "C", "± C", "k", "± k", "corr(C, k)", "χ²/dof"]),
+             "", "## Beverloo's fit", "", verdict, "", markdown(fit_rows, ["method", "orifices", "C", "± C", "k", "± k", "corr(C, k)", "χ²/dof",
+                                    f"C at k = {K_HELD:g}", f"± C at k = {K_HELD:g}", f"χ²/dof at k = {K_HELD:g}"]),
              "", "## The peers on the same filled silo (paired by seed)", "",
              markdown(paired, ["run", "method", "D", "seed", "W / W_luding", "±"]) if paired else "No peer runs yet.", "",
-             f"## Does the flow stop? Without adhesion, and with Table 2's k_c = k2 = {KC_STICKY} (switched on as the "
-             "orifice opens)", "", markdown(arch, ["D", "seed", "k_c", "flow", "W"]), "",
+             "## Does the flow stop? Without adhesion, and with adhesion k_c (Table 2's: k_c = k2 = 10⁴) switched on "
+             "as the orifice opens", "", markdown(arch, ["D", "seed", "k_c", "flow", "W"]), "",
              "## Every run", "", markdown(rows, cols)]
     (RESULTS / "table.md").write_text("\n".join(lines) + "\n")
     return [RESULTS / "table.md", RESULTS / "rates.csv"] + figure(have, means, fits)
@@ -234,9 +254,11 @@ def figure(have: dict[str, tuple[dict[str, str], Discharge]], means: dict[str, l
         if method(k) != "luding" or k["seed"] != str(SEEDS[0]):
             continue
         c = colors[sizes.index(k["D"]) % len(colors)]
+        if k["kc"] not in ("0", "10000") or k["D"] not in FLOW_TIME:
+            continue
         left.plot(q.time - q.time[0], q.mout, "-" if k["kc"] == "0" else "--", color=c, lw=1,
                   label=f"D = {k['D']}" if k["kc"] == "0" else None)
-    left.plot([], [], "k--", lw=1, label=f"with adhesion k_c = {KC_STICKY}")
+    left.plot([], [], "k--", lw=1, label="with adhesion k_c = k2")
     left.set_xlabel("time since opening (√(d/g))")
     left.set_ylabel("discharged mass M_out (ρ d³)")
     left.set_title(f"seed {SEEDS[0]}", fontsize=9)

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from luding_analysis.errors import AnalysisError
-from luding_analysis.hopper import arch_time, beverloo, fit_beverloo, read_discharge, time_to_precision
+from luding_analysis.hopper import (arch_time, beverloo, fit_beverloo, fit_beverloo_C, read_discharge,
+                                    time_to_precision)
 
 HEADER = "   Step          Time         Atoms         Mout          rho_b          Nsilo            Ek     "
 
@@ -32,6 +33,10 @@ def test_beverloo_recovers_planted_C_and_k() -> None:
     assert fit.k == pytest.approx(1.6, rel=1e-6)
     # a 5/2 law with k = 0 (a wrong exponent or a missing k d) is far off these points
     assert fit_beverloo(D, 0.58 * D ** 2.5, 0.01 * D ** 2.5).k == pytest.approx(0.0, abs=1e-6)
+    C, C_err, chi2 = fit_beverloo_C(D, w, 0.01 * w, k=1.6)
+    assert C == pytest.approx(0.58, rel=1e-12) and chi2 == pytest.approx(0.0, abs=1e-12)
+    assert C_err == pytest.approx(0.01 * 0.58 / np.sqrt(len(D)), rel=1e-9)   # 1 % on each of 5 points
+    assert fit_beverloo_C(D, w, 0.01 * w, k=1.0)[2] > 10     # the wrong k does not fit
     with pytest.raises(AnalysisError, match="3 orifice sizes"):
         fit_beverloo(D[:2], w[:2], w[:2])
 

@@ -129,6 +129,18 @@ def wall_time_to_precision(discharge: Discharge, target: float = 0.03) -> float 
     return float((discharge.window[0] - discharge.time[0] + steady) * discharge.seconds_per_unit)
 
 
+def fit_beverloo_C(D: Sequence[float], scaled_rate: Sequence[float], err: Sequence[float], k: float,
+                   d: float = 1.0) -> tuple[float, float, float]:
+    """Beverloo's C with k held (weighted least squares, closed form): C, its standard error and
+    chi^2 per degree of freedom."""
+    D, w, s = (np.asarray(a, dtype=float) for a in (D, scaled_rate, err))
+    shape = beverloo(D, 1.0, k, d)
+    weight = shape ** 2 / s ** 2
+    C = float(np.sum(w * shape / s ** 2) / np.sum(weight))
+    chi2 = float(np.sum(((w - C * shape) / s) ** 2) / max(len(D) - 1, 1))
+    return C, float(1.0 / np.sqrt(np.sum(weight))), chi2
+
+
 def time_to_precision(discharge: Discharge, target: float = 0.03) -> float | None:
     """Steady time (after the skip) a run needs for W's batch error to reach `target` of W,
     assuming the error falls as 1/sqrt(T) from this run's own error and window."""
