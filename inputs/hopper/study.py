@@ -157,6 +157,7 @@ def method(knobs: dict[str, str]) -> str:
 
 
 METHODS = {"luding": "pair_style luding, fix wall/luding", **PEERS}
+SHORT = {"luding": "luding", "gran": "LAMMPS granular", "lig": "LIGGGHTS"}
 
 
 def orifice_means(have: dict[str, tuple[dict[str, str], Discharge]], which: str) -> list[dict]:
@@ -254,11 +255,11 @@ def figure(have: dict[str, tuple[dict[str, str], Discharge]], means: dict[str, l
         if method(k) != "luding" or k["seed"] != str(SEEDS[0]):
             continue
         c = colors[sizes.index(k["D"]) % len(colors)]
-        if k["kc"] not in ("0", "10000") or k["D"] not in FLOW_TIME:
+        if k["kc"] not in ("0", "1000") or k["D"] not in FLOW_TIME:
             continue
         left.plot(q.time - q.time[0], q.mout, "-" if k["kc"] == "0" else "--", color=c, lw=1,
                   label=f"D = {k['D']}" if k["kc"] == "0" else None)
-    left.plot([], [], "k--", lw=1, label="with adhesion k_c = k2")
+    left.plot([], [], "k--", lw=1, label="with adhesion k_c = 0.1 k2")
     left.set_xlabel("time since opening (√(d/g))")
     left.set_ylabel("discharged mass M_out (ρ d³)")
     left.set_title(f"seed {SEEDS[0]}", fontsize=9)
@@ -274,7 +275,7 @@ def figure(have: dict[str, tuple[dict[str, str], Discharge]], means: dict[str, l
         if m in fits:
             x = np.linspace(fits[m].k + 0.05, top * 1.05, 100)
             right.plot(x, fits[m].rate(x, 1.0), color=colors[i], lw=0.8,
-                       label=f"  Beverloo fit: C = {fits[m].C:.3f}, k = {fits[m].k:.2f}")
+                       label=f"{SHORT[m]}: Beverloo fit (D ≥ {FIT_MIN_D:g}), C = {fits[m].C:.3f}, k = {fits[m].k:.2f}")
     x = np.linspace(1.3, top * 1.05, 100)
     right.fill_between(x, 0.55 * np.clip(x - 3.0, 0, None) ** 2.5, 0.65 * np.clip(x - 1.3, 0, None) ** 2.5,
                        color="grey", alpha=0.15, label="published: C 0.55-0.65, k 1.3-3")
@@ -285,7 +286,7 @@ def figure(have: dict[str, tuple[dict[str, str], Discharge]], means: dict[str, l
             "analysis_command": "python inputs/hopper/study.py --table",
             "runs": [dict(json.loads((RESULTS / r / "provenance.json").read_text()), name=r) for r in sorted(have)]}
     return save(fig, RESULTS, "hopper", "Left: discharged mass against time since the orifice opened (seed 4711; "
-                "dashed: with adhesion). Right: steady flow rate over ρ_b √g against the orifice, cohesionless "
+                "dashed: with adhesion k_c = 0.1 k2, which arches at D ≤ 6.5). Right: steady flow rate over ρ_b √g against the orifice, cohesionless "
                 "(this plugin: seed means ± standard error; the peers: one seed, ± batch error), with Beverloo's "
                 "fits and the band of the published constants.", prov, pdf=False)
 
