@@ -56,6 +56,8 @@ VARIANTS = {
         "granular",
         "hooke 100 2e-4 tangential linear_history 20 0.25 1 rolling sds 20 5e-5 0.1 "
         "twisting sds 20 5e-5 0.1 damping velocity", [], 1),
+    "granular hooke+linear_history": (
+        "granular", "hooke 100 2e-4 tangential linear_history 20 0.25 1 damping velocity", [], 1),
     "granular hooke+linear_history+sds+sds, 2 MPI ranks": (
         "granular",
         "hooke 100 2e-4 tangential linear_history 20 0.25 1 rolling sds 20 5e-5 0.1 "

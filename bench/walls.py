@@ -63,6 +63,7 @@ fix          grav all gravity 10 vector 0 -1 0
 {walls}
 timestep     0.0005
 thermo       {steps}
+thermo_modify lost ignore
 run          {steps}
 """
 
