@@ -15,9 +15,7 @@ in angles.csv).  A run whose results/drum/<run>/ holds its files and knobs is cu
 
 from __future__ import annotations
 
-import argparse
 import csv
-import gzip
 import json
 import shutil
 import subprocess
@@ -28,9 +26,10 @@ import numpy as np
 
 from luding_analysis.drum import drum_angles, steady_mean
 from luding_analysis.figures import save
+from luding_analysis import scene_study
 from luding_analysis.launch import child_env
 from luding_analysis.logs import read_log
-from luding_analysis.machine import describe
+from luding_analysis.scene_study import is_kept, keep_run
 from luding_analysis.provenance import analysis_commit
 from luding_analysis.tables import markdown
 
@@ -53,14 +52,7 @@ def catalogue() -> dict[str, dict[str, str]]:
 
 
 def is_current(run: str, knobs: dict[str, str]) -> bool:
-    prov = RESULTS / run / "provenance.json"
-    if not all((RESULTS / run / f).is_file() for f in ("provenance.json", "log.lammps.gz", "angles.csv")):
-        return False
-    return all(str(json.loads(prov.read_text())["params"].get(k)) == v for k, v in knobs.items())
-
-
-def git(*args: str) -> str:
-    return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    return is_kept(RESULTS / run, knobs, products=("angles.csv",))
 
 
 def run_one(run: str, knobs: dict[str, str]) -> str:
@@ -82,13 +74,7 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
         writer.writerow(["step", "angle_deg", "bins"])
         for a in drum_angles(work / "dump.rotation.lammpstrj"):
             writer.writerow([a.step, f"{a.angle:.4f}", a.bins])
-    dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
-    prov = {"deck": DECK, "git_commit": git("rev-parse", "HEAD") + (" (modified)" if dirty else ""),
-            "lammps_version": read_log(log).version, "params": knobs, "ranks": RANKS, "machine": describe(),
-            "command": " ".join(str(c).replace(str(ROOT) + "/", "") for c in cmd)}
-    (dest / "provenance.json").write_text(json.dumps(prov, indent=1) + "\n")
-    with open(log, "rb") as src, gzip.open(dest / "log.lammps.gz", "wb") as gz:
-        shutil.copyfileobj(src, gz)
+    keep_run(dest, log, root=ROOT, deck=DECK, knobs=knobs, command=cmd, ranks=RANKS, version=read_log(log).version)
     return f"{run}: done"
 
 
@@ -163,23 +149,7 @@ def figure(have: dict[str, dict]) -> list[Path]:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("prefixes", nargs="*", metavar="PREFIX")
-    parser.add_argument("--list", action="store_true")
-    parser.add_argument("--table", action="store_true")
-    args = parser.parse_args()
-    runs = {r: k for r, k in catalogue().items() if not args.prefixes or r.startswith(tuple(args.prefixes))}
-    if args.list:
-        for r, k in runs.items():
-            print(f"{r:16s} {'current' if is_current(r, k) else 'not run'}  {k}")
-        return 0
-    if not args.table:
-        for run, knobs in runs.items():
-            if not is_current(run, knobs):
-                print(f"[drum] {run_one(run, knobs)}", flush=True)
-    for path in table():
-        print(f"[drum] wrote {path.relative_to(ROOT)}")
-    return 0
+    return scene_study.main(__doc__.split("\n\n")[0], "drum", ROOT, catalogue, is_current, run_one, table)
 
 
 if __name__ == "__main__":

@@ -13,8 +13,6 @@ run again when it is missing).  --table only rewrites the table and figure.
 
 from __future__ import annotations
 
-import argparse
-import gzip
 import json
 import shutil
 import subprocess
@@ -26,9 +24,10 @@ import numpy as np
 from luding_analysis.figures import save
 from luding_analysis.hopper import (Discharge, fit_beverloo, fit_beverloo_C, read_discharge, time_to_precision, wall_time_to_precision,
                                     write_floor_stl)
+from luding_analysis import scene_study
 from luding_analysis.launch import child_env
-from luding_analysis.machine import describe
 from luding_analysis.provenance import analysis_commit
+from luding_analysis.scene_study import is_kept, keep_run
 from luding_analysis.tables import markdown
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -79,15 +78,7 @@ def catalogue() -> dict[str, dict[str, str]]:
 
 
 def is_current(run: str, knobs: dict[str, str]) -> bool:
-    prov = RESULTS / run / "provenance.json"
-    if not (prov.is_file() and (RESULTS / run / "log.lammps.gz").is_file()):
-        return False
-    params = json.loads(prov.read_text()).get("params", {})
-    return all(str(params.get(k)) == v for k, v in knobs.items())
-
-
-def git(*args: str) -> str:
-    return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    return is_kept(RESULTS / run, knobs)
 
 
 def run_one(run: str, knobs: dict[str, str]) -> str:
@@ -110,17 +101,10 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
     if proc.returncode != 0:
         tail = log.read_text()[-1500:] if log.is_file() else proc.stderr[-1500:]
         return f"{run}: FAILED\n{tail}"
-    dest = RESULTS / run
-    dest.mkdir(parents=True, exist_ok=True)
-    dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
     version = next((line.split("(")[1].rstrip(")\n") for line in log.open(errors="replace")
                     if line.startswith(("LAMMPS (", "LIGGGHTS ("))), "")
-    prov = {"deck": LIGGGHTS_DECK if knobs.get("program") == "liggghts" else DECK, "git_commit": git("rev-parse", "HEAD") + (" (modified)" if dirty else ""),
-            "lammps_version": version, "params": knobs, "ranks": RANKS, "machine": describe(),
-            "command": " ".join(str(c).replace(str(ROOT) + "/", "") for c in cmd)}
-    (dest / "provenance.json").write_text(json.dumps(prov, indent=1) + "\n")
-    with open(log, "rb") as src, gzip.open(dest / "log.lammps.gz", "wb") as gz:
-        shutil.copyfileobj(src, gz)
+    keep_run(RESULTS / run, log, root=ROOT, deck=LIGGGHTS_DECK if knobs.get("program") == "liggghts" else DECK,
+             knobs=knobs, command=cmd, ranks=RANKS, version=version)
     return f"{run}: done"
 
 
@@ -292,23 +276,7 @@ def figure(have: dict[str, tuple[dict[str, str], Discharge]], means: dict[str, l
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("prefixes", nargs="*", metavar="PREFIX", help="only the runs whose id starts so")
-    parser.add_argument("--list", action="store_true")
-    parser.add_argument("--table", action="store_true", help="only rewrite table.md, rates.csv and the figure")
-    args = parser.parse_args()
-    runs = {r: k for r, k in catalogue().items() if not args.prefixes or r.startswith(tuple(args.prefixes))}
-    if args.list:
-        for r, k in runs.items():
-            print(f"{r:24s} {'current' if is_current(r, k) else 'not run'}  {k}")
-        return 0
-    if not args.table:
-        for run, knobs in runs.items():
-            if not is_current(run, knobs):
-                print(f"[hopper] {run_one(run, knobs)}", flush=True)
-    for path in table():
-        print(f"[hopper] wrote {path.relative_to(ROOT)}")
-    return 0
+    return scene_study.main(__doc__.split("\n\n")[0], "hopper", ROOT, catalogue, is_current, run_one, table)
 
 
 if __name__ == "__main__":

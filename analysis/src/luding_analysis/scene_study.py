@@ -1,0 +1,70 @@
+"""What a scene's study driver (inputs/drum/study.py, inputs/hopper/study.py) shares: keeping a
+finished run in results/ (its compressed log and provenance.json), telling whether a kept run is
+current, and the command line (run what is not current, then redraw the table)."""
+
+from __future__ import annotations
+
+import argparse
+import gzip
+import json
+import shutil
+import subprocess
+from pathlib import Path
+from typing import Callable, Mapping, Sequence
+
+from .machine import describe
+
+
+def checkout_commit(root: Path) -> str:
+    """HEAD of the checkout at root, marked '(modified)' when tracked files differ from it."""
+    def git(*args: str) -> str:
+        return subprocess.run(["git", *args], cwd=root, capture_output=True, text=True).stdout.strip()
+    dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+    return git("rev-parse", "HEAD") + (" (modified)" if dirty else "")
+
+
+def keep_run(dest: Path, log: Path, *, root: Path, deck: str, knobs: Mapping[str, str], command: Sequence[str],
+             ranks: int, version: str) -> None:
+    """Copy a finished run's log (gzip) into dest with its provenance.json: deck, commit, program
+    version, knobs, ranks, machine and the command (paths relative to root)."""
+    dest.mkdir(parents=True, exist_ok=True)
+    prov = {"deck": deck, "git_commit": checkout_commit(root), "lammps_version": version, "params": dict(knobs),
+            "ranks": ranks, "machine": describe(),
+            "command": " ".join(str(c).replace(str(root) + "/", "") for c in command)}
+    (dest / "provenance.json").write_text(json.dumps(prov, indent=1) + "\n")
+    with open(log, "rb") as src, gzip.open(dest / "log.lammps.gz", "wb") as gz:
+        shutil.copyfileobj(src, gz)
+
+
+def is_kept(dest: Path, knobs: Mapping[str, str], products: Sequence[str] = ()) -> bool:
+    """A kept run is current when its log, provenance.json and products are there and its
+    provenance holds these knobs."""
+    prov = dest / "provenance.json"
+    if not all((dest / f).is_file() for f in ("provenance.json", "log.lammps.gz", *products)):
+        return False
+    params = json.loads(prov.read_text()).get("params", {})
+    return all(str(params.get(k)) == v for k, v in knobs.items())
+
+
+def main(description: str, tag: str, root: Path, catalogue: Callable[[], dict[str, dict[str, str]]],
+         is_current: Callable[[str, dict[str, str]], bool], run_one: Callable[[str, dict[str, str]], str],
+         table: Callable[[], list[Path]]) -> int:
+    """`[PREFIX ...] [--list] [--table]`: list the runs and their state, or run those (whose id
+    starts with a PREFIX) that are not current, one after another, then rewrite the products."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("prefixes", nargs="*", metavar="PREFIX", help="only the runs whose id starts so")
+    parser.add_argument("--list", action="store_true", help="the runs and whether they are current")
+    parser.add_argument("--table", action="store_true", help="only rewrite the table and the figure")
+    args = parser.parse_args()
+    runs = {r: k for r, k in catalogue().items() if not args.prefixes or r.startswith(tuple(args.prefixes))}
+    if args.list:
+        for r, k in runs.items():
+            print(f"{r:24s} {'current' if is_current(r, k) else 'not run'}  {k}")
+        return 0
+    if not args.table:
+        for run, knobs in runs.items():
+            if not is_current(run, knobs):
+                print(f"[{tag}] {run_one(run, knobs)}", flush=True)
+    for path in table():
+        print(f"[{tag}] wrote {path.relative_to(root)}")
+    return 0
