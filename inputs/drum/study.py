@@ -16,7 +16,6 @@ in angles.csv).  A run whose results/drum/<run>/ holds its files and knobs is cu
 from __future__ import annotations
 
 import csv
-import json
 import shutil
 import subprocess
 import sys
@@ -30,7 +29,6 @@ from luding_analysis import scene_study
 from luding_analysis.launch import child_env
 from luding_analysis.logs import read_log
 from luding_analysis.scene_study import is_kept, keep_run
-from luding_analysis.provenance import analysis_commit
 from luding_analysis.tables import markdown
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -140,9 +138,7 @@ def figure(have: dict[str, dict]) -> list[Path]:
     ax.set_xlabel("turns of the drum")
     ax.set_ylabel("surface angle (°)")
     ax.legend(fontsize=7)
-    prov = {"made_by": "inputs/drum/study.py --table", "analysis_commit": analysis_commit(ROOT),
-            "analysis_command": "python inputs/drum/study.py --table",
-            "runs": [dict(json.loads((RESULTS / r / "provenance.json").read_text()), name=r) for r in sorted(have)]}
+    prov = scene_study.figure_provenance(ROOT, RESULTS, list(have), "inputs/drum/study.py")
     return save(fig, RESULTS, "drum", "The bed's surface angle during one turn of LAMMPS' drum, three pour seeds per "
                 "method: this plugin with the drum's mixture, with both types plain, and LAMMPS granular "
                 "(hooke + linear_history, both types plain).", prov, pdf=False)

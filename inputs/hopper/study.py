@@ -13,7 +13,6 @@ run again when it is missing).  --table only rewrites the table and figure.
 
 from __future__ import annotations
 
-import json
 import shutil
 import subprocess
 import sys
@@ -26,7 +25,6 @@ from luding_analysis.hopper import (Discharge, fit_beverloo, fit_beverloo_C, rea
                                     write_floor_stl)
 from luding_analysis import scene_study
 from luding_analysis.launch import child_env
-from luding_analysis.provenance import analysis_commit
 from luding_analysis.scene_study import is_kept, keep_run
 from luding_analysis.tables import markdown
 
@@ -266,9 +264,7 @@ def figure(have: dict[str, tuple[dict[str, str], Discharge]], means: dict[str, l
     right.set_xlabel("orifice D (d)")
     right.set_ylabel("W / (ρ_b √g)")
     right.legend(fontsize=6.5)
-    prov = {"made_by": "inputs/hopper/study.py --table", "analysis_commit": analysis_commit(ROOT),
-            "analysis_command": "python inputs/hopper/study.py --table",
-            "runs": [dict(json.loads((RESULTS / r / "provenance.json").read_text()), name=r) for r in sorted(have)]}
+    prov = scene_study.figure_provenance(ROOT, RESULTS, list(have), "inputs/hopper/study.py")
     return save(fig, RESULTS, "hopper", "Left: discharged mass against time since the orifice opened (seed 4711; "
                 "dashed: with adhesion k_c = 0.1 k2, which arches at D ≤ 6.5). Right: steady flow rate over ρ_b √g against the orifice, cohesionless "
                 "(this plugin: seed means ± standard error; the peers: one seed, ± batch error), with Beverloo's "

@@ -46,6 +46,15 @@ def is_kept(dest: Path, knobs: Mapping[str, str], products: Sequence[str] = ()) 
     return all(str(params.get(k)) == v for k, v in knobs.items())
 
 
+def figure_provenance(root: Path, results: Path, runs: Sequence[str], script: str) -> dict:
+    """The provenance a study's figure carries: the command that draws it and each run's
+    provenance.json."""
+    from .provenance import analysis_commit
+    return {"made_by": f"{script} --table", "analysis_commit": analysis_commit(root),
+            "analysis_command": f"python {script} --table",
+            "runs": [dict(json.loads((results / r / "provenance.json").read_text()), name=r) for r in sorted(runs)]}
+
+
 def main(description: str, tag: str, root: Path, catalogue: Callable[[], dict[str, dict[str, str]]],
          is_current: Callable[[str, dict[str, str]], bool], run_one: Callable[[str, dict[str, str]], str],
          table: Callable[[], list[Path]]) -> int:
