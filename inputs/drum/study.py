@@ -28,6 +28,7 @@ from luding_analysis.figures import save
 from luding_analysis import scene_study
 from luding_analysis.launch import child_env
 from luding_analysis.logs import read_log
+from luding_analysis.meshes import closed_cylinder, write_stl
 from luding_analysis.scene_study import is_kept, keep_run
 from luding_analysis.tables import markdown
 
@@ -42,11 +43,16 @@ METHODS = {
     "mixture": ({"grains": "mixture", "model": "luding"}, "pair_style luding, the drum's mixture (type 2 sticky and rough)"),
     "plain": ({"grains": "plain", "model": "luding"}, "pair_style luding, both types plain"),
     "gran": ({"grains": "plain", "model": "granular"}, "LAMMPS granular hooke + linear_history, both types plain"),
+    "lig": ({"grains": "plain", "program": "liggghts"}, "LIGGGHTS 3.8.0 model luding, a turning mesh drum, both types plain"),
 }
+LIGGGHTS_DECK = "inputs/drum/in.drum_liggghts"
+LIGGGHTS_SEEDS = (1234,)          # a LIGGGHTS rotation takes about 5x this plugin's
+MESH_SEGMENTS = 96                # the drum's polygon: 0.008 from the circle, 3 % of the smallest radius
 
 
 def catalogue() -> dict[str, dict[str, str]]:
-    return {f"{m}_s{seed}": {**knobs, **SCENE, "seed": str(seed)} for m, (knobs, _) in METHODS.items() for seed in SEEDS}
+    return {f"{m}_s{seed}": {**knobs, **SCENE, "seed": str(seed)} for m, (knobs, _) in METHODS.items()
+            for seed in (LIGGGHTS_SEEDS if m == "lig" else SEEDS)}
 
 
 def is_current(run: str, knobs: dict[str, str]) -> bool:
@@ -57,10 +63,13 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
     work = RUNS / run
     shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True)
-    cmd = ["mpirun", "-np", str(RANKS), "lmp", "-in", DECK, "-var", "out", str(work), "-log", str(work / "log.lammps"),
-           "-screen", "none", "-nocite"]
-    for k, v in knobs.items():
-        cmd += ["-var", k, v]
+    if knobs.get("program") == "liggghts":
+        cmd = liggghts_command(work, knobs)
+    else:
+        cmd = ["mpirun", "-np", str(RANKS), "lmp", "-in", DECK, "-var", "out", str(work), "-log", str(work / "log.lammps"),
+               "-screen", "none", "-nocite"]
+        for k, v in knobs.items():
+            cmd += ["-var", k, v]
     proc = subprocess.run(cmd, cwd=ROOT, env=child_env(), capture_output=True, text=True)
     log = work / "log.lammps"
     if proc.returncode != 0:
@@ -72,8 +81,30 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
         writer.writerow(["step", "angle_deg", "bins"])
         for a in drum_angles(work / "dump.rotation.lammpstrj"):
             writer.writerow([a.step, f"{a.angle:.4f}", a.bins])
-    keep_run(dest, log, root=ROOT, deck=DECK, knobs=knobs, command=cmd, ranks=RANKS, version=read_log(log).version)
+    keep_run(dest, log, root=ROOT, deck=LIGGGHTS_DECK if knobs.get("program") == "liggghts" else DECK, knobs=knobs,
+             command=cmd, ranks=RANKS, version=read_log(log).version)
     return f"{run}: done"
+
+
+def liggghts_command(work: Path, knobs: dict[str, str]) -> list[str]:
+    """The drum poured by in.drum as the plain run of the same seed pours it (its state when the
+    rotation starts, as a data file), the drum's mesh, and LIGGGHTS' command."""
+    pour = work / "pour"
+    pour.mkdir()
+    lammps = {k: v for k, v in knobs.items() if k not in ("program", "trot", "dumpevery")}
+    cmd = ["mpirun", "-np", str(RANKS), "lmp", "-in", DECK, "-var", "out", str(pour), "-var", "trot", "0",
+           "-var", "save", "1", "-log", str(pour / "log.lammps"), "-screen", "none", "-nocite"]
+    for k, v in lammps.items():
+        cmd += ["-var", k, v]
+    subprocess.run(cmd, cwd=ROOT, env=child_env(), check=True, capture_output=True)
+    (pour / "write_data.in").write_text(f"read_restart {pour / 'restart.drum'}\nwrite_data {work / 'poured.data'} nocoeff nofix\n")
+    subprocess.run(["lmp", "-in", str(pour / "write_data.in"), "-log", "none", "-screen", "none", "-nocite"], cwd=work,
+                   env=child_env(), check=True)
+    write_stl(work / "drum.stl", closed_cylinder(15.0, 0.0, 20.0, (15.0, 15.0), MESH_SEGMENTS), "drum")
+    # no '-screen none' (LIGGGHTS 3.8.0 crashes writing its model-whitelist warning there)
+    return ["mpirun", "-np", str(RANKS), "liggghts", "-in", LIGGGHTS_DECK, "-log", str(work / "log.lammps"),
+            "-var", "data", str(work / "poured.data"), "-var", "stl", str(work / "drum.stl"), "-var", "out", str(work),
+            "-var", "trot", knobs["trot"]]
 
 
 def read_run(run: str) -> dict:
@@ -101,11 +132,12 @@ def table() -> list[Path]:
                             "± (seeds)": float(means.std(ddof=1) / np.sqrt(len(means))) if len(means) > 1 else float("nan"),
                             "ns per particle-step (median)": float(np.median([v["ns"] for v in runs.values()]))})
     paired = []
-    for seed in SEEDS:
-        p, g = have.get(f"plain_s{seed}"), have.get(f"gran_s{seed}")
-        if p and g:
-            paired.append({"seed": seed, "plain − granular (°)": p["mean"] - g["mean"],
-                           "±": float(np.hypot(p["err"], g["err"])), "cost ratio granular / plain": g["ns"] / p["ns"]})
+    for peer in ("gran", "lig"):
+        for seed in SEEDS:
+            p, g = have.get(f"plain_s{seed}"), have.get(f"{peer}_s{seed}")
+            if p and g:
+                paired.append({"peer": METHODS[peer][1], "seed": seed, "peer − this plugin (°)": g["mean"] - p["mean"],
+                               "±": float(np.hypot(p["err"], g["err"])), "cost ratio peer / this plugin": g["ns"] / p["ns"]})
     lines = ["# The rotating drum's dynamic angle of repose (inputs/drum/study.py; deck inputs/drum/in.drum)", "",
              "LAMMPS' drum (examples/granular/in.pour.drum) ported: 2 × 2000 spheres of radius 0.25–0.5 poured for "
              "10 time units, gravity turned from −z to −y, the drum (radius 15, its axis z) rotated one turn in 20 time "
@@ -116,8 +148,9 @@ def table() -> list[Path]:
              "over the three pour seeds for the means. Cost: the rotation's loop time over particles and steps, runs one after another on the otherwise idle VM (not side by "
              "side: the VM drifts 10–30 %). Made by `python inputs/drum/study.py`.", "",
              markdown(summary, ["method", "seeds", "angle (°)", "± (seeds)", "ns per particle-step (median)"]), "",
-             "## Paired by pour seed: this plugin against LAMMPS granular (both types plain)", "",
-             markdown(paired, ["seed", "plain − granular (°)", "±", "cost ratio granular / plain"]) if paired else "", "",
+             "## Paired by pour seed: the peers against this plugin (both types plain)", "",
+             markdown(paired, ["peer", "seed", "peer − this plugin (°)", "±", "cost ratio peer / this plugin"])
+             if paired else "", "",
              "## Every run", "", markdown(rows, ["run", "method", "angle (°)", "± (frames)", "ns per particle-step"])]
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / "table.md").write_text("\n".join(lines) + "\n")
@@ -141,7 +174,8 @@ def figure(have: dict[str, dict]) -> list[Path]:
     prov = scene_study.figure_provenance(ROOT, RESULTS, list(have), "inputs/drum/study.py")
     return save(fig, RESULTS, "drum", "The bed's surface angle during one turn of LAMMPS' drum, three pour seeds per "
                 "method: this plugin with the drum's mixture, with both types plain, and LAMMPS granular "
-                "(hooke + linear_history, both types plain).", prov, pdf=False)
+                "(hooke + linear_history, both types plain); LIGGGHTS (model luding, a turning mesh drum) from the "
+                "first seed's poured drum.", prov, pdf=False)
 
 
 def main() -> int:

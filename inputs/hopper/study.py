@@ -21,8 +21,9 @@ from pathlib import Path
 import numpy as np
 
 from luding_analysis.figures import save
-from luding_analysis.hopper import (Discharge, fit_beverloo, fit_beverloo_C, read_discharge, time_to_precision, wall_time_to_precision,
-                                    write_floor_stl)
+from luding_analysis.hopper import (Discharge, fit_beverloo, fit_beverloo_C, read_discharge, time_to_precision,
+                                    wall_time_to_precision)
+from luding_analysis.meshes import annulus, write_stl
 from luding_analysis import scene_study
 from luding_analysis.launch import child_env
 from luding_analysis.scene_study import is_kept, keep_run
@@ -113,7 +114,7 @@ def liggghts_command(work: Path, fill: Path, knobs: dict[str, str]) -> list[str]
     script.write_text(f"read_restart {fill}\nwrite_data {data} nocoeff nofix\n")
     subprocess.run(["lmp", "-in", str(script), "-log", "none", "-screen", "none", "-nocite"], cwd=work,
                    env=child_env(), check=True)
-    write_floor_stl(stl, 0.5 * float(knobs["D"]) + 0.5, 12.0 + 1.0, 6.0)
+    write_stl(stl, annulus(0.5 * float(knobs["D"]) + 0.5, 12.0 + 1.0, 6.0), "floor")
     # no '-screen none': LIGGGHTS 3.8.0 then crashes (signal 11) writing the warning that this contact
     # model is not in its whitelist
     cmd = ["mpirun", "-np", str(RANKS), "liggghts", "-in", LIGGGHTS_DECK, "-log", str(work / "log.lammps"),

@@ -149,17 +149,3 @@ def time_to_precision(discharge: Discharge, target: float = 0.03) -> float | Non
     span = discharge.window[1] - discharge.window[0]
     return float(span * (discharge.rate_err / (target * discharge.rate)) ** 2)
 
-
-def write_floor_stl(path: Path, r_in: float, r_out: float, z: float, segments: int = 192) -> None:
-    """in.hopper's floor around its orifice as a mesh for LIGGGHTS: an annulus in the plane z
-    (ASCII STL, normals up)."""
-    ang = np.linspace(0.0, 2 * np.pi, segments + 1)
-    inner = np.column_stack([r_in * np.cos(ang), r_in * np.sin(ang)])
-    outer = np.column_stack([r_out * np.cos(ang), r_out * np.sin(ang)])
-    lines = ["solid floor"]
-    for i in range(segments):
-        for tri in ((inner[i], outer[i], outer[i + 1]), (inner[i], outer[i + 1], inner[i + 1])):
-            lines += [" facet normal 0 0 1", "  outer loop"]
-            lines += [f"   vertex {x:.9g} {y:.9g} {z:.9g}" for x, y in tri]
-            lines += ["  endloop", " endfacet"]
-    Path(path).write_text("\n".join(lines + ["endsolid floor"]) + "\n")

@@ -1,7 +1,9 @@
-"""The hopper's peers (inputs/hopper): the same small filled silo discharged in LIGGGHTS 3.8.0
-(in.hopper_liggghts: model luding, a primitive cylinder and a mesh floor) and read by the
-analysis as in.hopper's own discharges are: mass leaves through the orifice at a rate near this
-plugin's, nothing is lost.  About 25 s; the LIGGGHTS part needs Debian's `liggghts`."""
+"""The scenes' peers: the hopper's small filled silo (inputs/hopper) discharged in LIGGGHTS 3.8.0
+(in.hopper_liggghts: model luding, a primitive cylinder and a mesh floor) and in LAMMPS granular,
+read by the analysis as in.hopper's own discharges are (mass leaves at a rate near this plugin's,
+nothing is lost); the drum's poured state (inputs/drum) turned in LIGGGHTS (in.drum_liggghts: a
+mesh drum turned by fix move/mesh) and its surface read from the dump.  About 40 s; the LIGGGHTS
+parts need Debian's `liggghts`."""
 
 from __future__ import annotations
 
@@ -11,7 +13,12 @@ from pathlib import Path
 
 import pytest
 
-from luding_analysis.hopper import read_discharge, write_floor_stl
+from luding_analysis.hopper import read_discharge
+import numpy as np
+
+from luding_analysis.drum import drum_angles
+from luding_analysis.dumps import read_frames
+from luding_analysis.meshes import annulus, closed_cylinder, write_stl
 from luding_analysis.launch import child_env
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -55,7 +62,7 @@ def test_liggghts_discharges_the_same_silo(filled: Path, own) -> None:
     own, own_rate = own
     (filled / "wd.in").write_text(f"read_restart {filled / 'restart.filled'}\nwrite_data {filled / 'filled.data'} nocoeff nofix\n")
     run(["lmp", "-in", "wd.in", "-log", "none", "-screen", "none", "-nocite"], filled)
-    write_floor_stl(filled / "floor.stl", 0.5 * 5 + 0.5, 6.0, 6.0)
+    write_stl(filled / "floor.stl", annulus(0.5 * 5 + 0.5, 6.0, 6.0), "floor")
     out = run(["mpirun", "-np", "2", "liggghts", "-in", str(ROOT / "inputs/hopper/in.hopper_liggghts"),
                "-var", "data", str(filled / "filled.data"), "-var", "stl", str(filled / "floor.stl"),
                "-var", "R", "5", "-var", "D", "5", "-var", "tflow", "16", "-log", str(filled / "log.liggghts")], filled)
@@ -73,3 +80,26 @@ def test_granular_discharges_the_same_silo(filled: Path, own) -> None:
     assert theirs["lost"] == 0 and theirs["discharged"] > 10
     assert "deep_overlaps" not in theirs and own["deep_overlaps"] == 0
     assert 1 / 1.5 < rate / own_rate < 1.5
+
+
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="liggghts not installed")
+def test_liggghts_turns_the_poured_drum(tmp_path: Path) -> None:
+    run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/drum/in.drum"), "-var", "N", "500", "-var", "tpour", "8000",
+         "-var", "trot", "0", "-var", "grains", "plain", "-var", "save", "1", "-var", "out", str(tmp_path),
+         "-log", "none", "-nocite"], tmp_path)
+    (tmp_path / "wd.in").write_text(f"read_restart {tmp_path / 'restart.drum'}\nwrite_data {tmp_path / 'poured.data'} nocoeff nofix\n")
+    run(["lmp", "-in", "wd.in", "-log", "none", "-screen", "none", "-nocite"], tmp_path)
+    write_stl(tmp_path / "drum.stl", closed_cylinder(15.0, 0.0, 20.0, (15.0, 15.0), 96), "drum")
+    out = run(["mpirun", "-np", "2", "liggghts", "-in", str(ROOT / "inputs/drum/in.drum_liggghts"), "-var", "data",
+               str(tmp_path / "poured.data"), "-var", "stl", str(tmp_path / "drum.stl"), "-var", "out", str(tmp_path),
+               "-var", "trot", "2000", "-log", str(tmp_path / "log.liggghts")], tmp_path)
+    assert checks(out)["atoms"] >= 990          # the poured drum keeps its particles (a stray one may fly off)
+    angles = drum_angles(tmp_path / "dump.rotation.lammpstrj")
+    assert len(angles) == 3 and all(abs(a.angle) < 60 for a in angles)
+    # the mesh holds the bed: after a time unit (a free fall of 5 d) no sphere has left the drum
+    # (the pour leaves a stray one or two outside it, in LAMMPS' deck too)
+    def outside(frame) -> int:
+        r = np.hypot(frame.positions[:, 0] - 15.0, frame.positions[:, 1] - 15.0)
+        return int(np.sum(r + frame.radii > 15.0 + 0.05))
+    frames = list(read_frames(tmp_path / "dump.rotation.lammpstrj"))
+    assert outside(frames[-1]) <= outside(frames[0]) <= 2
