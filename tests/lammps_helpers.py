@@ -82,6 +82,20 @@ def run_lmp(script: str, tmp_path: Path, *, np: int = 1, extra: list[str] | None
     return proc
 
 
+COMPRESS = ROOT / "inputs" / "run_compress.sh"
+
+
+def run_compress(out: Path, *args: str, np_: int = 1, timeout: float = 600,
+                 check: bool = True) -> subprocess.CompletedProcess:
+    """inputs/run_compress.sh into the run folder out (on np_ MPI ranks), with its options and
+    -var knobs; unless check is False the test fails when it does not exit 0."""
+    cmd = ["bash", str(COMPRESS), str(out)] + (["--np", str(np_)] if np_ > 1 else []) + list(args)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=_child_env())
+    if check:
+        assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    return proc
+
+
 def load_script(path: Path, name: str) -> ModuleType:
     """A script of the project (inputs/reproduce.py, a helper of inputs/liggghts/) as a module, loaded
     from its file: the tests need no sys.path edits to reach it."""

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -13,17 +12,12 @@ import pytest
 
 from grow_helpers import (HEADER, hard_sphere_gas, ks_distance, nearest_neighbor_distances,
                           read_dump, structure_factor_lattice, thermo_blocks)
-from lammps_helpers import ROOT, _child_env
+from lammps_helpers import run_compress
 
-WRAPPER = ROOT / "inputs" / "run_compress.sh"
 UNLOAD = 0.6
 ONSET_PDK = 1e-4   # p d / k above which the packing carries load
 
 
-def run_deck(out, *args, np_=1, timeout=300):
-    cmd = ["bash", str(WRAPPER), str(out)] + (["--np", str(np_)] if np_ > 1 else []) + list(args)
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=_child_env())
-    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +26,7 @@ def short_runs(tmp_path_factory):
     runs = {}
     for np_ in (1, 2):
         out = tmp_path_factory.mktemp(f"short{np_}")
-        run_deck(out, "--quick", "-var", "unload", str(UNLOAD), np_=np_)
+        run_compress(out, "--quick", "-var", "unload", str(UNLOAD), np_=np_)
         runs[np_] = {"out": out, "blocks": thermo_blocks(out / "log.lammps")}
     return runs
 
@@ -58,7 +52,7 @@ def test_disordering_stage_forgets_the_lattice(tmp_path):
     """The full-size gas (N = 12) at the end of the disordering stage has no
     Bragg peaks of the start lattice left and the nearest-neighbour distances
     of a random hard-sphere gas; a lattice jittered by 0.3 spacings fails both."""
-    run_deck(tmp_path, "-var", "stop", "disorder")
+    run_compress(tmp_path, "-var", "stop", "disorder")
     frame = read_dump(tmp_path / "dump.disorder.lammpstrj")[0]
     x = np.stack([frame["x"], frame["y"], frame["z"]], axis=1)
     box = frame["box"]
@@ -97,7 +91,7 @@ def test_the_deck_runs_table2_and_passes_every_knob(tmp_path):
     where the deck fixes them and each knob where the deck says it goes."""
     knobs = dict(mu=0.3, mur=0.2, kc=50, k1=30, phif=0.04, gb=3e-5, gbr=2e-5, spring="before", coulomb="net",
                  dtF=25, lever=0.5, seed=99, gr=2, numax=0.7, N=6, tdis=0.01, stopnu=0.1)
-    run_deck(tmp_path, *[w for k, v in knobs.items() for w in ("-var", k, str(v))], "-var", "rsteps", "0")
+    run_compress(tmp_path, *[w for k, v in knobs.items() for w in ("-var", k, str(v))], "-var", "rsteps", "0")
     cmds = executed(tmp_path / "log.lammps")
     coeffs = [c for c in cmds if c.startswith("pair_coeff")]
     styles = [c for c in cmds if c.startswith("pair_style")]
@@ -131,7 +125,7 @@ def test_both_contact_models_run_the_same_scene(tmp_path):
     short = ["-var", "N", "6", "-var", "gr", "2", "-var", "tdis", "0.01", "-var", "stopnu", "0.12", "-var", "rsteps", "0"]
     runs = {}
     for model in ("luding", "granular"):
-        run_deck(tmp_path / model, *short, "-var", "model", model)
+        run_compress(tmp_path / model, *short, "-var", "model", model)
         cmds = executed(tmp_path / model / "log.lammps")
         runs[model] = (cmds, thermo_blocks(tmp_path / model / "log.lammps"))
         assert json.loads((tmp_path / model / "provenance.json").read_text())["params"]["model"] == model
@@ -153,7 +147,7 @@ def test_both_contact_models_run_the_same_scene(tmp_path):
 def test_the_deck_prints_the_plugins_deep_overlap_count(tmp_path):
     """Growth so fast that contacts pass the smaller radius: the deck's closing count (compute pair
     luding) equals the sum of the pair's end-of-run warnings."""
-    run_deck(tmp_path, "-var", "N", "6", "-var", "tdis", "0.01", "-var", "gr", "2000", "-var", "mu", "0.01",
+    run_compress(tmp_path, "-var", "N", "6", "-var", "tdis", "0.01", "-var", "gr", "2000", "-var", "mu", "0.01",
              "-var", "rsteps", "0")
     log = (tmp_path / "log.lammps").read_text()
     warned = sum(int(n) for n in re.findall(r"WARNING: Pair luding: (\d+) contact evaluations had an overlap", log))
@@ -166,10 +160,10 @@ def test_paired_runs_start_from_the_same_gas(tmp_path):
     (-var gas start -var gasfile ...) begins its growth in exactly that state: the same step,
     time, nu, kinetic energy and contacts, to the last printed digit, and it runs no disordering."""
     short = ["-var", "N", "6", "-var", "tdis", "0.01", "-var", "gr", "2", "-var", "stopnu", "0.1", "-var", "rsteps", "0"]
-    run_deck(tmp_path / "a", *short, "-var", "gas", "save")
+    run_compress(tmp_path / "a", *short, "-var", "gas", "save")
     gas = tmp_path / "a" / "restart.gas"
     assert gas.is_file()
-    run_deck(tmp_path / "b", *short, "-var", "gas", "start", "-var", "gasfile", str(gas),
+    run_compress(tmp_path / "b", *short, "-var", "gas", "start", "-var", "gasfile", str(gas),
              "-var", "spring", "before", "-var", "coulomb", "net", "-var", "dtF", "25")
     a, b = (thermo_blocks(tmp_path / x / "log.lammps") for x in ("a", "b"))
     (ha, ra), (hb, rb) = a[1], b[0]   # a: disordering, then growth; b: growth only
@@ -182,7 +176,7 @@ def test_paired_runs_start_from_the_same_gas(tmp_path):
 
 
 def test_the_default_deck_has_the_table2_damping(tmp_path):
-    run_deck(tmp_path, "-var", "N", "6", "-var", "tdis", "0.002", "-var", "stopnu", "0.06", "-var", "rsteps", "0")
+    run_compress(tmp_path, "-var", "N", "6", "-var", "tdis", "0.002", "-var", "stopnu", "0.06", "-var", "rsteps", "0")
     cmds = executed(tmp_path / "log.lammps")
     assert "fix damp all viscous 2e-5" in cmds and "fix dampr all viscous/sphere 1e-5 scale v_a2" in cmds
     assert [c for c in cmds if c.startswith("pair_coeff")][-1] == (

@@ -5,16 +5,14 @@ from __future__ import annotations
 
 import math
 import re
-import subprocess
 
 import numpy as np
 import pytest
 
 from grow_helpers import read_dump
-from lammps_helpers import ROOT, _child_env
+from lammps_helpers import ROOT, run_compress
 from luding_analysis.logs import read_log
 
-WRAPPER = ROOT / "inputs" / "run_compress.sh"
 A0, SPACING, NUMAX = 5e-4, 0.025 / 12, 0.75
 NU0 = 4 / 3 * math.pi * A0 ** 3 / SPACING ** 3
 A_F = A0 * (NUMAX / NU0) ** (1 / 3)   # the growth path's final radius
@@ -22,18 +20,12 @@ BOX = ["-var", "drive", "box", "-var", "N", "6", "-var", "gr", "2", "-var", "mu"
        "-var", "spring", "before", "-var", "rsteps", "0"]
 
 
-def run_deck(out, *args, np_=1, timeout=300, check=True):
-    cmd = ["bash", str(WRAPPER), str(out)] + (["--np", str(np_)] if np_ > 1 else []) + list(args)
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=_child_env())
-    if check:
-        assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    return proc
 
 
 @pytest.fixture(scope="module")
 def box_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("box")
-    run_deck(out, *BOX, "-var", "unload", "0.5")
+    run_compress(out, *BOX, "-var", "unload", "0.5")
     return out
 
 
@@ -123,7 +115,7 @@ def test_box_on_two_ranks_is_the_serial_run(tmp_path, box_run):
     for np_ in (1, 2):
         out = tmp_path / f"np{np_}"
         slow = [v if v != "2" else "0.2" for v in BOX]   # g_r = 0.2: about 300 steps to nu = 0.503
-        run_deck(out, *slow, "-var", "gas", "start", "-var", "gasfile", str(start), "-var", "stopnu", "0.503",
+        run_compress(out, *slow, "-var", "gas", "start", "-var", "gasfile", str(start), "-var", "stopnu", "0.503",
                  "-var", "dumpnu", "0.9", np_=np_)
         rows = read_log(out / "log.lammps").concatenated(["Step", "nu", "p", "Ncontact"])
         lines[np_] = rows
@@ -140,7 +132,7 @@ def test_box_on_two_ranks_is_the_serial_run(tmp_path, box_run):
     (["-var", "drive", "box", "-var", "model", "granular"], "-var drive box needs -var model luding"),
 ])
 def test_an_unknown_driver_or_model_stops_by_name(tmp_path, knobs, message):
-    proc = run_deck(tmp_path, "-var", "N", "4", *knobs, check=False)
+    proc = run_compress(tmp_path, "-var", "N", "4", *knobs, check=False)
     assert proc.returncode != 0
     assert message in proc.stdout + proc.stderr + (tmp_path / "log.lammps").read_text()
 
@@ -154,7 +146,7 @@ def test_stress_holds_each_target_and_writes_one_point_per_hold(tmp_path):
     state is quasi-static there, and nu approaches a loading target from below (no overshoot
     beyond 1e-3 relative) and an unloading one from above."""
     targets = [20, 100, 500, 100]
-    run_deck(tmp_path, *STRESS, "-var", "stargets", " ".join(map(str, targets)))
+    run_compress(tmp_path, *STRESS, "-var", "stargets", " ".join(map(str, targets)))
     pts = np.genfromtxt(tmp_path / "stress_points.csv", delimiter=",", names=True)
     assert pts["target"].tolist() == targets
     assert np.all(np.abs(pts["p"] / pts["target"] - 1) < 0.01) and np.all(pts["Ek_Ep"] < 0.01)
@@ -180,7 +172,7 @@ def test_stress_holds_each_target_and_writes_one_point_per_hold(tmp_path):
      "stress target 20 not held within 1 checks"),
 ])
 def test_stress_refuses_bad_targets_and_reports_a_target_not_held(tmp_path, knobs, message):
-    proc = run_deck(tmp_path, *STRESS, *knobs, check=False)
+    proc = run_compress(tmp_path, *STRESS, *knobs, check=False)
     assert proc.returncode != 0
     assert message in proc.stdout + proc.stderr + (tmp_path / "log.lammps").read_text()
 
@@ -194,7 +186,7 @@ def test_tension_after_consolidation_needs_adhesion(tmp_path):
     strength = {}
     for kc in ("100", "0"):
         out = tmp_path / f"kc{kc}"
-        run_deck(out, *[v if v != "0.01" else "1" for v in STRESS], "-var", "kc", kc, "-var", "stargets", "500",
+        run_compress(out, *[v if v != "0.01" else "1" for v in STRESS], "-var", "kc", kc, "-var", "stargets", "500",
                  "-var", "tension", "0.2", "-var", "tmax", "0.03")
         unloaded = np.genfromtxt(out / "tension_unload.csv", delimiter=",", names=True)
         assert abs(float(unloaded["p"]) - 1) < 0.01
@@ -214,6 +206,6 @@ def test_tension_after_consolidation_needs_adhesion(tmp_path):
     (["-var", "tension", "0.2", "-var", "tpre", "-1"], "tpre -1 must be a positive pressure"),
 ])
 def test_tension_refuses_bad_knobs(tmp_path, knobs, message):
-    proc = run_deck(tmp_path, *STRESS, "-var", "stargets", "100", *knobs, check=False)
+    proc = run_compress(tmp_path, *STRESS, "-var", "stargets", "100", *knobs, check=False)
     assert proc.returncode != 0
     assert message in proc.stdout + proc.stderr + (tmp_path / "log.lammps").read_text()

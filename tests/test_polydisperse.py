@@ -11,20 +11,13 @@ import numpy as np
 import pytest
 
 from grow_helpers import read_dump
-from lammps_helpers import ROOT, _child_env
+from lammps_helpers import _child_env, run_compress
 from luding_analysis.logs import read_log
 
-WRAPPER = ROOT / "inputs" / "run_compress.sh"
 A0 = 5e-4
 START = ["-var", "N", "6", "-var", "stop", "disorder", "-var", "tdis", "0.001"]
 
 
-def run_deck(out, *args, np_=1, check=True):
-    cmd = ["bash", str(WRAPPER), str(out)] + (["--np", str(np_)] if np_ > 1 else []) + list(args)
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=_child_env())
-    if check:
-        assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    return proc
 
 
 def radii_by_id(path) -> np.ndarray:
@@ -37,7 +30,7 @@ def uniform3(tmp_path_factory):
     out = {}
     for np_ in (1, 2):
         d = tmp_path_factory.mktemp(f"uniform{np_}")
-        run_deck(d, *START, "-var", "dist", "uniform", "-var", "width", "3", np_=np_)
+        run_compress(d, *START, "-var", "dist", "uniform", "-var", "width", "3", np_=np_)
         out[np_] = radii_by_id(d / "dump.disorder.lammpstrj")
     return out
 
@@ -54,13 +47,13 @@ def test_uniform_start_keeps_the_mean_volume_and_spans_the_width(uniform3):
 
 def test_radii_depend_on_the_seed_not_on_the_ranks(tmp_path, uniform3):
     np.testing.assert_allclose(uniform3[2], uniform3[1], rtol=1e-14)  # the sum over ranks rounds apart
-    run_deck(tmp_path, *START, "-var", "dist", "uniform", "-var", "width", "3", "-var", "seed", "99")
+    run_compress(tmp_path, *START, "-var", "dist", "uniform", "-var", "width", "3", "-var", "seed", "99")
     other = radii_by_id(tmp_path / "dump.disorder.lammpstrj")
     assert not np.allclose(other, uniform3[1])
 
 
 def test_lognormal_start_has_the_asked_deviation(tmp_path):
-    run_deck(tmp_path, *START, "-var", "dist", "lognormal", "-var", "width", "0.2")
+    run_compress(tmp_path, *START, "-var", "dist", "lognormal", "-var", "width", "0.2")
     a = radii_by_id(tmp_path / "dump.disorder.lammpstrj")
     assert np.std(np.log(a)) == pytest.approx(0.2, rel=1e-9)
     assert np.mean(a ** 3) == pytest.approx(A0 ** 3, rel=1e-12)
@@ -74,7 +67,7 @@ def test_lognormal_start_has_the_asked_deviation(tmp_path):
     (("-var", "dist", "lognormal", "-var", "width", "0.6"), r"dist lognormal width 0.6 draws a diameter \S+ beyond the lattice spacing"),
 ])
 def test_bad_distributions_stop_by_name(tmp_path, knobs, message):
-    proc = run_deck(tmp_path, *START, *knobs, check=False)
+    proc = run_compress(tmp_path, *START, *knobs, check=False)
     log = (tmp_path / "log.lammps").read_text() if (tmp_path / "log.lammps").is_file() else ""
     assert proc.returncode != 0
     assert re.search("ERROR: in.compress: " + message, log + proc.stdout), log[-2000:]
@@ -84,7 +77,7 @@ def test_bad_distributions_stop_by_name(tmp_path, knobs, message):
 def grown(tmp_path_factory):
     """A tiny adhesive uniform w = 3 packing grown to nu = 0.6 with dt = t_c/25 (fix dt/contact)."""
     d = tmp_path_factory.mktemp("grown")
-    run_deck(d, "-var", "N", "5", "-var", "dist", "uniform", "-var", "width", "3", "-var", "gr", "2",
+    run_compress(d, "-var", "N", "5", "-var", "dist", "uniform", "-var", "width", "3", "-var", "gr", "2",
              "-var", "numax", "0.6", "-var", "dtF", "25", "-var", "spring", "before", "-var", "tdis", "0.01",
              "-var", "rsteps", "0", "-var", "dumpnu", "0.5")
     return d
@@ -126,3 +119,12 @@ def test_polydisperse_run_through_the_analysis(grown, tmp_path):
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     text = "\n".join(p.read_text() for p in out.rglob("*") if p.is_file() and p.suffix in (".txt", ".md", ".csv"))
     assert "q6" in text
+    # g(r) in units of the mean diameter: at the densest dump its first peak lies within the
+    # size spread of contact (W = 3: diameters from 0.5 to 1.5 of the mean), near one
+    gr = np.genfromtxt(out / "gr.csv", delimiter=",", names=True)
+    last = gr.dtype.names[-1]                           # g_step<S> of the densest dump
+    # the frames' bins differ here (r_max is half the box in growing mean diameters): each has its r
+    r = gr[last.replace("g_step", "r_over_d_step")]
+    peak = r[int(np.argmax(gr[last]))]
+    assert 0.8 < peak < 1.1, (last, peak)
+    assert np.all(gr[last][r < 0.4] == 0.0)            # no pair closer than the smallest spheres allow

@@ -153,6 +153,24 @@ def cmd_fit(args: argparse.Namespace) -> int:
     return 0
 
 
+
+def gr_table(steps: list[int], grs: list) -> list[dict[str, float]]:
+    """g(r) of each frame as rows of gr.csv: one r_over_d column when the frames share their bins,
+    else each frame's own (r_max is half the box in units of the frame's mean diameter, so the bins
+    move as the particles grow)."""
+    first = grs[0].r
+    shared = all(len(pc.r) == len(first) and np.allclose(pc.r, first, rtol=1e-12, atol=0.0) for pc in grs)
+    rows = []
+    for i in range(len(first)):
+        row: dict[str, float] = {"r_over_d": float(first[i])} if shared else {}
+        for step, pc in zip(steps, grs):
+            if not shared:
+                row[f"r_over_d_step{step}"] = float(pc.r[i])
+            row[f"g_step{step}"] = float(pc.g[i])
+        rows.append(row)
+    return rows
+
+
 def cmd_structure(args: argparse.Namespace) -> int:
     from .figures import pair_correlations
     from .tables import markdown, write_csv
@@ -175,10 +193,7 @@ def cmd_structure(args: argparse.Namespace) -> int:
                                       "0.575); crystal_fraction: particles with at least 7 of 12 crystal-like bonds "
                                       "(q6 bond product > 0.7).\n\n" + markdown(rows, cols)
                                       + f"\n<!-- provenance: {json.dumps(prov)} -->\n")
-    gr_rows = [{"r_over_d": float(r), **{f"g_step{step}": float(pc.g[i]) for (step, _), (_, pc) in zip(coords, grs)}}
-               for i, r in enumerate(grs[0][1].r)] if len({len(pc.r) for _, pc in grs}) == 1 else []
-    if gr_rows:
-        write_csv(gr_rows, out / "gr.csv")
+    write_csv(gr_table([step for step, _ in coords], [pc for _, pc in grs]), out / "gr.csv")
     zmax = max(len(co.distribution()[0]) for _, co in coords)
     write_csv([{"step": s, **{f"P(z={z})": float(f) for z, f in zip(*co.distribution())},
                 **{f"P(z={z})": 0.0 for z in range(len(co.distribution()[0]), zmax)}} for s, co in coords],
