@@ -28,6 +28,7 @@ from pathlib import Path
 from bench_contact import report  # beside this script
 from luding_analysis import machine
 from luding_analysis.launch import child_env, run_deck
+from luding_analysis.logs import read_log
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -137,7 +138,6 @@ def hopper_timed(restart: Path, extra: list[str], workdir: Path, steps: int) -> 
                     "-var", "start", str(restart), "-var", "D", "8", "-var", "tflow", f"{steps * 1e-3:g}",
                     "-log", str(log), "-screen", "none", "-nocite"] + extra,
                    cwd=workdir, capture_output=True, text=True, env=child_env(), check=True)
-    from luding_analysis.logs import read_log
     th = read_log(log)
     per = th.loop_seconds / (th.atoms * steps) * 1e9   # the last loop: the discharge
     return per, per * th.timing["Pair"] / 100, per * th.timing["Modify"] / 100, th.atoms

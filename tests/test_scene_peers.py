@@ -19,6 +19,7 @@ import numpy as np
 from luding_analysis.drum import drum_angles
 from luding_analysis.dumps import read_frames
 from luding_analysis.meshes import annulus, closed_cylinder, write_stl
+from luding_analysis.scene_study import data_from_restart
 from luding_analysis.launch import child_env
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,8 +61,7 @@ def own(filled: Path) -> tuple[dict[str, float], float]:
 @pytest.mark.skipif(shutil.which("liggghts") is None, reason="liggghts not installed")
 def test_liggghts_discharges_the_same_silo(filled: Path, own) -> None:
     own, own_rate = own
-    (filled / "wd.in").write_text(f"read_restart {filled / 'restart.filled'}\nwrite_data {filled / 'filled.data'} nocoeff nofix\n")
-    run(["lmp", "-in", "wd.in", "-log", "none", "-screen", "none", "-nocite"], filled)
+    data_from_restart(filled / "restart.filled", filled / "filled.data")
     write_stl(filled / "floor.stl", annulus(0.5 * 5 + 0.5, 6.0, 6.0), "floor")
     out = run(["mpirun", "-np", "2", "liggghts", "-in", str(ROOT / "inputs/hopper/in.hopper_liggghts"),
                "-var", "data", str(filled / "filled.data"), "-var", "stl", str(filled / "floor.stl"),
@@ -87,8 +87,7 @@ def test_liggghts_turns_the_poured_drum(tmp_path: Path) -> None:
     run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/drum/in.drum"), "-var", "N", "500", "-var", "tpour", "8000",
          "-var", "trot", "0", "-var", "grains", "plain", "-var", "save", "1", "-var", "out", str(tmp_path),
          "-log", "none", "-nocite"], tmp_path)
-    (tmp_path / "wd.in").write_text(f"read_restart {tmp_path / 'restart.drum'}\nwrite_data {tmp_path / 'poured.data'} nocoeff nofix\n")
-    run(["lmp", "-in", "wd.in", "-log", "none", "-screen", "none", "-nocite"], tmp_path)
+    data_from_restart(tmp_path / "restart.drum", tmp_path / "poured.data")
     write_stl(tmp_path / "drum.stl", closed_cylinder(15.0, 0.0, 20.0, (15.0, 15.0), 96), "drum")
     out = run(["mpirun", "-np", "2", "liggghts", "-in", str(ROOT / "inputs/drum/in.drum_liggghts"), "-var", "data",
                str(tmp_path / "poured.data"), "-var", "stl", str(tmp_path / "drum.stl"), "-var", "out", str(tmp_path),

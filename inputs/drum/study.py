@@ -29,7 +29,7 @@ from luding_analysis import scene_study
 from luding_analysis.launch import child_env
 from luding_analysis.logs import read_log
 from luding_analysis.meshes import closed_cylinder, write_stl
-from luding_analysis.scene_study import is_kept, keep_run
+from luding_analysis.scene_study import data_from_restart, is_kept, keep_run
 from luding_analysis.tables import markdown
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -97,9 +97,7 @@ def liggghts_command(work: Path, knobs: dict[str, str]) -> list[str]:
     for k, v in lammps.items():
         cmd += ["-var", k, v]
     subprocess.run(cmd, cwd=ROOT, env=child_env(), check=True, capture_output=True)
-    (pour / "write_data.in").write_text(f"read_restart {pour / 'restart.drum'}\nwrite_data {work / 'poured.data'} nocoeff nofix\n")
-    subprocess.run(["lmp", "-in", str(pour / "write_data.in"), "-log", "none", "-screen", "none", "-nocite"], cwd=work,
-                   env=child_env(), check=True)
+    data_from_restart(pour / "restart.drum", work / "poured.data")
     write_stl(work / "drum.stl", closed_cylinder(15.0, 0.0, 20.0, (15.0, 15.0), MESH_SEGMENTS), "drum")
     # no '-screen none' (LIGGGHTS 3.8.0 crashes writing its model-whitelist warning there)
     return ["mpirun", "-np", str(RANKS), "liggghts", "-in", LIGGGHTS_DECK, "-log", str(work / "log.lammps"),

@@ -26,7 +26,7 @@ from luding_analysis.hopper import (Discharge, fit_beverloo, fit_beverloo_C, rea
 from luding_analysis.meshes import annulus, write_stl
 from luding_analysis import scene_study
 from luding_analysis.launch import child_env
-from luding_analysis.scene_study import is_kept, keep_run
+from luding_analysis.scene_study import data_from_restart, is_kept, keep_run
 from luding_analysis.tables import markdown
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -110,10 +110,7 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
 def liggghts_command(work: Path, fill: Path, knobs: dict[str, str]) -> list[str]:
     """The filled silo as a data file (LAMMPS' write_data), the floor's mesh, and LIGGGHTS' command."""
     data, stl = work / "filled.data", work / "plate.stl"
-    script = work / "write_data.in"
-    script.write_text(f"read_restart {fill}\nwrite_data {data} nocoeff nofix\n")
-    subprocess.run(["lmp", "-in", str(script), "-log", "none", "-screen", "none", "-nocite"], cwd=work,
-                   env=child_env(), check=True)
+    data_from_restart(fill, data)
     write_stl(stl, annulus(0.5 * float(knobs["D"]) + 0.5, 12.0 + 1.0, 6.0), "floor")
     # no '-screen none': LIGGGHTS 3.8.0 then crashes (signal 11) writing the warning that this contact
     # model is not in its whitelist

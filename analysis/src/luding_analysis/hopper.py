@@ -57,8 +57,9 @@ def read_discharge(log: Path, skip: float) -> Discharge:
     if time[-1] - t0 < 2 * ARCH_WINDOW:
         raise AnalysisError(f"{log}: the discharge lasts {time[-1] - time[0]:g} time units, fewer than "
                             f"skip {skip:g} + {2 * ARCH_WINDOW:g}")
-    seconds, steps, _ = max(thermo.loops, key=lambda loop: loop[1]) if thermo.loops else (float("nan"), 1, 0)
-    cost = seconds / (steps * (time[1] - time[0]) / (run["Step"][1] - run["Step"][0])) if len(time) > 1 else float("nan")
+    # the discharge's loop (the longest) spans its thermo rows
+    seconds = max(thermo.loops, key=lambda loop: loop[1])[0] if thermo.loops else float("nan")
+    cost = seconds / (time[-1] - time[0])
     arched = arch_time(time, mout, t0)
     t1 = arched if arched is not None else time[-1]
     keep = (time >= t0) & (time <= t1)

@@ -12,7 +12,9 @@ import subprocess
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
+from .launch import child_env
 from .machine import describe
+from .provenance import analysis_commit
 
 
 def checkout_commit(root: Path) -> str:
@@ -21,6 +23,16 @@ def checkout_commit(root: Path) -> str:
         return subprocess.run(["git", *args], cwd=root, capture_output=True, text=True).stdout.strip()
     dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
     return git("rev-parse", "HEAD") + (" (modified)" if dirty else "")
+
+
+def data_from_restart(restart: Path, data: Path) -> Path:
+    """A LAMMPS restart file as a data file without coefficients or fix sections (what LIGGGHTS'
+    read_data takes: the peers start from this plugin's filled or poured state)."""
+    script = data.with_suffix(".write_data.in")
+    script.write_text(f"read_restart {restart}\nwrite_data {data} nocoeff nofix\n")
+    subprocess.run(["lmp", "-in", str(script), "-log", "none", "-screen", "none", "-nocite"], cwd=data.parent,
+                   env=child_env(), check=True, capture_output=True)
+    return data
 
 
 def keep_run(dest: Path, log: Path, *, root: Path, deck: str, knobs: Mapping[str, str], command: Sequence[str],
@@ -49,7 +61,6 @@ def is_kept(dest: Path, knobs: Mapping[str, str], products: Sequence[str] = ()) 
 def figure_provenance(root: Path, results: Path, runs: Sequence[str], script: str) -> dict:
     """The provenance a study's figure carries: the command that draws it and each run's
     provenance.json."""
-    from .provenance import analysis_commit
     return {"made_by": f"{script} --table", "analysis_commit": analysis_commit(root),
             "analysis_command": f"python {script} --table",
             "runs": [dict(json.loads((results / r / "provenance.json").read_text()), name=r) for r in sorted(runs)]}
