@@ -28,8 +28,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-from luding_analysis import machine
-from luding_analysis.launch import run_deck
+from luding_analysis.io import machine
+from luding_analysis.jobs.launch import run_deck
 
 ROOT = Path(__file__).resolve().parents[1]
 

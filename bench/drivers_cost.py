@@ -22,8 +22,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-from luding_analysis import machine
-from luding_analysis.launch import child_env, run_deck
+from luding_analysis.io import machine
+from luding_analysis.jobs.launch import child_env, run_deck
 
 ROOT = Path(__file__).resolve().parents[1]
 DT = 3e-5   # about t_c/27 of the final size: what dt/contact 25 uses there

@@ -24,10 +24,10 @@ from pathlib import Path
 
 import numpy as np
 
-from luding_analysis.dumps import read_frames
-from luding_analysis.logs import read_log
-from luding_analysis.provenance import analysis_commit, read_provenance
-from luding_analysis.structure import contacts
+from luding_analysis.io.dumps import read_frames
+from luding_analysis.io.logs import read_log
+from luding_analysis.io.provenance import analysis_commit, read_provenance
+from luding_analysis.physics.structure import contacts
 
 ROOT = Path(__file__).resolve().parents[1]
 # (what is swept, deck knobs)

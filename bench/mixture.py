@@ -26,8 +26,8 @@ import tempfile
 from pathlib import Path
 
 from bench_contact import report  # beside this script
-from luding_analysis import machine
-from luding_analysis.launch import child_env, run_deck
+from luding_analysis.io import machine
+from luding_analysis.jobs.launch import child_env, run_deck
 
 ROOT = Path(__file__).resolve().parents[1]
 DRUM = ROOT / "inputs" / "drum" / "in.drum"

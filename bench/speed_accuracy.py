@@ -38,15 +38,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from luding_analysis.accuracy import (P_LOW, P_RANGE, Curve, PairedError, curve, paired_error, pareto,
+from luding_analysis.studies.accuracy import (P_LOW, P_RANGE, Curve, PairedError, curve, paired_error, pareto,
                                       seed_scatter, unpaired_error)
-from luding_analysis.bauer import paper_curve
+from luding_analysis.physics.bauer import paper_curve
 from luding_analysis.errors import AnalysisError
-from luding_analysis.logs import read_log
-from luding_analysis.machine import cpu_model
-from luding_analysis.provenance import analysis_commit
-from luding_analysis.results import reduce_run
-from luding_analysis.rundir import find_log
+from luding_analysis.io.logs import read_log
+from luding_analysis.io.machine import cpu_model
+from luding_analysis.io.provenance import analysis_commit
+from luding_analysis.jobs.results import reduce_run
+from luding_analysis.io.rundir import find_log
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "results"

@@ -28,7 +28,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from luding_analysis.stability import INV_M12, MODES, STIFF, blows_up, limit  # noqa: E402
+from luding_analysis.physics.stability import INV_M12, MODES, STIFF, blows_up, limit  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

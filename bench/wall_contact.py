@@ -20,8 +20,8 @@ import statistics
 import tempfile
 from pathlib import Path
 
-from luding_analysis import machine
-from luding_analysis.launch import run_deck
+from luding_analysis.io import machine
+from luding_analysis.jobs.launch import run_deck
 
 BLOCKS = ("normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 rolling 20 5e-5 0.1 0.1 "
           "twisting 20 5e-5 0.1 0.1")

@@ -26,9 +26,9 @@ import tempfile
 from pathlib import Path
 
 from bench_contact import report  # beside this script
-from luding_analysis import machine
-from luding_analysis.launch import child_env, run_deck
-from luding_analysis.logs import read_log
+from luding_analysis.io import machine
+from luding_analysis.jobs.launch import child_env, run_deck
+from luding_analysis.io.logs import read_log
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -23,9 +23,9 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from luding_analysis.launch import child_env
-from luding_analysis.plates import plates_figure, read_plates
-from luding_analysis.tables import markdown
+from luding_analysis.jobs.launch import child_env
+from luding_analysis.studies.plates import plates_figure, read_plates
+from luding_analysis.presentation.tables import markdown
 
 ROOT = Path(__file__).resolve().parents[1]
 RUNS = ROOT / "runs" / "plates"

@@ -19,9 +19,9 @@ map_adhesion, map_plastic, map_dist, map (issue 13: what the paper held fixed), 
 map_check, all.
 This file is the catalogue of inputs/in.compress: its knobs and their defaults, the run ids, the
 studies, the deck's cost model and which runs go into which figure.  The driver itself (running,
-resume, progress, --check, Slurm) is luding_analysis.runner, also installed as `luding-run`
+resume, progress, --check, Slurm) is luding_analysis.jobs.runner, also installed as `luding-run`
 (`luding-run --catalogue inputs/reproduce.py ...` is this script); reduction into results/, the
-table and the drawing of figures are luding_analysis.results and .study_figures.
+table and the drawing of figures are luding_analysis.jobs.results and .study_figures.
 A run is current when results/<run>/run.json holds the same key (the run's knobs and the deck's
 version); it is resumable when runs/<run>/ holds restart files and its log does not say done.
 Also: `make reproduce ARGS="fig2mu --jobs 2"`.
@@ -37,7 +37,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from luding_analysis import runner
+from luding_analysis.jobs import runner
 
 ROOT = Path(__file__).resolve().parents[1]
 DECK = ROOT / "inputs" / "in.compress"
@@ -474,8 +474,8 @@ def total_work(k: dict, t_now: float) -> tuple[float, float]:
 def figures(extra: list[Spec] = ()) -> list[Path]:
     """results/figures/ (Figs. 1-3 of the paper, the detail and sweep studies) from the committed
     results that exist: which runs go into which panel is the studies' business (here), drawing,
-    provenance and captions the analysis package's (luding_analysis.study_figures)."""
-    from luding_analysis.study_figures import Panel, Series, study_figure
+    provenance and captions the analysis package's (luding_analysis.presentation.study_figures)."""
+    from luding_analysis.presentation.study_figures import Panel, Series, study_figure
 
     st = studies()
     have = lambda r: (result_dir(r) / "run.json").is_file()  # noqa: E731
@@ -554,12 +554,12 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
 
 def tension_table(st: dict[str, list[Spec]]) -> list[Path]:
     """results/tension/: the tensile strength sigma_t against the consolidation pressure p_c (study
-    tension; luding_analysis.tension), per reading, without adhesion, at half the strain rate and
+    tension; luding_analysis.studies.tension), per reading, without adhesion, at half the strain rate and
     with the lateral sides fixed; the table and the stress-strain curves."""
     import statistics
 
-    from luding_analysis.provenance import analysis_commit
-    from luding_analysis.tension import read_tension, tension_figure
+    from luding_analysis.io.provenance import analysis_commit
+    from luding_analysis.studies.tension import read_tension, tension_figure
 
     rs = [r for r in st["tension"] if (result_dir(r) / "tension.csv").is_file()]
     if not rs:
@@ -594,10 +594,10 @@ def tension_table(st: dict[str, list[Spec]]) -> list[Path]:
 
 def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
     """results/drivers/: box against growth (study drivers) at equal p and at equal p d/k, one
-    verdict per case and reading (luding_analysis.ensembles), and the figure of the mean curves."""
-    from luding_analysis.ensembles import comparison_table, held_states_fit, unloading_slope
-    from luding_analysis.provenance import analysis_commit
-    from luding_analysis.study_figures import Panel, Series, study_figure
+    verdict per case and reading (luding_analysis.studies.ensembles), and the figure of the mean curves."""
+    from luding_analysis.studies.ensembles import comparison_table, held_states_fit, unloading_slope
+    from luding_analysis.io.provenance import analysis_commit
+    from luding_analysis.presentation.study_figures import Panel, Series, study_figure
 
     rs = [r for r in st["drivers"] if (result_dir(r) / "p_nu.csv").is_file()]
     if not rs:
@@ -654,9 +654,9 @@ def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
 def map_table(st: dict[str, list[Spec]]) -> list[Path]:
     """results/map/: what the paper held fixed (studies map_*): per parameter value, friction and
     reading the seeds' e(100), e(1000), nu_min, C, crystal-like fraction and Bauer branches, the
-    ranking by change per decade (luding_analysis.sensitivity), and the summary figure."""
-    from luding_analysis.provenance import analysis_commit
-    from luding_analysis.sensitivity import MapPoint, map_csv, map_figure, map_tables
+    ranking by change per decade (luding_analysis.studies.sensitivity), and the summary figure."""
+    from luding_analysis.io.provenance import analysis_commit
+    from luding_analysis.studies.sensitivity import MapPoint, map_csv, map_figure, map_tables
 
     # each parameter from its own study, Table 2's point with that study's method
     study_of = {"k_c/k_2": "map_adhesion", "φ_f": "map_plastic", "k_1/k_2": "map_plastic",
@@ -734,9 +734,9 @@ def map_case(k: dict) -> str:
 
 def cheaper_table(st: dict[str, list[Spec]], out: Path) -> list[Path]:
     """results/map/cheaper.md: make run's method (the adhesion row, map_check) against MAP_FAST and
-    512 spheres wherever both ran (luding_analysis.sensitivity.cheaper_tables), with each method's work."""
-    from luding_analysis.provenance import analysis_commit
-    from luding_analysis.sensitivity import MapPoint, cheaper_tables
+    512 spheres wherever both ran (luding_analysis.studies.sensitivity.cheaper_tables), with each method's work."""
+    from luding_analysis.io.provenance import analysis_commit
+    from luding_analysis.studies.sensitivity import MapPoint, cheaper_tables
 
     def method(k: dict) -> str:
         if k["dt"] == MAKE_RUN["dt"] and not k["dtF"]:
@@ -776,8 +776,8 @@ def cheaper_table(st: dict[str, list[Spec]], out: Path) -> list[Path]:
 # ------------------------------------------------------------------ table of all results
 
 def table(out: Path | None = None) -> Path:
-    """results/table.md from every committed result (luding_analysis.results)."""
-    from luding_analysis.results import write_table
+    """results/table.md from every committed result (luding_analysis.jobs.results)."""
+    from luding_analysis.jobs.results import write_table
     return write_table(runner.RESULTS, out)
 
 

@@ -64,7 +64,7 @@ def close_all() -> None:
             instance.close()
 
 
-from luding_analysis.launch import child_env as _child_env  # noqa: E402,F401  (the tests' name for it)
+from luding_analysis.jobs.launch import child_env as _child_env  # noqa: E402,F401  (the tests' name for it)
 
 
 def run_lmp(script: str, tmp_path: Path, *, np: int = 1, extra: list[str] | None = None,

@@ -11,7 +11,7 @@ import pytest
 
 from grow_helpers import read_dump
 from lammps_helpers import ROOT, run_compress
-from luding_analysis.logs import read_log
+from luding_analysis.io.logs import read_log
 
 A0, SPACING, NUMAX = 5e-4, 0.025 / 12, 0.75
 NU0 = 4 / 3 * math.pi * A0 ** 3 / SPACING ** 3
@@ -181,7 +181,7 @@ def test_tension_after_consolidation_needs_adhesion(tmp_path):
     """Consolidated at p_c = 500 by the stress servo, unloaded to p = 1 and pulled along z: the
     adhesive packing (Table 2) carries a tensile stress of several per cent of p_c; without
     adhesion (k_c = 0) it carries none (sigma_t below 0.5 % of p_c) and is pulled to tmax."""
-    from luding_analysis.tension import read_tension
+    from luding_analysis.studies.tension import read_tension
 
     strength = {}
     for kc in ("100", "0"):

@@ -106,8 +106,8 @@ def test_defect_friction_limit_in_tension_uses_abs():
 
 
 def test_short_scene_is_read_by_the_analysis_package(tmp_path):
-    from luding_analysis.curves import ep_curve
-    from luding_analysis.runs import load_run
+    from luding_analysis.physics.curves import ep_curve
+    from luding_analysis.physics.runs import load_run
 
     out = tmp_path / "lig"
     env = dict(os.environ)

@@ -12,7 +12,7 @@ import pytest
 
 from grow_helpers import read_dump
 from lammps_helpers import _child_env, run_compress
-from luding_analysis.logs import read_log
+from luding_analysis.io.logs import read_log
 
 A0 = 5e-4
 START = ["-var", "N", "6", "-var", "stop", "disorder", "-var", "tdis", "0.001"]

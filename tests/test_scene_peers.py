@@ -13,14 +13,14 @@ from pathlib import Path
 
 import pytest
 
-from luding_analysis.hopper import read_discharge
+from luding_analysis.studies.hopper import read_discharge
 import numpy as np
 
-from luding_analysis.drum import drum_angles
-from luding_analysis.dumps import read_frames
-from luding_analysis.meshes import annulus, closed_cylinder, write_stl
-from luding_analysis.scene_study import data_from_restart
-from luding_analysis.launch import child_env
+from luding_analysis.studies.drum import drum_angles
+from luding_analysis.io.dumps import read_frames
+from luding_analysis.io.meshes import annulus, closed_cylinder, write_stl
+from luding_analysis.jobs.scene_study import data_from_restart
+from luding_analysis.jobs.launch import child_env
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = ["-var", "R", "5", "-var", "H", "8", "-var", "tfill", "6"]

@@ -1,4 +1,4 @@
-"""The speed/accuracy helpers (luding_analysis.accuracy, used by bench/speed_accuracy.py) on
+"""The speed/accuracy helpers (luding_analysis.studies.accuracy, used by bench/speed_accuracy.py) on
 hand-made curves (the study itself is a benchmark)."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from luding_analysis import accuracy as sa
+from luding_analysis.studies import accuracy as sa
 
 
 def write_curve(root: Path, run: str, p: np.ndarray, e: np.ndarray) -> None:

@@ -14,7 +14,7 @@ import math
 import pytest
 
 import lammps_helpers  # noqa: F401  (the environment of build/env.sh: the plugin for the probe)
-from luding_analysis.stability import INV_M12, MODES, STIFF, blows_up, limit
+from luding_analysis.physics.stability import INV_M12, MODES, STIFF, blows_up, limit
 
 
 def measured_limit(mode: str, gamma: float, guess: float) -> float:

@@ -23,14 +23,14 @@ from pathlib import Path
 
 import numpy as np
 
-from luding_analysis.drum import drum_angles, steady_mean
-from luding_analysis.figures import save
-from luding_analysis import scene_study
-from luding_analysis.launch import child_env
-from luding_analysis.logs import read_log
-from luding_analysis.meshes import closed_cylinder, write_stl
-from luding_analysis.scene_study import data_from_restart, is_kept, keep_run
-from luding_analysis.tables import markdown
+from luding_analysis.studies.drum import drum_angles, steady_mean
+from luding_analysis.presentation.figures import save
+from luding_analysis.jobs import scene_study
+from luding_analysis.jobs.launch import child_env
+from luding_analysis.io.logs import read_log
+from luding_analysis.io.meshes import closed_cylinder, write_stl
+from luding_analysis.jobs.scene_study import data_from_restart, is_kept, keep_run
+from luding_analysis.presentation.tables import markdown
 
 ROOT = Path(__file__).resolve().parents[2]
 DECK = "inputs/drum/in.drum"

@@ -20,14 +20,14 @@ from pathlib import Path
 
 import numpy as np
 
-from luding_analysis.figures import save
-from luding_analysis.hopper import (Discharge, fit_beverloo, fit_beverloo_C, read_discharge, time_to_precision,
+from luding_analysis.presentation.figures import save
+from luding_analysis.studies.hopper import (Discharge, fit_beverloo, fit_beverloo_C, read_discharge, time_to_precision,
                                     wall_time_to_precision)
-from luding_analysis.meshes import annulus, write_stl
-from luding_analysis import scene_study
-from luding_analysis.launch import child_env
-from luding_analysis.scene_study import data_from_restart, is_kept, keep_run
-from luding_analysis.tables import markdown
+from luding_analysis.io.meshes import annulus, write_stl
+from luding_analysis.jobs import scene_study
+from luding_analysis.jobs.launch import child_env
+from luding_analysis.jobs.scene_study import data_from_restart, is_kept, keep_run
+from luding_analysis.presentation.tables import markdown
 
 ROOT = Path(__file__).resolve().parents[2]
 DECK = "inputs/hopper/in.hopper"

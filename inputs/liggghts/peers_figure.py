@@ -24,9 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
-from luding_analysis.curves import e_at, ep_curve, phases
-from luding_analysis.paper import FIXED_PRESSURES
-from luding_analysis.runs import FitSettings, fit_run, load_run
+from luding_analysis.physics.curves import e_at, ep_curve, phases
+from luding_analysis.physics.paper import FIXED_PRESSURES
+from luding_analysis.physics.runs import FitSettings, fit_run, load_run
 
 
 def estimate_ep(run) -> None:

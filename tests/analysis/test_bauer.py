@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from luding_analysis import bauer as B
+from luding_analysis.physics import bauer as B
 from luding_analysis.errors import FitWindowError
-from luding_analysis.paper import PAPER_BAUER
+from luding_analysis.physics.paper import PAPER_BAUER
 
 LOW = tuple(v[0] for v in PAPER_BAUER.values())    # (0.605, 1620, 0.766)
 HIGH = tuple(v[1] for v in PAPER_BAUER.values())   # (0.505, 4750, 0.823)

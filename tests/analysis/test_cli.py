@@ -170,9 +170,9 @@ def test_figures_skip_a_run_without_fit(run_dir: Path, tmp_path: Path, capsys: p
 def test_reduce_and_table(big_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A run folder into the results layout, and the table over it: the curves hold what the log
     holds, the fit is the fit command's, the table's row the run's e at the fixed pressures."""
-    from luding_analysis.logs import read_log
-    from luding_analysis.results import e_fixed
-    from luding_analysis.tables import read_csv
+    from luding_analysis.io.logs import read_log
+    from luding_analysis.jobs.results import e_fixed
+    from luding_analysis.io.csvtable import read_csv
 
     out = tmp_path / "results" / "run_two"
     code, text, err = run_cli(capsys, "reduce", str(big_run), "--out", str(out))
@@ -198,7 +198,7 @@ def test_reductions_from_two_threads_keep_their_own_text(big_run: Path, tmp_path
     import sys
     import threading
 
-    from luding_analysis.results import reduce_run
+    from luding_analysis.jobs.results import reduce_run
 
     stdout = sys.stdout
     outs = [tmp_path / "results" / f"run_{k}" for k in range(2)]

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from luding_analysis.curves import e_at, ep_curve, phases
-from luding_analysis.logs import read_log
+from luding_analysis.physics.curves import e_at, ep_curve, phases
+from luding_analysis.io.logs import read_log
 
 
 def test_phases_from_nu(fixtures: Path) -> None:

@@ -1,11 +1,11 @@
-"""The drum's surface angle (luding_analysis.drum) on a planted bed: a tilted slab of points."""
+"""The drum's surface angle (luding_analysis.studies.drum) on a planted bed: a tilted slab of points."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from luding_analysis.drum import steady_mean, surface_angle
+from luding_analysis.studies.drum import steady_mean, surface_angle
 from luding_analysis.errors import AnalysisError
 
 

@@ -1,4 +1,4 @@
-"""Ensemble comparison at fixed pressures (luding_analysis.ensembles) on hand-made reduced runs."""
+"""Ensemble comparison at fixed pressures (luding_analysis.studies.ensembles) on hand-made reduced runs."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from conftest import write_p_nu
-from luding_analysis import ensembles as E
+from luding_analysis.studies import ensembles as E
 
 def reduced_run(root: Path, name: str, offset: float, a: float, seed: int) -> Path:
     """p_nu.csv of a run whose e(p) is 0.6 - 0.05 ln(p/100) + offset + noise, p d/k = p 2a/100."""
@@ -40,7 +40,7 @@ def test_a_known_offset_is_resolved_and_equal_groups_are_the_same(tmp_path):
 def test_held_states_are_fitted_per_window_from_the_loading_targets(tmp_path):
     """Pooled equilibrium points of three stress runs on a planted Bauer law: the fit of each window
     recovers it; unloading targets (below an earlier one) are left out."""
-    from luding_analysis.bauer import bauer
+    from luding_analysis.physics.bauer import bauer
 
     e0, hs, ns = 0.6, 1600.0, 0.77
     targets = [20, 50, 100, 200, 500, 1000, 2000, 500, 100]

@@ -1,4 +1,4 @@
-"""A silo's discharge (luding_analysis.hopper) on planted data: Beverloo's C and k recovered,
+"""A silo's discharge (luding_analysis.studies.hopper) on planted data: Beverloo's C and k recovered,
 a steady rate and its error, a flow that arches."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from luding_analysis.errors import AnalysisError
-from luding_analysis.hopper import (arch_time, beverloo, fit_beverloo, fit_beverloo_C, read_discharge,
+from luding_analysis.studies.hopper import (arch_time, beverloo, fit_beverloo, fit_beverloo_C, read_discharge,
                                     time_to_precision)
 
 HEADER = "   Step          Time         Atoms         Mout          rho_b          Nsilo            Ek     "

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from luding_analysis.curves import ep_curve, phases
-from luding_analysis.runs import load_run
+from luding_analysis.physics.curves import ep_curve, phases
+from luding_analysis.physics.runs import load_run
 
 REAL = Path(__file__).resolve().parent / "fixtures" / "real_liggghts"
 

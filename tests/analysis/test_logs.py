@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from luding_analysis.errors import LogReadError, MissingColumnsError, MissingFileError
-from luding_analysis.logs import parse_aliases, read_log
+from luding_analysis.io.logs import parse_aliases, read_log
 
 HEADER = "Step Time nu e p pdk C Ek Ep Ek_Ep Ncontact Nslide".split()
 
@@ -33,7 +33,7 @@ def test_several_runs_with_warnings(fixtures: Path) -> None:
 
 def test_a_compressed_log_reads_as_the_plain_one(fixtures: Path, tmp_path: Path) -> None:
     """results/<run>/ keeps its log gzip-compressed; the reader and the run-folder lookup take it."""
-    from luding_analysis.rundir import find_log
+    from luding_analysis.io.rundir import find_log
 
     plain = read_log(fixtures / "log.compress.lammps")
     (tmp_path / "log.lammps.gz").write_bytes(gzip.compress((fixtures / "log.compress.lammps").read_bytes()))
@@ -140,9 +140,9 @@ def test_errors(fixtures: Path, tmp_path: Path) -> None:
 def test_a_set_up_run_with_another_thermo_style_is_not_the_scene(tmp_path):
     """A deck's `run 0` before its own thermo output (the polydisperse radius draw) has other
     columns: the e(p) curve comes from the runs that have its columns; a log without them is refused."""
-    from luding_analysis.curves import ep_curve
+    from luding_analysis.physics.curves import ep_curve
     from luding_analysis.errors import MissingColumnsError
-    from luding_analysis.logs import read_log
+    from luding_analysis.io.logs import read_log
     head = "Step Temp E_pair E_mol TotEng Press\n         0   0   0   0   0   0\nLoop time of 1e-06 on 1 procs for 0 steps with 8 atoms\n"
     scene = ("Step Time nu e p Ek_Ep grow\n" + "".join(f"{k} {k * 0.1} {0.5 + 0.01 * k} {1 / (0.5 + 0.01 * k) - 1} "
                                                     f"{10.0 * (k + 1)} 0.01 1\n" for k in range(5))

@@ -1,4 +1,4 @@
-"""Reading inputs/in.plates' output (luding_analysis.plates) on hand-made rows."""
+"""Reading inputs/in.plates' output (luding_analysis.studies.plates) on hand-made rows."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from luding_analysis.errors import AnalysisError
-from luding_analysis.plates import plates_figure, read_plates
+from luding_analysis.studies.plates import plates_figure, read_plates
 
 HEADER = "phase,time,H,e,sigma_top,sigma_bottom,sigma_xx,sigma_yy,K0,C,Ek_Ep"
 

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from luding_analysis.curves import ep_curve
-from luding_analysis.logs import read_log
+from luding_analysis.physics.curves import ep_curve
+from luding_analysis.io.logs import read_log
 
 REAL = Path(__file__).resolve().parent / "fixtures" / "real"
 HEADER = "Step Time nu e p pdk C Ek Ep Ek_Ep Ncontact Nslide grow".split()

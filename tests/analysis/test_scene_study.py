@@ -1,4 +1,4 @@
-"""A scene study's kept runs (luding_analysis.scene_study): what keep_run writes is current for
+"""A scene study's kept runs (luding_analysis.jobs.scene_study): what keep_run writes is current for
 its knobs only, and only with every product beside it."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import gzip
 import json
 from pathlib import Path
 
-from luding_analysis.scene_study import is_kept, keep_run
+from luding_analysis.jobs.scene_study import is_kept, keep_run
 
 
 def test_a_kept_run_is_current_for_its_knobs_only(tmp_path: Path) -> None:

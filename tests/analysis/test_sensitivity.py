@@ -1,4 +1,4 @@
-"""The parameter map's statistics (luding_analysis.sensitivity) on hand-made reduced runs."""
+"""The parameter map's statistics (luding_analysis.studies.sensitivity) on hand-made reduced runs."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from conftest import write_p_nu
-from luding_analysis.sensitivity import (MapPoint, cheaper_tables, map_csv, map_figure, map_tables, per_decade,
+from luding_analysis.studies.sensitivity import (MapPoint, cheaper_tables, map_csv, map_figure, map_tables, per_decade,
                                          run_quantities)
 
 def reduced_run(root: Path, name: str, offset: float, seed: int) -> Path:

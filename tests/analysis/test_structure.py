@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from luding_analysis.dumps import list_frames, load_frames
-from luding_analysis.structure import coordination, pair_correlation
+from luding_analysis.io.dumps import list_frames, load_frames
+from luding_analysis.physics.structure import coordination, pair_correlation
 
 from conftest import write_dump
 
@@ -123,7 +123,7 @@ def _fcc(cells: int, spacing: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
 def test_bond_order_of_fcc_and_of_an_ideal_gas():
     """q6 over 12 neighbours: 0.5745 on a perfect fcc crystal (every particle crystal-like), about
     0.29 on random points (none); invariant under a periodic shift of the whole packing."""
-    from luding_analysis.structure import bond_order
+    from luding_analysis.physics.structure import bond_order
     pos, box = _fcc(5)
     order = bond_order(pos, box)
     assert order.mean_q6 == pytest.approx(0.5745, abs=5e-4)
@@ -137,7 +137,7 @@ def test_bond_order_of_fcc_and_of_an_ideal_gas():
 
 def test_bond_order_tells_a_noisy_crystal_from_a_melt():
     """fcc with a 4 % jitter of the spacing stays crystal-like; with 30 % it does not."""
-    from luding_analysis.structure import bond_order
+    from luding_analysis.physics.structure import bond_order
     pos, box = _fcc(5)
     rng = np.random.default_rng(3)
     assert bond_order(pos + rng.normal(0, 0.04, pos.shape), box).crystal_fraction > 0.95

@@ -11,12 +11,12 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from . import __version__
-from .errors import AnalysisError
-from .logs import parse_aliases
-from .paper import EKEP_MAX, PAPER_WINDOWS
-from .provenance import product_provenance
-from .runs import FitSettings, Run, RunFits, fit_run, format_report, load_run
+from luding_analysis import __version__
+from luding_analysis.errors import AnalysisError
+from luding_analysis.io.logs import parse_aliases
+from luding_analysis.physics.paper import EKEP_MAX, PAPER_WINDOWS
+from luding_analysis.io.provenance import product_provenance
+from luding_analysis.physics.runs import FitSettings, Run, RunFits, fit_run, format_report, load_run
 
 EXIT_ERROR = 1  # data problems; argparse exits 2 on usage errors
 
@@ -143,7 +143,7 @@ def cmd_fit(args: argparse.Namespace) -> int:
     print(format_report(fits))
     out = _out(args, args.run_dir)
     prov = product_provenance([(run.name, run.prov)], {"settings": _settings_dict(settings)})
-    from .tables import write_paper_comparison, write_results
+    from luding_analysis.presentation.tables import write_paper_comparison, write_results
 
     out.mkdir(parents=True, exist_ok=True)
     written = write_results([fits], out, prov) + write_paper_comparison([fits], out, prov)
@@ -172,10 +172,11 @@ def gr_table(steps: list[int], grs: list) -> list[dict[str, float]]:
 
 
 def cmd_structure(args: argparse.Namespace) -> int:
-    from .figures import pair_correlations
-    from .tables import markdown, write_csv
+    from luding_analysis.presentation.figures import pair_correlations
+    from luding_analysis.io.csvtable import write_csv
+    from luding_analysis.presentation.tables import markdown
 
-    from .structure import StructureAnalysis
+    from luding_analysis.physics.structure import StructureAnalysis
 
     run = _load(args, args.run_dir)
     sa = StructureAnalysis(run, args.steps, args.count, args.rmax, args.bins, args.rattler).run()
@@ -205,7 +206,7 @@ def cmd_structure(args: argparse.Namespace) -> int:
 
 
 def cmd_figures(args: argparse.Namespace) -> int:
-    from . import figures as F
+    from luding_analysis.presentation import figures as F
 
     runs = [_load(args, d) for d in args.run_dirs]
     out = Path(args.out)
@@ -224,7 +225,7 @@ def cmd_figures(args: argparse.Namespace) -> int:
             written += F.bauer_branches(fits, out, product_provenance([(run.name, run.prov)],
                                                                       {"settings": _settings_dict(settings)}), stem=stem)
         if run.files.dumps and not args.no_gr:
-            from .structure import StructureAnalysis
+            from luding_analysis.physics.structure import StructureAnalysis
 
             grs = StructureAnalysis(run, args.gr_steps, args.gr_count, 5.0, 200, 2).run().grs
             written += F.pair_correlations(grs, out, product_provenance([(run.name, run.prov)]),
@@ -236,7 +237,7 @@ def cmd_figures(args: argparse.Namespace) -> int:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from .tables import markdown, results_rows, with_errors, write_ensembles, write_paper_comparison, write_results
+    from luding_analysis.presentation.tables import markdown, results_rows, with_errors, write_ensembles, write_paper_comparison, write_results
 
     runs = [_load(args, d) for d in args.run_dirs]
     settings = _settings(args)
@@ -261,7 +262,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from . import report as R
+    from luding_analysis.presentation import report as R
 
     runs = [_load(args, d) for d in args.run_dirs]
     settings = _settings(args)
@@ -282,7 +283,7 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_reduce(args: argparse.Namespace) -> int:
-    from .results import reduce_run
+    from luding_analysis.jobs.results import reduce_run
 
     run_dir = Path(args.run_dir)
     out = reduce_run(run_dir, Path(args.out), {"id": run_dir.resolve().name}, fit=not args.no_fit)
@@ -291,14 +292,14 @@ def cmd_reduce(args: argparse.Namespace) -> int:
 
 
 def cmd_table(args: argparse.Namespace) -> int:
-    from .results import write_table
+    from luding_analysis.jobs.results import write_table
 
     print(write_table(Path(args.results), Path(args.out) if args.out else None))
     return 0
 
 
 def cmd_packing(args: argparse.Namespace) -> int:
-    from . import packing as P
+    from luding_analysis.presentation import packing as P
 
     run = _load(args, args.run_dir)
     out = _out(args, args.run_dir)

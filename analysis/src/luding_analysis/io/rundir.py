@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
 
-from .errors import AnalysisError, MissingFileError
+from luding_analysis.errors import AnalysisError, MissingFileError
 
 #: Log names tried in order; the first pattern with exactly one match wins.
 LOG_PATTERNS: tuple[str, ...] = ("log.lammps", "log.liggghts", "log.lammps.gz", "log.liggghts.gz", "*.log", "log.*")

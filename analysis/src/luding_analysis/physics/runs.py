@@ -9,13 +9,13 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from . import bauer as B
-from .curves import EpCurve, e_at, ep_curve
-from .errors import AnalysisError
-from .logs import ThermoLog, read_log
-from .paper import EKEP_MAX, FIXED_PRESSURES, PAPER_WINDOWS
-from .provenance import Provenance, read_provenance
-from .rundir import RunDir, resolve
+from luding_analysis.physics import bauer as B
+from luding_analysis.physics.curves import EpCurve, e_at, ep_curve
+from luding_analysis.errors import AnalysisError
+from luding_analysis.io.logs import ThermoLog, read_log
+from luding_analysis.physics.paper import EKEP_MAX, FIXED_PRESSURES, PAPER_WINDOWS
+from luding_analysis.io.provenance import Provenance, read_provenance
+from luding_analysis.io.rundir import RunDir, resolve
 
 
 @dataclass

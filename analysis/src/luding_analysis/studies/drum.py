@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .dumps import read_frames
-from .errors import AnalysisError
+from luding_analysis.io.dumps import read_frames
+from luding_analysis.errors import AnalysisError
 
 #: The surface's height in a bin of x is this quantile of the particles' heights there (the top
 #: of the bed without the grains that fly off it).

@@ -13,10 +13,10 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .dumps import Frame, list_frames, load_frames
-from .paper import EKEP_MAX
-from .runs import Run
-from .structure import coordination
+from luding_analysis.io.dumps import Frame, list_frames, load_frames
+from luding_analysis.physics.paper import EKEP_MAX
+from luding_analysis.physics.runs import Run
+from luding_analysis.physics.structure import coordination
 
 MAX_CONTACTS = 10   # the colour scale's top: 10 or more contacts
 
@@ -89,8 +89,8 @@ def draw(ax: Any, shot: Snapshot, slab: float = 1.0) -> Any:
 def figure(run: Run, out: Path, provenance: dict[str, Any], count: int = 3, slab: float = 1.0,
            stem: str = "packing") -> list[Path]:
     """The loosest stable state, the densest and one between, side by side (PNG, PDF, caption)."""
-    from .errors import DumpError
-    from .figures import plt, save
+    from luding_analysis.errors import DumpError
+    from luding_analysis.presentation.figures import plt, save
 
     if not run.files.dumps:
         raise DumpError(f"no dump files in {run.files.root}: the packing pictures need the run's dumps")

@@ -11,8 +11,8 @@ from typing import Sequence
 import numpy as np
 from scipy.optimize import curve_fit
 
-from .errors import AnalysisError
-from .logs import read_log
+from luding_analysis.errors import AnalysisError
+from luding_analysis.io.logs import read_log
 
 #: Thermo columns of the discharge (in.hopper's thermo_modify colname).
 COLUMNS = ("Time", "Mout", "rho_b", "Nsilo")

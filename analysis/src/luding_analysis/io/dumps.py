@@ -10,7 +10,7 @@ from typing import Iterator, Sequence
 
 import numpy as np
 
-from .errors import DumpError, MissingFileError
+from luding_analysis.errors import DumpError, MissingFileError
 
 
 @dataclass

@@ -14,10 +14,10 @@ from typing import Sequence
 
 import numpy as np
 
-from .curves import e_at, first_stable
-from .ensembles import loading_states
-from .paper import FIXED_PRESSURES
-from .tables import read_csv
+from luding_analysis.physics.curves import e_at, first_stable
+from luding_analysis.studies.ensembles import loading_states
+from luding_analysis.physics.paper import FIXED_PRESSURES
+from luding_analysis.io.csvtable import read_csv
 
 PRESSURES = (100.0, 1000.0)
 # the quantities of one run, in the order of the table
@@ -144,8 +144,8 @@ def map_figure(points: Sequence[MapPoint], out: Path, stem: str, caption: str) -
     line per case, seed standard errors as bars."""
     from matplotlib.ticker import NullFormatter
 
-    from .figures import plt, save
-    from .provenance import product_provenance, read_provenance
+    from luding_analysis.presentation.figures import plt, save
+    from luding_analysis.io.provenance import product_provenance, read_provenance
 
     families = list(dict.fromkeys(p.family for p in points))
     cases = list(dict.fromkeys(p.case for p in points))

@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .logs import ThermoLog
-from .paper import EKEP_MAX, FIXED_PRESSURES
+from luding_analysis.io.logs import ThermoLog
+from luding_analysis.physics.paper import EKEP_MAX, FIXED_PRESSURES
 
 LOADING, HOLD, UNLOADING = 1, 0, -1
 BRANCHES = {"loading": (LOADING,), "unloading": (UNLOADING,), "all": (LOADING, HOLD, UNLOADING)}

@@ -10,8 +10,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import __version__
-from .errors import AnalysisError
+from luding_analysis import __version__
+from luding_analysis.errors import AnalysisError
 
 # the deck's JSON key names are not fixed yet: accept the usual spellings
 _KEYS = {

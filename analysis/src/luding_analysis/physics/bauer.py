@@ -16,9 +16,9 @@ from typing import Callable, Sequence
 import numpy as np
 from scipy.optimize import OptimizeWarning, curve_fit
 
-from .errors import AnalysisError, FitWindowError
-from .paper import FIXED_PRESSURES, PAPER_BAUER, PAPER_WINDOWS
-from .stats import (ar1_autocorr_time, block_length, block_resample, information_criteria,
+from luding_analysis.errors import AnalysisError, FitWindowError
+from luding_analysis.physics.paper import FIXED_PRESSURES, PAPER_BAUER, PAPER_WINDOWS
+from luding_analysis.physics.stats import (ar1_autocorr_time, block_length, block_resample, information_criteria,
                     integrated_autocorr_time)
 
 #: Reference pressure of the power law e = e_ref (p/P_REF)^(-beta); near the middle of the data.

@@ -9,7 +9,7 @@ from typing import Any, Sequence
 import numpy as np
 from MDAnalysis.lib.distances import self_capped_distance
 
-from .errors import DumpError
+from luding_analysis.errors import DumpError
 
 
 @dataclass
@@ -197,7 +197,7 @@ class StructureAnalysis:
         return self
 
     def _prepare(self) -> list[Any]:
-        from .dumps import list_frames, load_frames
+        from luding_analysis.io.dumps import list_frames, load_frames
 
         files = self.run_.files
         if not files.dumps:

@@ -27,11 +27,11 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, Callable
 
-from . import machine
-from .curves import phases
-from .logs import read_log
-from .results import reduce_run, write_table
-from .tables import read_csv
+from luding_analysis.io import machine
+from luding_analysis.physics.curves import phases
+from luding_analysis.io.logs import read_log
+from luding_analysis.jobs.results import reduce_run, write_table
+from luding_analysis.io.csvtable import read_csv
 
 CAT: Any = None          # the catalogue module (configure())
 RUNS = Path("runs")      # where runs are made (LUDING_RUNS)
@@ -351,7 +351,7 @@ def seed_unloading(r: Any) -> bool:
 
 
 def reduce(r: Any, fit: bool = True) -> Path:
-    """runs/<id> -> results/<id> (luding_analysis.results owns the layout), with run.json naming
+    """runs/<id> -> results/<id> (luding_analysis.jobs.results owns the layout), with run.json naming
     the run's knobs, deck version, segments and machine."""
     d = run_dir(r)
     prune_restarts(d)

@@ -8,7 +8,7 @@ import subprocess
 from pathlib import Path
 from typing import Sequence
 
-from .logs import ThermoLog, read_log
+from luding_analysis.io.logs import ThermoLog, read_log
 
 #: MPI settings a child mpirun needs (set by build/env.sh for running as root)
 MPI_SETTINGS = {"OMPI_ALLOW_RUN_AS_ROOT", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "OMPI_MCA_rmaps_base_oversubscribe"}

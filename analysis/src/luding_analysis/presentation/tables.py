@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 from pathlib import Path
@@ -10,10 +9,11 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
-from . import bauer as B
-from .errors import AnalysisError
-from .paper import FIXED_PRESSURES, PAPER_BAUER
-from .runs import RunFits
+from luding_analysis.physics import bauer as B
+from luding_analysis.errors import AnalysisError
+from luding_analysis.io.csvtable import write_csv
+from luding_analysis.physics.paper import FIXED_PRESSURES, PAPER_BAUER
+from luding_analysis.physics.runs import RunFits
 
 E_COLS = [f"e({p:g})" for p in FIXED_PRESSURES]
 
@@ -71,29 +71,6 @@ def _fmt(v: Any) -> str:
             return ""
         return f"{v:.4g}"
     return str(v)
-
-
-def write_csv(rows: Sequence[dict[str, Any]], path: Path) -> Path:
-    cols: dict[str, None] = {}
-    for r in rows:
-        cols.update(dict.fromkeys(r))
-    with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(cols))
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ("" if v is None else repr(float(v)) if isinstance(v, (float, np.floating)) else v)
-                        for k, v in r.items()})
-    return path
-
-
-def read_csv(path: Path) -> dict[str, np.ndarray]:
-    """Columns of a numeric CSV file written by write_csv (e_p_loading.csv, p_nu.csv, peers' curves)."""
-    with open(path, newline="") as fh:
-        rows = list(csv.reader(fh))
-    if not rows:
-        raise AnalysisError(f"{path} is empty")
-    data = np.array([[float(v) if v else math.nan for v in r] for r in rows[1:]], dtype=float).reshape(-1, len(rows[0]))
-    return {name: data[:, j] for j, name in enumerate(rows[0])}
 
 
 def markdown(rows: Sequence[dict[str, Any]], columns: Sequence[str]) -> str:

@@ -17,12 +17,12 @@ from typing import Any
 
 import numpy as np
 
-from .bauer import paper_curve
-from .curves import e_at_fixed, ep_curve, first_stable, phases
-from .logs import read_log
-from .rundir import find_log
-from .paper import FIXED_PRESSURES
-from .tables import read_csv
+from luding_analysis.physics.bauer import paper_curve
+from luding_analysis.physics.curves import e_at_fixed, ep_curve, first_stable, phases
+from luding_analysis.io.logs import read_log
+from luding_analysis.io.rundir import find_log
+from luding_analysis.physics.paper import FIXED_PRESSURES
+from luding_analysis.io.csvtable import read_csv
 
 P_NU_COLUMNS = ["Step", "Time", "nu", "e", "p", "pdk", "C", "Ek_Ep", "Ncontact", "Nslide", "phase"]
 
@@ -116,7 +116,7 @@ def _knobs(result: Path, info: dict[str, Any]) -> dict[str, Any]:
     through the one alias table."""
     if "key" in info:
         return info["key"]["knobs"]
-    from .provenance import PARAM_ALIASES, read_provenance
+    from luding_analysis.io.provenance import PARAM_ALIASES, read_provenance
 
     params = read_provenance(result / "provenance.json").params
     back = {v: k for k, v in PARAM_ALIASES.items()}

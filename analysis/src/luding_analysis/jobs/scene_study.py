@@ -12,9 +12,9 @@ import subprocess
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
-from .launch import child_env
-from .machine import describe
-from .provenance import analysis_commit
+from luding_analysis.jobs.launch import child_env
+from luding_analysis.io.machine import describe
+from luding_analysis.io.provenance import analysis_commit
 
 
 def checkout_commit(root: Path) -> str:

@@ -9,10 +9,10 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from . import bauer as B
-from .curves import e_at_fixed, first_stable
-from .paper import EKEP_MAX, FIXED_PRESSURES, PAPER_BAUER, PAPER_WINDOWS
-from .runs import Run, RunFits
+from luding_analysis.physics import bauer as B
+from luding_analysis.physics.curves import e_at_fixed, first_stable
+from luding_analysis.physics.paper import EKEP_MAX, FIXED_PRESSURES, PAPER_BAUER, PAPER_WINDOWS
+from luding_analysis.physics.runs import Run, RunFits
 
 INTRO = (
     "Two readings of which normal force limits friction: 'coulomb repulsive' (the pair style's default, "
@@ -70,7 +70,7 @@ class Peer:
 
 def peer_from_csv(path: Path, label: str) -> Peer:
     """A peer's curve from a CSV with columns p and e (and Ek_Ep: then its quasi-static points only)."""
-    from .tables import read_csv
+    from luding_analysis.io.csvtable import read_csv
 
     c = read_csv(path)
     keep = (c["p"] >= 1) & (c["Ek_Ep"] < EKEP_MAX if "Ek_Ep" in c else True)
@@ -157,7 +157,7 @@ def text(fits: Sequence[RunFits], peer: Peer | None = None) -> str:
 def figure(fits: Sequence[RunFits], out: Path, provenance: dict[str, Any], peer: Peer | None = None,
            stem: str = "e_p_readings") -> list[Path]:
     """e(p) of every run (quasi-static points, determined fits as lines), the paper's branches, a peer."""
-    from .figures import plt, save
+    from luding_analysis.presentation.figures import plt, save
 
     fig, ax = plt.subplots(figsize=(6.8, 4.8))
     if peer is not None:

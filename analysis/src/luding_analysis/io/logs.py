@@ -18,7 +18,7 @@ from typing import Iterable, Mapping
 
 import numpy as np
 
-from .errors import LogReadError, MissingColumnsError, MissingFileError
+from luding_analysis.errors import LogReadError, MissingColumnsError, MissingFileError
 
 #: Column names the analysis uses (header of inputs/in.compress, thermo_modify colname).
 CANONICAL_COLUMNS: tuple[str, ...] = (

@@ -13,7 +13,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .errors import AnalysisError
+from luding_analysis.errors import AnalysisError
 
 PHASES = ("load", "hold", "unload", "pull")
 
@@ -86,8 +86,8 @@ def plates_figure(die: dict[str, Sequence[Path]], tension: dict[str, Sequence[Pa
                   stem: str, caption: str) -> list[Path]:
     """Two panels: e against the piston's stress (loading and unloading; one colour per group of
     die compactions) and the pulled plate's tensile stress against strain (one colour per group)."""
-    from .figures import plt, save
-    from .provenance import product_provenance, read_provenance
+    from luding_analysis.presentation.figures import plt, save
+    from luding_analysis.io.provenance import product_provenance, read_provenance
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.5))
     used = []

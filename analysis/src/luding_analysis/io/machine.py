@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import platform
 
-from .provenance import analysis_commit
+from luding_analysis.io.provenance import analysis_commit
 
 
 def cpu_model() -> str:

@@ -10,7 +10,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .tables import read_csv
+from luding_analysis.io.csvtable import read_csv
 
 
 @dataclass
@@ -37,8 +37,8 @@ def read_tension(run: Path) -> TensionCurve:
 
 def tension_figure(groups: dict[str, Sequence[Path]], out: Path, stem: str, caption: str) -> list[Path]:
     """sigma_zz against strain, one colour per group, saved with provenance (figures.save)."""
-    from .figures import plt, save
-    from .provenance import product_provenance, read_provenance
+    from luding_analysis.presentation.figures import plt, save
+    from luding_analysis.io.provenance import product_provenance, read_provenance
 
     fig, ax = plt.subplots(figsize=(6, 4.5))
     runs = []

@@ -12,10 +12,10 @@ from typing import Sequence
 
 import numpy as np
 
-from . import bauer as B
-from .figures import plt, save
-from .provenance import product_provenance, read_provenance
-from .tables import read_csv
+from luding_analysis.physics import bauer as B
+from luding_analysis.presentation.figures import plt, save
+from luding_analysis.io.provenance import product_provenance, read_provenance
+from luding_analysis.io.csvtable import read_csv
 
 
 @dataclass

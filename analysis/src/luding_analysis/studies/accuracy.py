@@ -11,7 +11,7 @@ from typing import Protocol, Sequence, TypeVar
 
 import numpy as np
 
-from .tables import read_csv
+from luding_analysis.io.csvtable import read_csv
 
 P_RANGE = (50.0, 2000.0)       # where the fast growth is quasi-static (the chart's error)
 P_LOW = (20.0, 50.0)           # where it is not yet (reported apart)

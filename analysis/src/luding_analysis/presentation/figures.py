@@ -12,10 +12,10 @@ matplotlib.use("Agg")  # files only; never a display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import bauer as B  # noqa: E402
-from .curves import LOADING, UNLOADING, ep_curve, phases  # noqa: E402
-from .runs import Run, RunFits  # noqa: E402
-from .structure import PairCorrelation  # noqa: E402
+from luding_analysis.physics import bauer as B  # noqa: E402
+from luding_analysis.physics.curves import LOADING, UNLOADING, ep_curve, phases  # noqa: E402
+from luding_analysis.physics.runs import Run, RunFits  # noqa: E402
+from luding_analysis.physics.structure import PairCorrelation  # noqa: E402
 
 
 def save(fig: plt.Figure, out: Path, stem: str, caption: str, provenance: dict[str, Any],

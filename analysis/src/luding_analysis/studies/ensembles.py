@@ -11,9 +11,9 @@ from typing import Sequence
 
 import numpy as np
 
-from .curves import e_at
-from .paper import EKEP_MAX
-from .tables import read_csv
+from luding_analysis.physics.curves import e_at
+from luding_analysis.physics.paper import EKEP_MAX
+from luding_analysis.io.csvtable import read_csv
 
 QUANTITIES = ("e", "C", "slide")   # void ratio, contacts per particle, fraction of contacts sliding
 
@@ -142,9 +142,9 @@ def held_states_fit(runs: Sequence[Path]) -> list[tuple[tuple[float, float], np.
     """The paper's two-window Bauer fit of the pooled loading equilibrium points of stress-driven
     runs: per window (window, (e0, hs, ns), their errors from the fit's covariance, points), or no
     entry where a window holds fewer than four points."""
-    from .bauer import FitError, fit
-    from .errors import AnalysisError
-    from .paper import PAPER_WINDOWS
+    from luding_analysis.physics.bauer import FitError, fit
+    from luding_analysis.errors import AnalysisError
+    from luding_analysis.physics.paper import PAPER_WINDOWS
 
     p, e, up = held_states(runs)
     out = []

@@ -1,0 +1,1 @@
+"""Running decks and keeping their results: the runner, launching LAMMPS, reducing runs."""
