@@ -1,4 +1,4 @@
-"""Command line: luding-analysis {inspect,fit,structure,figures,compare,report,reduce,table,packing}."""
+"""Command line: luding-analysis {inspect,fit,structure,figures,compare,report,reduce,derive,table,packing}."""
 
 from __future__ import annotations
 
@@ -7,16 +7,16 @@ import json
 import sys
 from collections import defaultdict
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Sequence
 
-import numpy as np
 
 from luding_analysis import __version__
 from luding_analysis.errors import AnalysisError
 from luding_analysis.io.logs import parse_aliases
 from luding_analysis.physics.paper import EKEP_MAX, PAPER_WINDOWS
 from luding_analysis.io.provenance import product_provenance
-from luding_analysis.physics.runs import FitSettings, Run, RunFits, fit_run, format_report, load_run
+from luding_analysis.physics.runs import FitSettings, Run, RunFits, fit_run, load_run
+from luding_analysis.presentation.run_products import json_default, settings_dict
 
 EXIT_ERROR = 1  # data problems; argparse exits 2 on usage errors
 
@@ -87,25 +87,11 @@ def _settings(args: argparse.Namespace) -> FitSettings:
                        quasistatic=not args.no_qs_filter, ekep_max=args.ekep_max, seed=args.seed)
 
 
-def _settings_dict(s: FitSettings) -> dict[str, Any]:
-    return {"windows": [list(w) for w in s.windows], "search_range": list(s.search_range),
-            "auto_crossover": s.auto_crossover, "n_boot": s.n_boot, "min_points": s.min_points,
-            "branch": s.branch, "quasistatic": s.quasistatic, "ekep_max": s.ekep_max, "seed": s.seed}
-
-
 def _out(args: argparse.Namespace, run_dir: str) -> Path:
     if args.out:
         return Path(args.out)
     p = Path(run_dir)
     return (p.parent if p.is_file() else p) / "analysis"
-
-
-def _json_default(o: Any) -> Any:
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    return str(o)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -137,70 +123,18 @@ def cmd_inspect(args: argparse.Namespace) -> int:
 
 
 def cmd_fit(args: argparse.Namespace) -> int:
-    run = _load(args, args.run_dir)
-    settings = _settings(args)
-    fits = fit_run(run, settings)
-    print(format_report(fits))
-    out = _out(args, args.run_dir)
-    prov = product_provenance([(run.name, run.prov)], {"settings": _settings_dict(settings)})
-    from luding_analysis.presentation.tables import write_paper_comparison, write_results
+    from luding_analysis.presentation.run_products import write_fit
 
-    out.mkdir(parents=True, exist_ok=True)
-    written = write_results([fits], out, prov) + write_paper_comparison([fits], out, prov)
-    fit_json = out / "fit.json"
-    fit_json.write_text(json.dumps({"provenance": prov, **fits.as_dict()}, indent=1, default=_json_default) + "\n")
-    print(f"wrote {', '.join(str(p) for p in [fit_json, *written])}")
+    print(write_fit(_load(args, args.run_dir), _settings(args), _out(args, args.run_dir)), end="")
     return 0
 
 
-
-def gr_table(steps: list[int], grs: list) -> list[dict[str, float]]:
-    """g(r) of each frame as rows of gr.csv: one r_over_d column when the frames share their bins,
-    else each frame's own (r_max is half the box in units of the frame's mean diameter, so the bins
-    move as the particles grow)."""
-    first = grs[0].r
-    shared = all(len(pc.r) == len(first) and np.allclose(pc.r, first, rtol=1e-12, atol=0.0) for pc in grs)
-    rows = []
-    for i in range(len(first)):
-        row: dict[str, float] = {"r_over_d": float(first[i])} if shared else {}
-        for step, pc in zip(steps, grs):
-            if not shared:
-                row[f"r_over_d_step{step}"] = float(pc.r[i])
-            row[f"g_step{step}"] = float(pc.g[i])
-        rows.append(row)
-    return rows
-
-
 def cmd_structure(args: argparse.Namespace) -> int:
-    from luding_analysis.presentation.figures import pair_correlations
-    from luding_analysis.io.csvtable import write_csv
-    from luding_analysis.presentation.tables import markdown
+    from luding_analysis.presentation.run_products import write_structure
 
-    from luding_analysis.physics.structure import StructureAnalysis
-
-    run = _load(args, args.run_dir)
-    sa = StructureAnalysis(run, args.steps, args.count, args.rmax, args.bins, args.rattler).run()
-    rows, grs, coords = sa.rows, sa.grs, sa.coords
     out = _out(args, args.run_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    prov = product_provenance([(run.name, run.prov)], {"r_max": args.rmax, "bins": args.bins,
-                                                       "rattler_threshold": args.rattler})
-    write_csv(rows, out / "structure.csv")
-    cols = ["step", "log_p", "nu", "C", "C_no_rattlers", "rattler_fraction", "g_peak_r", "g_peak", "g_rms_diff_to_last",
-            "q6", "crystal_fraction"]
-    (out / "structure.md").write_text(f"# Structure of {run.name}\n\nRattlers: fewer than {args.rattler} contacts "
-                                      "(contacts = overlapping pairs). g_rms_diff_to_last: rms difference of g(r) "
-                                      "to the last frame. q6: Steinhardt's bond order over 12 neighbours (fcc "
-                                      "0.575); crystal_fraction: particles with at least 7 of 12 crystal-like bonds "
-                                      "(q6 bond product > 0.7).\n\n" + markdown(rows, cols)
-                                      + f"\n<!-- provenance: {json.dumps(prov)} -->\n")
-    write_csv(gr_table([step for step, _ in coords], [pc for _, pc in grs]), out / "gr.csv")
-    zmax = max(len(co.distribution()[0]) for _, co in coords)
-    write_csv([{"step": s, **{f"P(z={z})": float(f) for z, f in zip(*co.distribution())},
-                **{f"P(z={z})": 0.0 for z in range(len(co.distribution()[0]), zmax)}} for s, co in coords],
-              out / "coordination.csv")
-    pair_correlations(grs, out, prov, stem=f"gr_{run.name}")
-    print(markdown(rows, cols))
+    run = _load(args, args.run_dir)
+    print(write_structure(run, out, args.steps, args.count, args.rmax, args.bins, args.rattler))
     print(f"wrote structure.csv, structure.md, gr.csv, coordination.csv, gr_{run.name}.png/.pdf in {out}")
     return 0
 
@@ -211,7 +145,7 @@ def cmd_figures(args: argparse.Namespace) -> int:
     runs = [_load(args, d) for d in args.run_dirs]
     out = Path(args.out)
     settings = _settings(args)
-    prov = product_provenance([(r.name, r.prov) for r in runs], {"settings": _settings_dict(settings)})
+    prov = product_provenance([(r.name, r.prov) for r in runs], {"settings": settings_dict(settings)})
     written = F.pressure_density(runs, out, prov)
     written += F.pore_number_sweep(runs, out, prov, settings.quasistatic, settings.ekep_max)
     skipped = []
@@ -223,7 +157,7 @@ def cmd_figures(args: argparse.Namespace) -> int:
             skipped.append(f"{stem}: {exc}")
         else:
             written += F.bauer_branches(fits, out, product_provenance([(run.name, run.prov)],
-                                                                      {"settings": _settings_dict(settings)}), stem=stem)
+                                                                      {"settings": settings_dict(settings)}), stem=stem)
         if run.files.dumps and not args.no_gr:
             from luding_analysis.physics.structure import StructureAnalysis
 
@@ -243,7 +177,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     settings = _settings(args)
     fits: list[RunFits] = [fit_run(r, settings) for r in runs]
     out = Path(args.out) if args.out else Path("comparison")
-    prov = product_provenance([(r.name, r.prov) for r in runs], {"settings": _settings_dict(settings)})
+    prov = product_provenance([(r.name, r.prov) for r in runs], {"settings": settings_dict(settings)})
     written = write_results(fits, out, prov) + write_paper_comparison(fits, out, prov)
     groups: dict[str, list[RunFits]] = defaultdict(list)
     for f in fits:
@@ -273,11 +207,11 @@ def cmd_report(args: argparse.Namespace) -> int:
     if args.out:
         out = Path(args.out)
         prov = product_provenance([(r.name, r.prov) for r in runs],
-                                  {"settings": _settings_dict(settings), "peer": args.peer})
+                                  {"settings": settings_dict(settings), "peer": args.peer})
         written = R.figure(fits, out, prov, peer)
         (out / "report.txt").write_text(text + "\n")
         (out / "report.json").write_text(json.dumps({"provenance": prov, "runs": [f.as_dict() for f in fits]},
-                                                    indent=1, default=_json_default) + "\n")
+                                                    indent=1, default=json_default) + "\n")
         print(f"\nwrote {out / 'report.txt'}, {out / 'report.json'}, " + ", ".join(str(p) for p in written))
     return 0
 
@@ -289,6 +223,24 @@ def cmd_reduce(args: argparse.Namespace) -> int:
     out = reduce_run(run_dir, Path(args.out), {"id": run_dir.resolve().name}, fit=not args.no_fit)
     print(f"reduced {run_dir} into {out}")
     return 0
+
+
+def cmd_derive(args: argparse.Namespace) -> int:
+    from luding_analysis.jobs.results import derive_all, kept_runs
+
+    folders: list[Path] = []
+    for name in args.results:
+        d = Path(name)
+        if not d.is_dir():
+            raise AnalysisError(f"derive: {d} is not a folder")
+        folders += [d] if (d / "run.json").is_file() else kept_runs(d)
+    if not folders:
+        raise AnalysisError(f"derive: no result folder (run.json beside a log.*.gz) in {' '.join(args.results)}")
+    failed = derive_all(folders, args.jobs)
+    for d, err in failed:
+        print(f"luding-analysis: derive {d}: {err}", file=sys.stderr)
+    print(f"derived {len(folders) - len(failed)} of {len(folders)} result folders")
+    return EXIT_ERROR if failed else 0
 
 
 def cmd_table(args: argparse.Namespace) -> int:
@@ -389,6 +341,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR", required=True, help="the result folder, e.g. results/<run>")
     p.add_argument("--no-fit", action="store_true", help="curves only: no fit, no structure")
     p.set_defaults(func=cmd_reduce)
+
+    p = sub.add_parser("derive", help="make a kept result folder's derived files again (make results)",
+                       description="From what results/<run>/ keeps (the compressed log, provenance.json, run.json, "
+                                   "the structure tables) make p_nu.csv, e_p_*.csv, fit/, fit.txt and the g(r) "
+                                   "picture again. They are not committed.")
+    p.add_argument("results", metavar="RESULT_DIR", nargs="+",
+                   help="result folders, or a folder holding them (e.g. results: every run.json under it)")
+    p.add_argument("--jobs", type=int, default=1, help="processes at a time (default 1)")
+    p.set_defaults(func=cmd_derive)
 
     p = sub.add_parser("table", help="table.md over every reduced run of a results folder",
                        description="One row per reduced run (e at fixed pressures, both branches, first stable "

@@ -1,46 +1,97 @@
-"""The layout of results/: a run folder reduced into results/<run>/ (curves, thermo log, provenance,
-fits, structure, run.json), and results/table.md over every reduced run.  inputs/reproduce.py
-runs the simulations and calls these; `luding-analysis reduce` and `luding-analysis table` too."""
+"""The layout of results/: a run folder kept in results/<run>/ with only what cannot be made again
+(keep_run: the compressed thermo log, provenance.json, run.json naming the deck by its git blob, a
+driver's CSV, the structure tables of dumps that are not kept), everything else made from those
+(derive: the curves p_nu.csv and e_p_*.csv, fit/ and fit.txt, the g(r) picture; git-ignored, `make
+results`), and results/table.md over every reduced run.  inputs/reproduce.py runs the simulations and
+calls these; `luding-analysis reduce`, `derive` and `table` too."""
 
 from __future__ import annotations
 
 import gzip
+import hashlib
 import json
 import math
 import re
 import shutil
 import statistics
-import subprocess
-import sys
+import threading
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from luding_analysis.errors import AnalysisError
+from luding_analysis.io.csvtable import read_csv
+from luding_analysis.io.logs import read_log
+from luding_analysis.io.provenance import read_provenance
+from luding_analysis.io.rundir import find_log
 from luding_analysis.physics.bauer import paper_curve
 from luding_analysis.physics.curves import e_at_fixed, ep_curve, first_stable, phases
-from luding_analysis.io.logs import read_log
-from luding_analysis.io.rundir import find_log
 from luding_analysis.physics.paper import FIXED_PRESSURES
-from luding_analysis.io.csvtable import read_csv
+from luding_analysis.physics.runs import FitSettings, load_run
+from luding_analysis.presentation.run_products import draw_structure, write_fit, write_structure
 
 P_NU_COLUMNS = ["Step", "Time", "nu", "e", "p", "pdk", "C", "Ek_Ep", "Ncontact", "Nslide", "phase"]
+#: a driver's own output, copied as it is
+DRIVER_FILES = ("stress_points.csv", "tension.csv", "tension_unload.csv")
+#: what derive() writes into a result folder (all git-ignored: see results/.gitignore)
+DERIVED = ("p_nu.csv", "e_p_loading.csv", "e_p_unloading.csv", "fit", "fit.txt", "structure/gr_*")
+#: the fits of derive(): the fit command's defaults without the bootstrap of the crossover's
+#: location (one search per resample, nine tenths of the time; no table of the record reads it)
+DERIVE_FIT = FitSettings(crossover_boot=False)
+# pyplot is not thread-safe and the runner reduces runs from several threads
+_PLOT_LOCK = threading.Lock()
 
 
-def _cli(argv: list[str]) -> tuple[int, str]:
-    """A luding-analysis command run in its own process; its exit code and what it printed. Not in
-    this process: the runner reduces runs from several threads, and redirecting this process'
-    stdout is global (two reductions at once lost each other's text and the console's)."""
-    done = subprocess.run([sys.executable, "-m", "luding_analysis.cli", *argv], capture_output=True, text=True)
-    return done.returncode, done.stdout + done.stderr
+def git_blob(path: Path) -> str:
+    """The git object id of a file's content (what `git hash-object` prints): `git show ID` gives
+    the deck back from the history without a copy in every run."""
+    data = path.read_bytes()
+    return hashlib.sha1(b"blob %d\0" % len(data) + data).hexdigest()
 
 
-def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True) -> Path:
-    """run_dir -> out: p_nu.csv (every thermo line with its phase), e_p_loading.csv and
-    e_p_unloading.csv (quasi-static), the thermo log (gzip), provenance and deck, fit/ and fit.txt,
-    structure/ and structure.txt at the dumps, and run.json (`info` plus steps and exit codes)."""
+def deck_record(run_dir: Path) -> dict[str, Any] | None:
+    """{path, version, blob} of the deck a run read: the path and version its provenance names, the
+    blob of the copy the wrapper keeps in the run folder (an edit of inputs/ cannot reach a running run)."""
+    prov = read_provenance(run_dir / "provenance.json")
+    copy = run_dir / Path(prov.deck).name if prov.deck else None
+    if copy is None or not copy.is_file():
+        return None
+    return {"path": prov.deck, "version": prov.params.get("deck_version"), "blob": git_blob(copy)}
+
+
+def keep_run(run_dir: Path, out: Path, info: dict[str, Any], structure: bool = True) -> Path:
+    """run_dir -> out: what cannot be made again from out alone.  The structure tables are made here
+    because the dumps stay in the run folder."""
     out.mkdir(parents=True, exist_ok=True)
     log_path = find_log(run_dir)   # log.lammps, or log.liggghts of a peer
+    log = read_log(log_path)
+    for name in ("provenance.json", *DRIVER_FILES):
+        if (run_dir / name).is_file():
+            shutil.copy(run_dir / name, out / name)
+    (out / log_path.name).unlink(missing_ok=True)   # an older uncompressed copy
+    with open(log_path, "rb") as src, gzip.GzipFile(out / f"{log_path.name}.gz", "wb", mtime=0) as dst:
+        shutil.copyfileobj(src, dst)
+    info = {**info, "steps": log.loop_steps, "loop_s": round(log.loop_seconds, 2)}
+    info.setdefault("wall_s", log.wall_seconds)
+    deck = deck_record(run_dir)
+    if deck:
+        info["deck"] = deck
+    if structure and list(run_dir.glob("dump.load_*.lammpstrj")):
+        try:
+            write_structure(load_run(run_dir), out / "structure", picture=False)
+            info["structure_rc"] = 0
+        except AnalysisError as exc:
+            (out / "structure").mkdir(exist_ok=True)
+            (out / "structure" / "structure.md").write_text(f"luding-analysis: {exc}\n")
+            info["structure_rc"] = 1
+    (out / "run.json").write_text(json.dumps(info, indent=1) + "\n")
+    return out
+
+
+def write_curves(log_path: Path, out: Path) -> list[Path]:
+    """out/p_nu.csv (every thermo line with its phase) and e_p_loading.csv, e_p_unloading.csv (the
+    quasi-static states of each branch)."""
     log = read_log(log_path)
     rows = phases(log)
     n = len(rows["phase"])
@@ -50,6 +101,7 @@ def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True)
         f.write(",".join(P_NU_COLUMNS) + "\n")
         for i in range(n):
             f.write(",".join(f"{c[i]:.10g}" for c in cols) + "\n")
+    made = [out / "p_nu.csv"]
     for branch in ("loading", "unloading"):
         c = ep_curve(log, branch)
         if branch == "unloading" and not len(c):
@@ -58,27 +110,71 @@ def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True)
             f.write("Step,nu,p,e\n")
             for i in range(len(c)):
                 f.write(f"{c.step[i]:.0f},{c.nu[i]:.10g},{c.p[i]:.10g},{c.e[i]:.10g}\n")
-    # in.compress: the exact deck read; stress_points.csv: the held states of -var drive stress;
-    # tension*.csv: the tension stage (-var tension RATE)
-    for name in ("provenance.json", "in.compress", "stress_points.csv", "tension.csv", "tension_unload.csv"):
-        if (run_dir / name).is_file():
-            shutil.copy(run_dir / name, out / name)
-    # the full log, compressed (results/ is committed); an older uncompressed copy goes
-    (out / log_path.name).unlink(missing_ok=True)
-    with open(log_path, "rb") as src, gzip.GzipFile(out / f"{log_path.name}.gz", "wb", mtime=0) as dst:
-        shutil.copyfileobj(src, dst)
-    info = {**info, "steps": log.loop_steps, "loop_s": round(log.loop_seconds, 2)}
-    info.setdefault("wall_s", log.wall_seconds)
+        made.append(out / f"e_p_{branch}.csv")
+    return made
+
+
+def derive(result: Path, fit: bool = True, settings: FitSettings = DERIVE_FIT) -> list[Path]:
+    """Everything of result/ that its kept files make again: the curves, fit/ and fit.txt, the g(r)
+    picture from the structure tables.  Idempotent; the same bytes each time but for the commit that
+    fit/ names."""
+    made = write_curves(find_log(result), result)
     if fit:
-        info["fit_rc"], text = _cli(["fit", str(out), "--out", str(out / "fit")])
-        (out / "fit.txt").write_text(text)
-        if list(run_dir.glob("dump.load_*.lammpstrj")):   # the dumps stay in the run folder
-            info["structure_rc"], text = _cli(["structure", str(run_dir), "--out", str(out / "structure")])
-            (out / "structure.txt").write_text(text)
-            for f in (out / "structure").glob("*.pdf"):
+        try:
+            text = write_fit(load_run(result), settings, result / "fit")
+        except AnalysisError as exc:
+            text = f"luding-analysis: {exc}\n"
+        (result / "fit.txt").write_text(text)
+        made += [result / "fit", result / "fit.txt"]
+    structure = result / "structure"
+    if (structure / "gr.csv").is_file() and (structure / "structure.csv").is_file():
+        with _PLOT_LOCK:
+            pictures = draw_structure(structure, result.name)
+        for f in pictures:
+            if f.suffix == ".pdf":
                 f.unlink()
-    (out / "run.json").write_text(json.dumps(info, indent=1) + "\n")
+            else:
+                made.append(f)
+    return made
+
+
+def reduce_run(run_dir: Path, out: Path, info: dict[str, Any], fit: bool = True) -> Path:
+    """run_dir -> out: keep_run, then derive."""
+    keep_run(run_dir, out, {**info, "fit": fit})
+    derive(out, fit)
     return out
+
+
+def kept_runs(results: Path) -> list[Path]:
+    """Every result folder under results/ that derive() can remake: a run.json beside a compressed log."""
+    return sorted(rj.parent for rj in results.rglob("run.json")
+                  if any(rj.parent.glob("log.*.gz")))
+
+
+def wants_fit(result: Path) -> bool:
+    """Whether the run was reduced with fits (run.json's `fit`; the older records say it by a fit_rc)."""
+    info = json.loads((result / "run.json").read_text())
+    return bool(info.get("fit", "fit_rc" in info))
+
+
+def _derive_one(result: Path) -> tuple[Path, str]:
+    try:
+        derive(result, wants_fit(result))
+        return result, ""
+    except (AnalysisError, OSError, ValueError) as exc:
+        return result, str(exc)
+
+
+def derive_all(results: list[Path], jobs: int = 1) -> list[tuple[Path, str]]:
+    """derive() each result folder, `jobs` processes at a time; the (folder, error) of each that failed."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    if jobs <= 1:
+        done = [_derive_one(r) for r in results]
+    else:
+        with ProcessPoolExecutor(jobs) as pool:
+            done = list(pool.map(_derive_one, results, chunksize=4))
+    return [(r, err) for r, err in done if err]
 
 
 def e_fixed(result: Path) -> list[tuple[float, bool]]:
@@ -116,7 +212,7 @@ def _knobs(result: Path, info: dict[str, Any]) -> dict[str, Any]:
     through the one alias table."""
     if "key" in info:
         return info["key"]["knobs"]
-    from luding_analysis.io.provenance import PARAM_ALIASES, read_provenance
+    from luding_analysis.io.provenance import PARAM_ALIASES
 
     params = read_provenance(result / "provenance.json").params
     back = {v: k for k, v in PARAM_ALIASES.items()}

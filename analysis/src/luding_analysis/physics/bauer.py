@@ -515,12 +515,15 @@ def _scan(ps: np.ndarray, es: np.ndarray, lo: float, hi: float, n_grid: int, min
 
 def search_crossover(p: np.ndarray, e: np.ndarray, p_range: tuple[float, float] = (20.0, 2000.0),
                      n_grid: int = 40, min_points: int = MIN_POINTS, min_span: float = 2.0,
-                     n_boot: int = 0, boot_grid: int = 20, seed: int = 12345) -> TwoBranch:
+                     n_boot: int = 0, boot_grid: int = 20, seed: int = 12345,
+                     locate_boot: bool = True) -> TwoBranch:
     """Crossover p_x minimising the total SSR of Bauer branches on [lo, p_x] and (p_x, hi].
 
     Uncertainty: the profile interval where the total SSR is within one (correlation-inflated)
     noise variance of its minimum, and, with n_boot > 0, the spread of p_x over
     moving-block bootstrap resamples of the residuals (each searched on `boot_grid` points).
+    locate_boot=False skips that spread (one search per resample: nine tenths of a fit's time) and
+    keeps the branches' own bootstrap.
     """
     ps, es, (lo, hi) = _select(p, e, p_range, 2 * min_points, "crossover search")
     px, cand, prof = _scan(ps, es, lo, hi, n_grid, min_points, min_span, None)
@@ -536,6 +539,7 @@ def search_crossover(p: np.ndarray, e: np.ndarray, p_range: tuple[float, float] 
     if n_boot:
         bootstrap(low, ps, es, n_boot, seed=seed)
         bootstrap(high, ps[ps > px], es[ps > px], n_boot, seed=seed + 1)
+    if n_boot and locate_boot:
         rng = np.random.default_rng(seed + 2)
         block = block_length(resid)
         model = result.predict(ps)

@@ -48,6 +48,7 @@ class FitSettings:
     windows: tuple[tuple[float, float], tuple[float, float]] = PAPER_WINDOWS
     search_range: tuple[float, float] = (20.0, 2000.0)
     auto_crossover: bool = True
+    crossover_boot: bool = True   # the bootstrap spread of p_x (False: the profile interval only)
     n_boot: int = 200
     min_points: int = B.MIN_POINTS
     branch: str = "loading"
@@ -118,7 +119,8 @@ def fit_run(run: Run, settings: FitSettings | None = None) -> RunFits:
     if s.auto_crossover:
         try:
             out.search = B.search_crossover(curve.p, curve.e, s.search_range, min_points=s.min_points,
-                                            n_boot=s.n_boot // 4, seed=s.seed)
+                                            n_boot=s.n_boot // 4, seed=s.seed,
+                                            locate_boot=s.crossover_boot)
         except AnalysisError as exc:
             out.problems.append(f"crossover search: {exc}")
     best = out.search or out.windows
