@@ -476,6 +476,9 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
     results that exist: which runs go into which panel is the studies' business (here), drawing,
     provenance and captions the analysis package's (luding_analysis.presentation.study_figures)."""
     from luding_analysis.presentation.study_figures import Panel, Series, study_figure
+    from luding_analysis.studies.ensembles import drivers_report
+    from luding_analysis.studies.sensitivity import map_report
+    from luding_analysis.studies.tension import tension_report
 
     st = studies()
     have = lambda r: (result_dir(r) / "run.json").is_file()  # noqa: E731
@@ -546,231 +549,16 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
         if rs:
             draw(panels, f"{study}_e_p", f"Study {study}: e(p) averaged over random seeds (band: ±1 std), make run's "
                  "method.")
-    made += drivers_table(st)
-    made += tension_table(st)
-    made += map_table(st)
+    # the studies' tables and figures (luding_analysis.studies: ensembles, tension, sensitivity)
+    made += drivers_report(as_data(st["drivers"]), runner.RESULTS / "drivers")
+    made += tension_report(as_data(st["tension"]), runner.RESULTS / "tension")
+    made += map_report({name: as_data(rs) for name, rs in st.items()}, runner.RESULTS / "map", DEFAULTS, MAKE_RUN["dt"])
     return made
 
 
-def tension_table(st: dict[str, list[Spec]]) -> list[Path]:
-    """results/tension/: the tensile strength sigma_t against the consolidation pressure p_c (study
-    tension; luding_analysis.studies.tension), per reading, without adhesion, at half the strain rate and
-    with the lateral sides fixed; the table and the stress-strain curves."""
-    import statistics
-
-    from luding_analysis.io.provenance import analysis_commit
-    from luding_analysis.studies.tension import read_tension, tension_figure
-
-    rs = [r for r in st["tension"] if (result_dir(r) / "tension.csv").is_file()]
-    if not rs:
-        return []
-    out = runner.RESULTS / "tension"
-    out.mkdir(parents=True, exist_ok=True)
-    groups: dict[tuple, list[Spec]] = {}
-    for r in rs:
-        k = r.k
-        variant = ("no adhesion (k_c = 0)" if k["kc"] == 0 else "strain rate 0.1" if k["tension"] != 0.2
-                   else "lateral sides fixed" if k["tlateral"] == "fixed" else f"coulomb {k['coulomb']}")
-        groups.setdefault((variant, float(k["stargets"])), []).append(r)
-    lines = ["# Tensile strength after consolidation (study `tension`)", "",
-             f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
-             "`inputs/reproduce.py tension` (deck `inputs/in.compress -var drive stress -var stargets P_C "
-             "-var tension 0.2`): 1728 spheres, μ = 1, μ_r = 0.1, consolidated by the stress servo at p_c, "
-             "unloaded to p = 1, pulled along z at the true strain rate 0.2 with the lateral sides at zero stress "
-             "(unless said); σ_t = the peak of σ_zz = −p_zz within a strain of 0.1. Mean ± standard error over "
-             "the seeds.", "",
-             "| variant | p_c | seeds | σ_t | σ_t / p_c | strain at the peak |", "|---|---:|---:|---:|---:|---:|"]
-    for (variant, pc), group in sorted(groups.items(), key=lambda g: (g[0][0], g[0][1])):
-        curves = [read_tension(result_dir(r)) for r in group]
-        st_ = [c.strength for c in curves]
-        sem = statistics.stdev(st_) / len(st_) ** 0.5 if len(st_) > 1 else float("nan")
-        lines.append(f"| {variant} | {pc:g} | {len(st_)} | {statistics.mean(st_):.3g} ± {sem:.2g} | "
-                     f"{statistics.mean(st_) / pc:.4f} | {statistics.mean(c.strain_at_peak for c in curves):.4f} |")
-    (out / "table.md").write_text("\n".join(lines) + "\n")
-    curves = {f"{v}, p_c = {pc:g}": [result_dir(r) for r in g] for (v, pc), g in sorted(groups.items())}
-    return [out / "table.md"] + tension_figure(curves, out, "tension_curves", "Uniaxial tension after "
-                                              "consolidation at p_c: σ_zz against strain (study tension).")
-
-
-def drivers_table(st: dict[str, list[Spec]]) -> list[Path]:
-    """results/drivers/: box against growth (study drivers) at equal p and at equal p d/k, one
-    verdict per case and reading (luding_analysis.studies.ensembles), and the figure of the mean curves."""
-    from luding_analysis.studies.ensembles import comparison_table, held_states_fit, unloading_slope
-    from luding_analysis.io.provenance import analysis_commit
-    from luding_analysis.presentation.study_figures import Panel, Series, study_figure
-
-    rs = [r for r in st["drivers"] if (result_dir(r) / "p_nu.csv").is_file()]
-    if not rs:
-        return []
-    out = runner.RESULTS / "drivers"
-    out.mkdir(parents=True, exist_ok=True)
-    cases: dict[str, dict[str, list[Path]]] = {}
-    for r in rs:
-        k = r.k
-        title = f"μ = {fmt(k['mu'])}, μ_r = {fmt(k['mur'])}, coulomb {k['coulomb']}"
-        cases.setdefault(title, {"grow": [], "box": [], "stress": []})[k["drive"]].append(result_dir(r))
-    lines = ["# Compression by the box against growth (study `drivers`)", "",
-             f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
-             "`inputs/reproduce.py drivers` (deck `inputs/in.compress`, `-var drive grow|box`, g_r = 0.2, "
-             "Δt = t_c/25, springs first, 3 seeds each). Quasi-static loading states (E_k/E_p < 0.1); e read "
-             "off each run's local line (±10 % in the abscissa), mean ± standard error over the seeds; in "
-             "brackets the difference to growth. Verdict: 'same' when every difference is within two "
-             "standard errors or below 1 %.", "", "## At equal pressure in paper units", ""]
-    lines += comparison_table(cases, "grow", (50, 100, 200, 500, 1000, 1500), "p")
-    lines += ["", "## At equal p d/k (d = 2a: growth's a grows with nu, the box's is a_f throughout)", ""]
-    lines += comparison_table(cases, "grow", (1e-3, 3e-3, 1e-2, 3e-2), "pdk")
-    lines += ["", "## The stress path's equilibrium points: two-window Bauer fits", "",
-              "The held loading targets of each case's seeds pooled and fitted in the paper's windows (errors from "
-              "the fit's covariance; the unloading targets give the unloading stiffness of the table below).", "",
-              "| case | window | points | e0 | h_s | n_s |", "|---|---|---:|---:|---:|---:|"]
-    for title, groups in cases.items():
-        runs = groups.get("stress", [])
-        if not runs:
-            continue
-        for window, params, err, n in held_states_fit(runs):
-            lines.append(f"| {title} | [{window[0]:g}, {window[1]:g}] | {n} | " + " | ".join(
-                f"{v:.4g} ± {s:.2g}" for v, s in zip(params, err)) + " |")
-    lines += ["", "Unloading stiffness of the stress path, κ = −de/d ln p of the held unloading states (from the "
-              "highest target down), mean ± standard error over the seeds:", "",
-              "| case | seeds | κ |", "|---|---:|---:|"]
-    for title, groups in cases.items():
-        if groups.get("stress"):
-            kappa, err, n = unloading_slope(groups["stress"])
-            lines.append(f"| {title} | {n} | {kappa:.4f} ± {err:.4f} |")
-    (out / "table.md").write_text("\n".join(lines) + "\n")
-    panels = []
-    for (mu, mur) in sorted({(r.k["mu"], r.k["mur"]) for r in rs}):
-        series = [Series(f"{d}, coulomb {c}", [result_dir(r) for r in rs if (r.k["mu"], r.k["mur"], r.k["drive"],
-                                                                          r.k["coulomb"]) == (mu, mur, d, c)],
-                         f"C{i}") for i, (d, c) in enumerate((d, c) for c in ("repulsive", "net")
-                                                             for d in ("grow", "box", "stress"))]
-        panels.append(Panel(f"μ = {fmt(mu)}, μ_r = {fmt(mur)}", [x for x in series if x.runs], kind="mean"))
-    made = [out / "table.md"]
-    made += study_figure(panels, out, "drivers_e_p", "Box compression against growth: e(p) averaged over 3 seeds "
-                         "(band ±1 std), g_r = 0.2, the fast method, both Coulomb readings.", (6, 4.5))
-    return made
-
-
-def map_table(st: dict[str, list[Spec]]) -> list[Path]:
-    """results/map/: what the paper held fixed (studies map_*): per parameter value, friction and
-    reading the seeds' e(100), e(1000), nu_min, C, crystal-like fraction and Bauer branches, the
-    ranking by change per decade (luding_analysis.studies.sensitivity), and the summary figure."""
-    from luding_analysis.io.provenance import analysis_commit
-    from luding_analysis.studies.sensitivity import MapPoint, map_csv, map_figure, map_tables
-
-    # each parameter from its own study, Table 2's point with that study's method
-    study_of = {"k_c/k_2": "map_adhesion", "φ_f": "map_plastic", "k_1/k_2": "map_plastic",
-                "a_max/a_min (uniform)": "map_dist"}
-    groups: dict[tuple[str, str, float], list[Path]] = {}
-    for family, study in study_of.items():
-        for r in st[study]:
-            if (result_dir(r) / "run.json").is_file():   # reduced
-                for value in (v for f, v in map_coordinates(r.k) if f == family):
-                    runs = groups.setdefault((family, map_case(r.k), value), [])
-                    if result_dir(r) not in runs:   # Table 2's own point is in map_plastic twice (phi_f and k_1)
-                        runs.append(result_dir(r))
-    order = list(study_of)
-    points = [MapPoint(f, v, c, runs).compute()
-              for (f, c, v), runs in sorted(groups.items(), key=lambda g: (order.index(g[0][0]), g[0][1], g[0][2]))]
-    if not points:
-        return []
-    out = runner.RESULTS / "map"
-    out.mkdir(parents=True, exist_ok=True)
-    lines = ["# What the seed paper held fixed, mapped (studies `map_adhesion`, `map_plastic`, `map_dist`)", "",
-             f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
-             "`inputs/reproduce.py map` (deck `inputs/in.compress`; g_r = 0.2, 1728 spheres, μ_r = 0.1; one parameter "
-             "changed from Table 2 at a time). k_c/k_2 with make run's method (dt = 8e-6 fixed, springs first); φ_f, "
-             "k_1/k_2 and the size distribution, each with its own Table-2 point, with dt = t_c/10 (springs first), "
-             "which gives the adhesion row's slopes within their errors (`cheaper.md`). Mean ± standard "
-             "error over the seeds. e and C at p from the quasi-static loading states (E_k/E_p < 0.1); ν_min: the "
-             "first quasi-static loading state with p >= 1; crystal(0.75): the crystal-like fraction (q6, 7 of 12 "
-             "bonds) at ν = 0.75; Bauer branches and p_x from each run's crossover search. Every point with e at "
-             "the paper's seven fixed pressures too: `points.csv`.", ""]
-    lines += map_tables(points)
-    infos = {r.id: (r, run_info(r)) for r in st["map"] if (result_dir(r) / "run.json").is_file()}
-    by_cpu: dict[str, list[float]] = {}
-    for r, info in infos.values():
-        by_cpu.setdefault(info.get("machine", {}).get("cpu", "?"), []).append(float(info.get("wall_s", 0.0)))
-    lines += ["", "### Cost", "", f"{len(infos)} of the map's {len(st['map'])} runs are reduced here: "
-              f"{sum(particle_steps(r, info) for r, info in infos.values()) / 1e9:.1f} G particle-steps in all. Wall time (run.json, 1 MPI "
-              "rank per run, two runs at a time on a 2-core VM): " + "; ".join(
-                  f"{len(w)} runs on {cpu}, {sum(w) / 3600:.1f} h ({sum(w) / len(w):.0f} s per run)" for cpu, w in by_cpu.items())
-              + ". Whether a cheaper method would have done: `cheaper.md`."]
-    (out / "table.md").write_text("\n".join(lines) + "\n")
-    return [out / "table.md", map_csv(points, out / "points.csv")] + cheaper_table(st, out) + map_figure(points, out, "map", "e at p = 100 (top) and the first stable ν (bottom) "
-                                           "against each parameter the paper held fixed, one at a time from Table 2; "
-                                           "3 seeds, bars: standard errors; both readings, μ = 1 and 0.01 (μ_r = 0.1); "
-                                           "k_c/k_2 with make run's method (dt = 8e-6), the others with dt = t_c/10 "
-                                           "(equal on the adhesion row within the errors, map/cheaper.md).")
-
-
-def run_info(r: Spec) -> dict:
-    """A reduced run's results/<run>/run.json."""
-    return json.loads((result_dir(r) / "run.json").read_text())
-
-
-def particle_steps(r: Spec, info: dict) -> float:
-    """The work of a reduced run: its time steps times its particles (a cost that does not depend
-    on the machine or on what ran beside it)."""
-    return float(info.get("steps", 0)) * r.k["N"] ** 3
-
-
-# the map's parameters: their names in the tables, the knob, the value shown
-MAP_AXES = (("k_c/k_2", "kc", lambda k: k["kc"] / 100), ("φ_f", "phif", lambda k: k["phif"]),
-            ("k_1/k_2", "k1", lambda k: k["k1"] / 100), ("a_max/a_min (uniform)", "dist", lambda k: k["width"]))
-
-
-def map_coordinates(k: dict) -> list[tuple[str, float]]:
-    """Where a run of the map lies: (parameter, value) for the one parameter it changes from
-    Table 2, or, for Table 2's own point, its value on every parameter."""
-    moved = [(name, value(k)) for name, knob, value in MAP_AXES if k[knob] != DEFAULTS[knob]]
-    return moved or [(name, value(k)) for name, _, value in MAP_AXES]
-
-
-def map_case(k: dict) -> str:
-    """The friction and reading of a map run, as its tables name them."""
-    return f"μ = {fmt(k['mu'])}, coulomb {k['coulomb']}"
-
-
-def cheaper_table(st: dict[str, list[Spec]], out: Path) -> list[Path]:
-    """results/map/cheaper.md: make run's method (the adhesion row, map_check) against MAP_FAST and
-    512 spheres wherever both ran (luding_analysis.studies.sensitivity.cheaper_tables), with each method's work."""
-    from luding_analysis.io.provenance import analysis_commit
-    from luding_analysis.studies.sensitivity import MapPoint, cheaper_tables
-
-    def method(k: dict) -> str:
-        if k["dt"] == MAKE_RUN["dt"] and not k["dtF"]:
-            return "reference" if k["N"] == 12 else f"{k['N'] ** 3} spheres"
-        return f"dt = t_c/{fmt(k['dtF'])}"
-
-    groups: dict[tuple[str, str, str, float], list[Path]] = {}
-    work: dict[str, list[float]] = {}
-    runs = {r.id: r for name in ("map_adhesion", "map_check", "map_cheap", "map_plastic", "map_dist") for r in st[name]}
-    for r in runs.values():
-        if (result_dir(r) / "run.json").is_file():   # reduced (p_nu.csv comes first)
-            for family, value in map_coordinates(r.k):
-                groups.setdefault((method(r.k), family, map_case(r.k), value), []).append(result_dir(r))
-            if r.k["dist"] == "mono":   # a polydisperse run takes more steps (dt follows the lightest pair)
-                work.setdefault(method(r.k), []).append(particle_steps(r, run_info(r)) / 1e6)
-    points: dict[str, list] = {}
-    for (name, family, case, value), rs in sorted(groups.items()):
-        points.setdefault(name, []).append(MapPoint(family, value, case, rs).compute())
-    if "reference" not in points or len(points) < 2:
-        return []
-    cost = {name: sum(w) / len(w) for name, w in work.items()}
-    lines = ["# A cheaper path for the map (issue 13 part 4)", "",
-             f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
-             "`inputs/reproduce.py map_adhesion map_check map_cheap map_plastic map_dist`. Reference: make run's method "
-             "(dt = 8e-6 fixed, springs first, 1728 spheres, g_r = 0.2): the adhesion row and the points of `map_check`. "
-             "Against it: dt = t_c/10 (springs first, 1728 spheres; the plastic and size parts of the map ran with it) "
-             "and 512 spheres (make run's method). The same seeds (3, unless a table says fewer), unpaired (each run makes "
-             "its own gas). Seed sd: the reference seeds' standard deviation at that point, the scatter of one run; "
-             "z: the difference over its standard error. Cost: the mean work of one monodisperse run in million "
-             f"particle-steps (run.json's steps times the spheres; the reference's {cost['reference']:.0f} M), which does not depend "
-             "on the machine; wall times are in each run.json.", ""]
-    lines += cheaper_tables(points.pop("reference"), points, cost, "M particle-steps")
-    (out / "cheaper.md").write_text("\n".join(lines) + "\n")
-    return [out / "cheaper.md"]
+def as_data(rs: list[Spec]) -> list[tuple[dict, Path]]:
+    """Runs as the studies' reports take them: each run's knobs and its result folder."""
+    return [(r.k, result_dir(r)) for r in rs]
 
 
 # ------------------------------------------------------------------ table of all results

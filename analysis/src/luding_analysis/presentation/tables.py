@@ -73,6 +73,11 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
+def knob_value(v: float | str) -> str:
+    """A deck knob's value as a study's tables and run ids name it: a number in %g, a word as it is."""
+    return v if isinstance(v, str) else f"{v:g}"
+
+
 def markdown(rows: Sequence[dict[str, Any]], columns: Sequence[str]) -> str:
     out = ["| " + " | ".join(columns) + " |", "|" + "|".join("---" for _ in columns) + "|"]
     for r in rows:

@@ -175,3 +175,63 @@ def unloading_slope(runs: Sequence[Path]) -> tuple[float, float, int]:
         return float("nan"), float("nan"), 0
     k = np.array(kappas)
     return float(k.mean()), float(k.std(ddof=1) / np.sqrt(len(k))) if len(k) > 1 else float("nan"), len(k)
+
+
+def drivers_report(runs: Sequence[tuple[dict, Path]], out: Path) -> list[Path]:
+    """out/table.md and the figure of the mean curves of the study `drivers` (inputs/in.compress with
+    -var drive grow|box|stress): the box against growth at equal p and at equal p d/k, one verdict
+    per case and reading, the stress path's two-window Bauer fits and unloading stiffness.
+    `runs`: each run's knobs and its reduced folder; those without p_nu.csv are left out (none:
+    nothing written)."""
+    from luding_analysis.io.provenance import analysis_commit
+    from luding_analysis.presentation.study_figures import Panel, Series, study_figure
+    from luding_analysis.presentation.tables import knob_value as fmt
+
+    rs = [(k, d) for k, d in runs if (d / "p_nu.csv").is_file()]
+    if not rs:
+        return []
+    out.mkdir(parents=True, exist_ok=True)
+    cases: dict[str, dict[str, list[Path]]] = {}
+    for k, d in rs:
+        title = f"μ = {fmt(k['mu'])}, μ_r = {fmt(k['mur'])}, coulomb {k['coulomb']}"
+        cases.setdefault(title, {"grow": [], "box": [], "stress": []})[k["drive"]].append(d)
+    lines = ["# Compression by the box against growth (study `drivers`)", "",
+             f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
+             "`inputs/reproduce.py drivers` (deck `inputs/in.compress`, `-var drive grow|box`, g_r = 0.2, "
+             "Δt = t_c/25, springs first, 3 seeds each). Quasi-static loading states (E_k/E_p < 0.1); e read "
+             "off each run's local line (±10 % in the abscissa), mean ± standard error over the seeds; in "
+             "brackets the difference to growth. Verdict: 'same' when every difference is within two "
+             "standard errors or below 1 %.", "", "## At equal pressure in paper units", ""]
+    lines += comparison_table(cases, "grow", (50, 100, 200, 500, 1000, 1500), "p")
+    lines += ["", "## At equal p d/k (d = 2a: growth's a grows with nu, the box's is a_f throughout)", ""]
+    lines += comparison_table(cases, "grow", (1e-3, 3e-3, 1e-2, 3e-2), "pdk")
+    lines += ["", "## The stress path's equilibrium points: two-window Bauer fits", "",
+              "The held loading targets of each case's seeds pooled and fitted in the paper's windows (errors from "
+              "the fit's covariance; the unloading targets give the unloading stiffness of the table below).", "",
+              "| case | window | points | e0 | h_s | n_s |", "|---|---|---:|---:|---:|---:|"]
+    for title, groups in cases.items():
+        stress = groups.get("stress", [])
+        if not stress:
+            continue
+        for window, params, err, n in held_states_fit(stress):
+            lines.append(f"| {title} | [{window[0]:g}, {window[1]:g}] | {n} | " + " | ".join(
+                f"{v:.4g} ± {s:.2g}" for v, s in zip(params, err)) + " |")
+    lines += ["", "Unloading stiffness of the stress path, κ = −de/d ln p of the held unloading states (from the "
+              "highest target down), mean ± standard error over the seeds:", "",
+              "| case | seeds | κ |", "|---|---:|---:|"]
+    for title, groups in cases.items():
+        if groups.get("stress"):
+            kappa, err, n = unloading_slope(groups["stress"])
+            lines.append(f"| {title} | {n} | {kappa:.4f} ± {err:.4f} |")
+    (out / "table.md").write_text("\n".join(lines) + "\n")
+    panels = []
+    for (mu, mur) in sorted({(k["mu"], k["mur"]) for k, _ in rs}):
+        series = [Series(f"{drive}, coulomb {c}", [d for k, d in rs if (k["mu"], k["mur"], k["drive"], k["coulomb"])
+                                                    == (mu, mur, drive, c)], f"C{i}")
+                  for i, (drive, c) in enumerate((drive, c) for c in ("repulsive", "net")
+                                                 for drive in ("grow", "box", "stress"))]
+        panels.append(Panel(f"μ = {fmt(mu)}, μ_r = {fmt(mur)}", [x for x in series if x.runs], kind="mean"))
+    made = [out / "table.md"]
+    made += study_figure(panels, out, "drivers_e_p", "Box compression against growth: e(p) averaged over 3 seeds "
+                         "(band ±1 std), g_r = 0.2, the fast method, both Coulomb readings.", (6, 4.5))
+    return made

@@ -233,3 +233,142 @@ def cheaper_tables(reference: Sequence[MapPoint], methods: dict[str, Sequence[Ma
     head = "| method | parameter | case | value | " + " | ".join(f"{q} reference | {q} method | Δ / seed sd | z"
                                                              for q in quantities) + " |"
     return lines + ["", head, "|---|---|---|---:|" + "---:|---:|---:|---:|" * len(quantities)] + detail
+
+
+# ------------------------------------------------------------------ the map's reports (studies map_*)
+
+# the map's parameters: their names in the tables, the deck knob, the value shown
+MAP_AXES = (("k_c/k_2", "kc", lambda k: k["kc"] / 100), ("φ_f", "phif", lambda k: k["phif"]),
+            ("k_1/k_2", "k1", lambda k: k["k1"] / 100), ("a_max/a_min (uniform)", "dist", lambda k: k["width"]))
+# each parameter from its own study, Table 2's point with that study's method
+MAP_STUDY_OF = {"k_c/k_2": "map_adhesion", "φ_f": "map_plastic", "k_1/k_2": "map_plastic",
+                "a_max/a_min (uniform)": "map_dist"}
+# the studies whose runs the cheaper path compares (make run's method against the cheaper ones)
+CHEAPER_STUDIES = ("map_adhesion", "map_check", "map_cheap", "map_plastic", "map_dist")
+
+
+def run_info(result: Path) -> dict:
+    """A reduced run's run.json."""
+    return json.loads((Path(result) / "run.json").read_text())
+
+
+def particle_steps(k: dict, info: dict) -> float:
+    """The work of a reduced run of inputs/in.compress (k: its knobs, N^3 spheres; info: its run.json):
+    its time steps times its particles (a cost that does not depend on the machine or on what ran
+    beside it)."""
+    return float(info.get("steps", 0)) * k["N"] ** 3
+
+
+def map_coordinates(k: dict, defaults: dict) -> list[tuple[str, float]]:
+    """Where a run of the map lies: (parameter, value) for the one parameter it changes from
+    Table 2 (the deck's `defaults`), or, for Table 2's own point, its value on every parameter."""
+    moved = [(name, value(k)) for name, knob, value in MAP_AXES if k[knob] != defaults[knob]]
+    return moved or [(name, value(k)) for name, _, value in MAP_AXES]
+
+
+def map_case(k: dict) -> str:
+    """The friction and reading of a map run, as its tables name them."""
+    from luding_analysis.presentation.tables import knob_value
+
+    return f"μ = {knob_value(k['mu'])}, coulomb {k['coulomb']}"
+
+
+def _reduced(runs: Sequence[tuple[dict, Path]]) -> list[tuple[dict, Path]]:
+    return [(k, d) for k, d in runs if (d / "run.json").is_file()]
+
+
+def map_report(studies: dict[str, Sequence[tuple[dict, Path]]], out: Path, defaults: dict,
+               reference_dt: float) -> list[Path]:
+    """out/table.md, out/points.csv, out/cheaper.md (cheaper_report) and the summary figure of what
+    the paper held fixed (studies map_adhesion, map_plastic, map_dist; map: all of them): per
+    parameter value, friction and reading the seeds' e(100), e(1000), nu_min, C, crystal-like
+    fraction and Bauer branches, and the ranking by change per decade. `studies`: the catalogue's
+    studies as plain data (study name -> each run's knobs and reduced folder; unreduced runs are left
+    out); `defaults`: the deck's knob defaults (Table 2); `reference_dt`: make run's fixed time step
+    (the cheaper path's reference method). Nothing reduced: nothing written."""
+    from luding_analysis.io.provenance import analysis_commit
+
+    groups: dict[tuple[str, str, float], list[Path]] = {}
+    for family, study in MAP_STUDY_OF.items():
+        for k, d in _reduced(studies[study]):
+            for value in (v for f, v in map_coordinates(k, defaults) if f == family):
+                runs = groups.setdefault((family, map_case(k), value), [])
+                if d not in runs:   # Table 2's own point is in map_plastic twice (phi_f and k_1)
+                    runs.append(d)
+    order = list(MAP_STUDY_OF)
+    points = [MapPoint(f, v, c, runs).compute()
+              for (f, c, v), runs in sorted(groups.items(), key=lambda g: (order.index(g[0][0]), g[0][1], g[0][2]))]
+    if not points:
+        return []
+    out.mkdir(parents=True, exist_ok=True)
+    lines = ["# What the seed paper held fixed, mapped (studies `map_adhesion`, `map_plastic`, `map_dist`)", "",
+             f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
+             "`inputs/reproduce.py map` (deck `inputs/in.compress`; g_r = 0.2, 1728 spheres, μ_r = 0.1; one parameter "
+             "changed from Table 2 at a time). k_c/k_2 with make run's method (dt = 8e-6 fixed, springs first); φ_f, "
+             "k_1/k_2 and the size distribution, each with its own Table-2 point, with dt = t_c/10 (springs first), "
+             "which gives the adhesion row's slopes within their errors (`cheaper.md`). Mean ± standard "
+             "error over the seeds. e and C at p from the quasi-static loading states (E_k/E_p < 0.1); ν_min: the "
+             "first quasi-static loading state with p >= 1; crystal(0.75): the crystal-like fraction (q6, 7 of 12 "
+             "bonds) at ν = 0.75; Bauer branches and p_x from each run's crossover search. Every point with e at "
+             "the paper's seven fixed pressures too: `points.csv`.", ""]
+    lines += map_tables(points)
+    infos = {d: (k, run_info(d)) for k, d in _reduced(studies["map"])}
+    by_cpu: dict[str, list[float]] = {}
+    for k, info in infos.values():
+        by_cpu.setdefault(info.get("machine", {}).get("cpu", "?"), []).append(float(info.get("wall_s", 0.0)))
+    lines += ["", "### Cost", "", f"{len(infos)} of the map's {len(studies['map'])} runs are reduced here: "
+              f"{sum(particle_steps(k, info) for k, info in infos.values()) / 1e9:.1f} G particle-steps in all. "
+              "Wall time (run.json, 1 MPI rank per run, two runs at a time on a 2-core VM): " + "; ".join(
+                  f"{len(w)} runs on {cpu}, {sum(w) / 3600:.1f} h ({sum(w) / len(w):.0f} s per run)"
+                  for cpu, w in by_cpu.items())
+              + ". Whether a cheaper method would have done: `cheaper.md`."]
+    (out / "table.md").write_text("\n".join(lines) + "\n")
+    return ([out / "table.md", map_csv(points, out / "points.csv")] + cheaper_report(studies, out, defaults, reference_dt)
+            + map_figure(points, out, "map", "e at p = 100 (top) and the first stable ν (bottom) against each parameter "
+                         "the paper held fixed, one at a time from Table 2; 3 seeds, bars: standard errors; both "
+                         "readings, μ = 1 and 0.01 (μ_r = 0.1); k_c/k_2 with make run's method (dt = 8e-6), the others "
+                         "with dt = t_c/10 (equal on the adhesion row within the errors, map/cheaper.md)."))
+
+
+def cheaper_report(studies: dict[str, Sequence[tuple[dict, Path]]], out: Path, defaults: dict,
+                   reference_dt: float) -> list[Path]:
+    """out/cheaper.md: make run's method (fixed dt = reference_dt, 1728 spheres: the adhesion row and
+    map_check) against dt = t_c/F and against fewer spheres wherever both ran (cheaper_tables), with
+    each method's work in particle-steps. `studies` and `defaults` as for map_report; nothing written
+    without reduced reference runs and one other method."""
+    from luding_analysis.io.provenance import analysis_commit
+    from luding_analysis.presentation.tables import knob_value
+
+    def method(k: dict) -> str:
+        if k["dt"] == reference_dt and not k["dtF"]:
+            return "reference" if k["N"] == 12 else f"{k['N'] ** 3} spheres"
+        return f"dt = t_c/{knob_value(k['dtF'])}"
+
+    groups: dict[tuple[str, str, str, float], list[Path]] = {}
+    work: dict[str, list[float]] = {}
+    runs = {d: k for name in CHEAPER_STUDIES for k, d in studies[name]}   # each run once
+    for d, k in runs.items():
+        if (d / "run.json").is_file():   # reduced (p_nu.csv comes first)
+            for family, value in map_coordinates(k, defaults):
+                groups.setdefault((method(k), family, map_case(k), value), []).append(d)
+            if k["dist"] == "mono":   # a polydisperse run takes more steps (dt follows the lightest pair)
+                work.setdefault(method(k), []).append(particle_steps(k, run_info(d)) / 1e6)
+    points: dict[str, list] = {}
+    for (name, family, case, value), rs in sorted(groups.items()):
+        points.setdefault(name, []).append(MapPoint(family, value, case, rs).compute())
+    if "reference" not in points or len(points) < 2:
+        return []
+    cost = {name: sum(w) / len(w) for name, w in work.items()}
+    lines = ["# A cheaper path for the map (issue 13 part 4)", "",
+             f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
+             "`inputs/reproduce.py map_adhesion map_check map_cheap map_plastic map_dist`. Reference: make run's method "
+             "(dt = 8e-6 fixed, springs first, 1728 spheres, g_r = 0.2): the adhesion row and the points of `map_check`. "
+             "Against it: dt = t_c/10 (springs first, 1728 spheres; the plastic and size parts of the map ran with it) "
+             "and 512 spheres (make run's method). The same seeds (3, unless a table says fewer), unpaired (each run makes "
+             "its own gas). Seed sd: the reference seeds' standard deviation at that point, the scatter of one run; "
+             "z: the difference over its standard error. Cost: the mean work of one monodisperse run in million "
+             f"particle-steps (run.json's steps times the spheres; the reference's {cost['reference']:.0f} M), which does not depend "
+             "on the machine; wall times are in each run.json.", ""]
+    lines += cheaper_tables(points.pop("reference"), points, cost, "M particle-steps")
+    (out / "cheaper.md").write_text("\n".join(lines) + "\n")
+    return [out / "cheaper.md"]

@@ -53,3 +53,42 @@ def tension_figure(groups: dict[str, Sequence[Path]], out: Path, stem: str, capt
     ax.legend(fontsize=7)
     prov = product_provenance([(r.name, read_provenance(r / "provenance.json")) for r in runs])
     return save(fig, out, stem, caption, prov, pdf=False)
+
+
+def tension_report(runs: Sequence[tuple[dict, Path]], out: Path) -> list[Path]:
+    """out/table.md and the stress-strain curves of the study `tension` (inputs/in.compress with
+    -var drive stress -var stargets P_C -var tension RATE): the tensile strength sigma_t against the
+    consolidation pressure p_c, per reading, without adhesion, at half the strain rate and with the
+    lateral sides fixed. `runs`: each run's knobs and its reduced folder; those without tension.csv
+    are left out (none: nothing written)."""
+    import statistics
+
+    from luding_analysis.io.provenance import analysis_commit
+
+    rs = [(k, d) for k, d in runs if (d / "tension.csv").is_file()]
+    if not rs:
+        return []
+    out.mkdir(parents=True, exist_ok=True)
+    groups: dict[tuple, list[Path]] = {}
+    for k, d in rs:
+        variant = ("no adhesion (k_c = 0)" if k["kc"] == 0 else "strain rate 0.1" if k["tension"] != 0.2
+                   else "lateral sides fixed" if k["tlateral"] == "fixed" else f"coulomb {k['coulomb']}")
+        groups.setdefault((variant, float(k["stargets"])), []).append(d)
+    lines = ["# Tensile strength after consolidation (study `tension`)", "",
+             f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
+             "`inputs/reproduce.py tension` (deck `inputs/in.compress -var drive stress -var stargets P_C "
+             "-var tension 0.2`): 1728 spheres, μ = 1, μ_r = 0.1, consolidated by the stress servo at p_c, "
+             "unloaded to p = 1, pulled along z at the true strain rate 0.2 with the lateral sides at zero stress "
+             "(unless said); σ_t = the peak of σ_zz = −p_zz within a strain of 0.1. Mean ± standard error over "
+             "the seeds.", "",
+             "| variant | p_c | seeds | σ_t | σ_t / p_c | strain at the peak |", "|---|---:|---:|---:|---:|---:|"]
+    for (variant, pc), group in sorted(groups.items(), key=lambda g: (g[0][0], g[0][1])):
+        curves = [read_tension(d) for d in group]
+        st_ = [c.strength for c in curves]
+        sem = statistics.stdev(st_) / len(st_) ** 0.5 if len(st_) > 1 else float("nan")
+        lines.append(f"| {variant} | {pc:g} | {len(st_)} | {statistics.mean(st_):.3g} ± {sem:.2g} | "
+                     f"{statistics.mean(st_) / pc:.4f} | {statistics.mean(c.strain_at_peak for c in curves):.4f} |")
+    (out / "table.md").write_text("\n".join(lines) + "\n")
+    curves = {f"{v}, p_c = {pc:g}": g for (v, pc), g in sorted(groups.items())}
+    return [out / "table.md"] + tension_figure(curves, out, "tension_curves", "Uniaxial tension after "
+                                              "consolidation at p_c: σ_zz against strain (study tension).")
