@@ -29,7 +29,6 @@ Also: `make reproduce ARGS="fig2mu --jobs 2"`.
 
 from __future__ import annotations
 
-import json
 import math
 import re
 import shlex
@@ -37,6 +36,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from luding_analysis.io.deck_runs import COMPRESS_RUNS
 from luding_analysis.jobs import runner
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -126,7 +126,7 @@ def gas_dir(k: dict) -> Path:
     """Where the disordered gas of a paired run lives: one per N, seed and disordering time,
     made by the deck's stage 1 with its defaults (whatever method the runs that start from it use)."""
     name = f"gas_N{k['N']}_s{k['seed']}" + (f"_tdis{fmt(k['tdis'])}" if k["tdis"] != DEFAULTS["tdis"] else "")
-    return runner.RUNS / name
+    return RUNNER.runs / name
 
 
 def gas_file(k: dict) -> Path:
@@ -145,7 +145,7 @@ def dense_reference(k: dict) -> Spec:
 def dense_file(k: dict) -> Path:
     """A paired run with startnu > 0 begins at nu = startnu from the state the dense reference
     (DENSE_REFERENCE, from the same gas) reached there: its restart file at that nu."""
-    return runner.run_dir(dense_reference(k)) / f"restart.load_nu{k['startnu']:.3f}"
+    return RUNNER.run_dir(dense_reference(k)) / f"restart.load_nu{k['startnu']:.3f}"
 
 
 def prepare(r: Spec) -> None:
@@ -158,14 +158,14 @@ def prepare(r: Spec) -> None:
     d = gas_dir(k)
     cmd = ["bash", str(WRAPPER), str(d), "-var", "N", str(k["N"]), "-var", "seed", str(k["seed"]),
            "-var", "tdis", fmt(k["tdis"]), "-var", "gas", "save", "-var", "stop", "disorder", "-var", "rsteps", "0"]
-    runner.make_once(gas_file(k), runner.make_by_command(cmd, d.parent / f"{d.name}.out"), shlex.join(cmd))
+    runner.make_once(gas_file(k), RUNNER.make_by_command(cmd, d.parent / f"{d.name}.out"), shlex.join(cmd))
     if k["startnu"]:
         ref = dense_reference(k)
 
         def make() -> None:
-            if not runner.execute(ref, quiet=True):
+            if not RUNNER.execute(ref, quiet=True):
                 raise RuntimeError(f"reproduce: the dense reference {ref.id} did not finish")
-            runner.reduce(ref)
+            RUNNER.reduce(ref)
         runner.make_once(dense_file(k), make, f"the run {ref.id}")
 
 
@@ -482,7 +482,7 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
 
     st = studies()
     have = lambda r: (result_dir(r) / "run.json").is_file()  # noqa: E731
-    out = runner.RESULTS / "figures"
+    out = RUNNER.results / "figures"
     made: list[Path] = []
     names = {"mu": "μ", "mur": "μ_r"}
 
@@ -550,9 +550,9 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
             draw(panels, f"{study}_e_p", f"Study {study}: e(p) averaged over random seeds (band: ±1 std), make run's "
                  "method.")
     # the studies' tables and figures (luding_analysis.studies: ensembles, tension, sensitivity)
-    made += drivers_report(as_data(st["drivers"]), runner.RESULTS / "drivers")
-    made += tension_report(as_data(st["tension"]), runner.RESULTS / "tension")
-    made += map_report({name: as_data(rs) for name, rs in st.items()}, runner.RESULTS / "map", DEFAULTS, MAKE_RUN["dt"])
+    made += drivers_report(as_data(st["drivers"]), RUNNER.results / "drivers")
+    made += tension_report(as_data(st["tension"]), RUNNER.results / "tension")
+    made += map_report({name: as_data(rs) for name, rs in st.items()}, RUNNER.results / "map", DEFAULTS, MAKE_RUN["dt"])
     return made
 
 
@@ -566,14 +566,20 @@ def as_data(rs: list[Spec]) -> list[tuple[dict, Path]]:
 def table(out: Path | None = None) -> Path:
     """results/table.md from every committed result (luding_analysis.jobs.results)."""
     from luding_analysis.jobs.results import write_table
-    return write_table(runner.RESULTS, out)
+    return write_table(RUNNER.results, out)
 
 
 # ------------------------------------------------------------------ the driver
 
-runner.configure(sys.modules[__name__])
+# the driver of this catalogue's runs, handed the catalogue as the runner takes it (runner.Catalogue),
+# with what in.compress's run folders say (luding_analysis.io.deck_runs)
+RUNNER = runner.Runner(runner.Catalogue(
+    root=ROOT, script=Path(__file__).resolve(), wrapper=WRAPPER, deck=COMPRESS_RUNS, defaults=DEFAULTS, doc=__doc__,
+    resolve_targets=resolve_targets, run=lambda knobs, np: spec(np=np, **knobs), deck_version=deck_version,
+    total_work=total_work, figures=figures, prepare=prepare))
 # what the driver does with a run, under the names this script has always had
-is_done, run_dir, result_dir, reduce, check = runner.is_done, runner.run_dir, runner.result_dir, runner.reduce, runner.check
+is_done, run_dir, result_dir, reduce, check = (COMPRESS_RUNS.is_done, RUNNER.run_dir, RUNNER.result_dir,
+                                               RUNNER.reduce, RUNNER.check)
 
 if __name__ == "__main__":
-    sys.exit(runner.main())
+    sys.exit(RUNNER.main())
