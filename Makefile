@@ -6,7 +6,7 @@ BUILD_DIR ?= $(CURDIR)/build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 export BUILD_DIR JOBS
 
-.PHONY: setup run test reproduce clean
+.PHONY: setup run test reproduce results clean
 
 setup:
 	@bash cmake/setup.sh
@@ -20,6 +20,11 @@ test: setup
 # the paper's runs: make reproduce ARGS="fig2mu --jobs 2" (see inputs/reproduce.py --help)
 reproduce: setup
 	@source $(BUILD_DIR)/env.sh && python inputs/reproduce.py $(ARGS)
+
+# the derived files of every kept run in results/ (curves, fits, g(r) pictures; git-ignored),
+# results/index.csv and the studies' curves.csv.gz, made again from what the runs keep
+results: setup
+	@source $(BUILD_DIR)/env.sh && luding-analysis derive results --jobs $(JOBS) && python inputs/reproduce.py --index --curves
 
 clean:
 	rm -rf $(BUILD_DIR)/plugin
