@@ -16,13 +16,14 @@ from __future__ import annotations
 
 import argparse
 import gzip
-import json
 import shutil
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from luding_analysis.io.decks import PLATES
+from luding_analysis.io.provenance import read_provenance
 from luding_analysis.jobs.launch import child_env
 from luding_analysis.studies.plates import plates_figure, read_plates
 from luding_analysis.presentation.tables import markdown
@@ -33,9 +34,8 @@ RESULTS = ROOT / "results" / "plates"
 SEEDS = (4711, 4712, 4713)
 CONSOLIDATION = (100, 500, 2000)
 DIES = {"periodic": "laterally periodic", "walls": "side walls", "smooth": "smooth side walls (no friction)"}
-# the deck's knob -> the provenance name it is stored under
-PARAM = {"test": "test", "lateral": "lateral", "sides": "sides", "ptarget": "ptarget", "pullrate": "pullrate", "seed": "seed",
-         "N": "N", "mu": "mu", "mur": "mu_r"}
+# the deck's knob -> the provenance name it is stored under (in.plates' schema)
+PARAM = PLATES.provenance_names
 
 
 def catalogue() -> dict[str, dict[str, str]]:
@@ -59,7 +59,7 @@ def is_current(run: str, knobs: dict[str, str]) -> bool:
     prov = RESULTS / run / "provenance.json"
     if not (prov.is_file() and (RESULTS / run / "plates.csv").is_file()):
         return False
-    params = json.loads(prov.read_text()).get("params", {})
+    params = read_provenance(prov).params
     return all(str(params.get(PARAM[k])) == v for k, v in knobs.items())
 
 

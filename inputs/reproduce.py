@@ -36,35 +36,22 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from luding_analysis.io.decks import COMPRESS, fmt, id_part  # noqa: F401 (id_part: for callers)
 from luding_analysis.io.deck_runs import COMPRESS_RUNS
 from luding_analysis.jobs import runner
+from luding_analysis.studies.catalogue import read_catalogue
 
 ROOT = Path(__file__).resolve().parents[1]
 DECK = ROOT / "inputs" / "in.compress"
 WRAPPER = ROOT / "inputs" / "run_compress.sh"
+# the studies, their methods and seeds: data in inputs/studies.toml, checked against the schema as read
+STUDIES = read_catalogue(ROOT / "inputs" / "studies.toml")
+METHOD, MAKE_RUN, MAP_FAST = (STUDIES.methods[m] for m in ("METHOD", "MAKE_RUN", "MAP_FAST"))
 
-# knobs of inputs/in.compress and their deck defaults
-DEFAULTS = {"N": 12, "mu": 1.0, "mur": 0.1, "gr": 0.2, "numax": 0.75, "unload": 0.0, "gru": 0.0,
-            "dt": 2e-6, "dtF": 0.0, "seed": 4711, "gb": 2e-5, "gbr": 1e-5, "spring": "after",
-            "coulomb": "repulsive", "lever": 1.0, "tdis": 0.1, "model": "luding", "gas": "make",
-            "startnu": 0.0, "drive": "grow", "kc": 100.0,
-            "stargets": "20 50 100 200 500 1000 2000 1000 500 200 100 50 20", "tension": 0.0, "tlateral": "stress",
-            "dist": "mono", "width": 1.0, "k1": 20.0, "phif": 0.05}
+# a run's knobs of inputs/in.compress and their deck defaults: the deck's schema, where its knobs,
+# run ids and provenance names are declared (luding_analysis.io.decks.COMPRESS)
+DEFAULTS = dict(COMPRESS.defaults)
 NU0 = 4 / 3 * math.pi * 5e-4 ** 3 / (0.025 / 12) ** 3   # start volume fraction (independent of N)
-
-
-# knobs named in a run id by name and value when they differ from the default, in this order
-SUFFIX_KNOBS = ("numax", "dt", "gb", "gbr", "spring", "coulomb", "lever", "tdis", "model", "drive", "gas", "startnu",
-                "kc", "stargets", "tension", "tlateral", "dist", "width", "k1", "phif")
-
-
-def fmt(v: float | str) -> str:
-    return v if isinstance(v, str) else f"{v:g}"
-
-
-def id_part(v: float | str) -> str:
-    """A knob's value as it appears in a run id: lists (stargets) joined by '-'."""
-    return fmt(v).replace(" ", "-")
 
 
 @dataclass(frozen=True)
@@ -81,23 +68,12 @@ class Spec:
 
     @property
     def id(self) -> str:
-        k = self.k
-        s = f"mu{fmt(k['mu'])}_mur{fmt(k['mur'])}_gr{fmt(k['gr'])}_N{k['N']}_s{k['seed']}"
-        if k["dtF"]:
-            s += f"_dtF{fmt(k['dtF'])}"
-        if k["unload"]:
-            s += f"_un{fmt(k['unload'])}" + (f"at{fmt(k['gru'])}" if k["gru"] else "")
-        for name in SUFFIX_KNOBS:
-            if k[name] != DEFAULTS[name]:
-                s += f"_{name}{id_part(k[name])}"
-        if self.np > 1:
-            s += f"_np{self.np}"
-        return s
+        return COMPRESS.run_id(self.k, self.np)
 
     def vars(self) -> list[str]:
         out = []
         for name, v in self.knobs:
-            if v != DEFAULTS[name] and name != "startnu":   # startnu: the catalogue's, it picks the gasfile
+            if v != DEFAULTS[name] and COMPRESS.by_name[name].deck:   # startnu: the catalogue's, it picks the gasfile
                 out += ["-var", name, fmt(v)]
         if self.k["gas"] == "start":
             out += ["-var", "gasfile", str(dense_file(self.k) if self.k["startnu"] else gas_file(self.k))]
@@ -116,7 +92,7 @@ def spec(np: int = 1, note: str = "", **kw) -> Spec:
     for name, v in kw.items():
         if name not in k:
             raise KeyError(name)
-        k[name] = type(DEFAULTS[name])(v)
+        k[name] = COMPRESS.by_name[name].type(v)
     return Spec(tuple(sorted(k.items())), np, note)
 
 
@@ -133,9 +109,8 @@ def gas_file(k: dict) -> Path:
     return gas_dir(k) / "restart.gas"
 
 
-# the method whose state at nu = startnu is the common dense start of paired runs: the most
-# accurate of the paired study (its run writes a restart file at each dump's nu)
-DENSE_REFERENCE = dict(dtF=200.0, spring="before", dt=2e-6, coulomb="repulsive", model="luding")
+# the method whose state at nu = startnu is the common dense start of paired runs (studies.toml)
+DENSE_REFERENCE = STUDIES.methods["DENSE_REFERENCE"]
 
 
 def dense_reference(k: dict) -> Spec:
@@ -176,216 +151,10 @@ def deck_version() -> int:
 
 # ------------------------------------------------------------------ the studies
 
-SEEDS3 = (4711, 4712, 4713)
-SEEDS5 = (4711, 4712, 4713, 4714, 4715)
-SEEDS10 = SEEDS5 + (4716, 4717, 4718, 4719, 4720)
-GRANULAR_DT = 8e-6   # LAMMPS granular's largest stable fixed step on this scene (see results/speed_accuracy)
-# the fast method of the sweeps: dt = t_c/25 as the particles grow, friction springs advanced
-# before the force (the only order stable at that dt with Table 2); results/speed_accuracy shows it
-# below 0.31 % in e at p >= 50, within the 1 % the comparisons with the paper need
-METHOD = dict(spring="before", dtF=25)
-# make run's method, the recommendation of results/speed_accuracy (the cheapest method shown below
-# 0.3 % in e at p >= 50 on paired runs): a fixed dt = 8e-6 (t_c/28 at a_0), springs first
-MAKE_RUN = dict(spring="before", dt=8e-6)
-# the map's plastic and size parts (issue 13): dt = t_c/10 as the particles grow, springs first; 3.5x
-# fewer steps than make run's method and equal to it on the map's adhesion row within the seeds'
-# errors (results/map/cheaper.md)
-MAP_FAST = dict(spring="before", dtF=10)
-
-
 def studies() -> dict[str, list[Spec]]:
-    s: dict[str, list[Spec]] = {}
-    # the recommended method of results/speed_accuracy (bench/speed_accuracy.py): on paired runs its
-    # e(p) is within 0.13 % of the converged reference (dt = t_c/100), 4x cheaper than the paper's dt
-    # and spring order (study fig3); in both Coulomb readings: the pair style's default and the net
-    # one the paper's numbers follow
-    s["default"] = [spec(mu=0.01, mur=0.1, gr=0.2, **MAKE_RUN, coulomb=c,
-                         note=f"make run: Fig. 3 parameters at fast growth, dt = 8e-6, coulomb {c}")
-                    for c in ("repulsive", "net")]
-    # make run's default reading with two more seeds: the scatter that --check allows for
-    s["default_seeds"] = [spec(mu=0.01, mur=0.1, gr=0.2, **MAKE_RUN, seed=seed,
-                               note="make run's case, another seed (the scatter of reproduce.py --check)")
-                          for seed in SEEDS3[1:]]
-    # QUICK=1 make run: the same method and readings on 216 spheres at g_r = 2 (seconds)
-    s["quick"] = [spec(N=6, mu=1, mur=0.1, gr=2, **MAKE_RUN, coulomb=c, note=f"QUICK=1 make run, coulomb {c}")
-                  for c in ("repulsive", "net")]
-    s["fig3"] = [spec(mu=0.01, mur=0.1, gr=0.2, note="Fig. 3 parameters, fast growth, the paper's dt"),
-                 spec(mu=0.01, mur=0.1, gr=0.02, unload=0.5, gru=0.2,
-                      note="Fig. 3: slow growth (the paper's fit); also Fig. 1 (unloading)"),
-                 spec(mu=0.01, mur=0.1, gr=0.02, **METHOD, coulomb="net",
-                      note="Fig. 3: slow growth, coulomb net, the fast method")]
-    s["fig1"] = [spec(mu=mu, mur=mur, gr=gr, unload=0.5, gru=0.2,
-                      note="Fig. 1: loading to 0.75, unloading at g_r = -0.2")
-                 for mu, mur in ((0.01, 0.1), (1, 0.01)) for gr in (0.2, 0.02)]
-    # the slow mu = 1 run with the fast method: ~3 M steps instead of 21.7 M
-    s["fig1"].append(spec(mu=1, mur=0.01, gr=0.02, unload=0.5, gru=0.2, **METHOD,
-                          note="Fig. 1: slow growth with the fast method (dt = t_c/25, springs first)"))
-    top, bottom = [], []
-    for mu in (0.01, 0.1, 0.3, 1, 3, 10):
-        for seed in (SEEDS3 if mu >= 1 else SEEDS3[:1]):
-            top.append(spec(mu=mu, mur=0.1, gr=0.2, seed=seed, note="Fig. 2 top"))
-    for mur in (0.01, 0.05, 0.1, 0.2, 0.5, 1):
-        for seed in (SEEDS3 if mur >= 0.5 or mur == 0.1 else SEEDS3[:1]):
-            bottom.append(spec(mu=1, mur=mur, gr=0.2, seed=seed, note="Fig. 2 bottom"))
-    s["fig2mu"], s["fig2mur"] = top, bottom
-    # dt/contact (dtF) needs spring=before: with the default order (after) the sliding, rolling and
-    # torsion springs of Table 2 are stable only for dt < gamma/k = 2.5e-6 (the pair's guard stops a
-    # dtF = 113 run at nu = 0.09, where t_c/113 passes 2.5e-6)
-    fig3_fast = dict(mu=0.01, mur=0.1, gr=0.2)
-    s["speed"] = ([spec(**fig3_fast, seed=seed, note="speed/accuracy: reference (paper's dt), random-seed scatter")
-                   for seed in SEEDS3]
-                  + [spec(**fig3_fast, dt=1e-6, note="speed/accuracy: convergence in dt, the default spring update")]
-                  + [spec(**fig3_fast, spring="before", dt=dt, note="speed/accuracy: fixed dt, spring update before")
-                     for dt in (1e-6, 2e-6, 4e-6, 8e-6)]
-                  + [spec(**fig3_fast, spring="before", dtF=F, note="speed/accuracy: dt = t_c/F (dt/contact)")
-                     for F in (113, 50, 25)]
-                  + [spec(mu=0.01, mur=0.1, gr=gr, note="speed/accuracy: faster growth") for gr in (0.5, 1.0)]
-                  + [spec(mu=0.01, mur=0.1, gr=0.5, spring="before", dtF=50,
-                          note="speed/accuracy: faster growth and dt = t_c/50")]
-                  + [spec(**fig3_fast, **METHOD, N=n, np=np_, note="speed/accuracy: system size")
-                     for n, np_ in ((8, 1), (24, 2))])
-    s["size"] = [spec(N=24, np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 8 x 1728 on 2 ranks"),
-                 spec(np=2, mu=0.01, mur=0.1, gr=0.2, note="size check: 1728 on 2 ranks")]
-    # the same check with the fast method: 6x cheaper
-    s["size"] += ([spec(N=24, np=2, **fig3_fast, **METHOD, note="size check, fast method: 8 x 1728 on 2 ranks"),
-                   spec(np=2, **fig3_fast, **METHOD, note="size check, fast method: 1728 on 2 ranks")]
-                  + [spec(**fig3_fast, **METHOD, seed=seed, note="size check, fast method: random-seed scatter of 1728")
-                     for seed in SEEDS3[1:]])
-    s["details"] = [spec(mu=0.01, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
-                    spec(mu=1, mur=0.1, gr=0.2, gbr=0, note="one detail: no rotational background damping"),
-                    spec(mu=0.01, mur=0.1, gr=0.2, spring="before",
-                         note="one detail: friction springs advance before the force (no lag)")]
-    for mu in (0.01, 1):
-        s["details"] += [spec(mu=mu, mur=0.1, gr=0.2, coulomb="net",
-                              note="one detail: adhesion reduces friction (f_N = max(0, f_n))"),
-                         spec(mu=mu, mur=0.1, gr=0.2, lever=0.5,
-                              note="one detail: rolling/torsion lever arm a/2 (granular, LIGGGHTS)")]
-    # the same switches with the fast method (6x cheaper), three seeds each, so that a detail's
-    # effect is read off ensemble means against the random-seed scatter; and the mu_r saturation of Fig. 2
-    switches = [(dict(gbr=0), "no rotational background damping"),
-                (dict(coulomb="net"), "adhesion reduces friction (f_N = max(0, f_n))"),
-                (dict(lever=0.5), "rolling/torsion lever arm a/2"),
-                (dict(tdis=0.3), "three times longer disordering")]
-    s["details_fast"] = [spec(mu=mu, mur=0.1, gr=0.2, seed=seed, **METHOD, **sw, note=f"fast method, one detail: {text}")
-                         for mu in (0.01, 1) for sw, text in [({}, "none (Table 2)")] + switches
-                         if not (mu == 1 and "tdis" in sw) for seed in SEEDS3]
-    s["fig2mur_fast"] = [spec(mu=1, mur=mur, gr=0.2, **METHOD, seed=seed,
-                              note="Fig. 2 bottom, fast method") for mur in (0.1, 0.5, 1) for seed in SEEDS3]
-    s["fig2mu_fast"] = [spec(mu=mu, mur=0.1, gr=0.2, **METHOD, seed=seed,
-                             note="Fig. 2 top, fast method") for mu in (0.01, 0.1, 0.3, 1, 3) for seed in SEEDS3]
-    # Fig. 2 once more with the Coulomb limit from the net normal force (coulomb net), the reading
-    # of the model under which this project's e(p) and nu_min match the paper's (results/README.md)
-    net = dict(gr=0.2, **METHOD, coulomb="net")
-    s["fig2_net"] = ([spec(mu=mu, mur=0.1, seed=seed, **net, note="Fig. 2 top, coulomb net, fast method")
-                      for mu in (0.01, 0.1, 0.3, 1, 3, 10) for seed in (SEEDS3[:2] if mu >= 1 else SEEDS3[:1])]
-                     + [spec(mu=1, mur=mur, seed=seed, **net, note="Fig. 2 bottom, coulomb net, fast method")
-                        for mur in (0.01, 0.05, 0.2, 0.5, 1) for seed in (SEEDS3[:2] if mur >= 0.5 else SEEDS3[:1])])
-    # speed against accuracy on paired runs (results/speed_accuracy, bench/speed_accuracy.py): for each
-    # seed every method starts from the same disordered gas (gas = start), so a method's paired
-    # difference to the reference measures the method, not the seed
-    paired = dict(mu=0.01, mur=0.1, gas="start")
-    before = dict(paired, spring="before")
-    s["paired"] = ([spec(**before, dtF=F, seed=seed, note=f"paired: dt = t_c/{F:g}" + (
-                        " (the reference)" if F == 100 else " (the reference's halving)" if F == 200 else ""))
-                    for F in (100, 25, 50, 15, 10) for seed in SEEDS5]
-                   + [spec(**before, dtF=25, gr=gr, seed=seed, note=f"paired: growth g_r = {gr:g}, dt = t_c/25")
-                      for gr in (0.5, 1, 2) for seed in SEEDS5]
-                   + [spec(**before, dtF=25, N=8, seed=seed, note="paired: 512 spheres, dt = t_c/25") for seed in SEEDS5]
-                   + [spec(**before, dt=8e-6, seed=seed, note="paired: fixed dt = 8e-06, springs first") for seed in SEEDS5]
-                   + [spec(**before, dtF=200, seed=seed, note="paired: dt = t_c/200 (the reference's halving)")
-                      for seed in SEEDS5]
-                   + [spec(**paired, model="granular", dt=GRANULAR_DT, seed=seed,
-                           note=f"paired: LAMMPS granular (the closest mapping), dt = {GRANULAR_DT:g}")
-                      for seed in SEEDS5]
-                   # the two most expensive methods on three of the gases (their error is read from nu = 0.5)
-                   + [spec(**before, dt=4e-6, seed=seed, note="paired: fixed dt = 4e-06, springs first") for seed in SEEDS3]
-                   + [spec(**paired, seed=seed, note="paired: the paper's dt and spring order") for seed in SEEDS3])
-    # the same methods from a common dense start: the dense reference's state at nu = 0.5 (p ~ 10),
-    # so that the trajectories, which the gas decorrelates, stay paired over p = 20 ... 2000
-    dense = dict(before, startnu=0.5)
-    # (ten seeds: the dense start resolves a method's bias to about 0.1 % with five, 0.06 % with ten)
-    s["paired_dense"] = ([spec(**before, dtF=200, seed=seed, note="the dense start of a seed beyond paired's five")
-                          for seed in SEEDS10[5:]]
-                         + [spec(**dense, dtF=F, seed=seed, note=f"paired from nu = 0.5: dt = t_c/{F:g}")
-                          for seed in SEEDS10 for F in (200, 100, 50, 25, 15, 10)]
-                         + [spec(**dense, dt=8e-6, seed=seed, note="paired from nu = 0.5: fixed dt = 8e-06")
-                            for seed in SEEDS10]
-                         + [spec(**paired, startnu=0.5, seed=seed,
-                                 note="paired from nu = 0.5: the paper's dt and spring order") for seed in SEEDS10])
-    # the paper's open question (Sec. 3): compressing the box around particles of the final size
-    # instead of growing them; the fast method, 3 seeds, both readings (the growth runs: the
-    # fig2 fast studies, and the missing ones here)
-    s["drivers"] = [spec(mu=mu, mur=mur, gr=0.2, **METHOD, coulomb=c, drive=d, seed=seed,
-                         note=f"drivers: {d}, coulomb {c}")
-                    for mu, mur in ((0.01, 0.1), (1, 0.1), (0.01, 1), (1, 1)) for c in ("repulsive", "net")
-                    for d in ("box", "grow", "stress") for seed in SEEDS3]
-    # why the box differs: its particles have the final mass from the start, so the background
-    # damping's time m/gamma_b is 13x longer (numax/nu_0) while the packing forms; the box with
-    # gamma_b and gamma_br 13x larger has growth's initial damping time throughout
-    mass_ratio = round(0.75 / NU0, 2)
-    s["drivers_damped"] = [spec(mu=mu, mur=0.1, gr=0.2, **METHOD, drive="box", gb=2e-5 * mass_ratio,
-                                gbr=1e-5 * mass_ratio, seed=seed,
-                                note=f"drivers: box with the background damping x{mass_ratio:g}")
-                           for mu in (0.01, 1) for seed in SEEDS3]
-    # tensile strength after consolidation at p_c (the stress servo), unloaded to p = 1, pulled
-    # along z at the true strain rate 0.2 with the lateral sides at zero stress; both readings, no
-    # adhesion, the strain rate halved, the lateral sides fixed
-    pull = dict(mu=1, mur=0.1, gr=0.2, **METHOD, drive="stress", tension=0.2)
-    s["tension"] = ([spec(**pull, stargets=f"{pc:g}", coulomb=c, seed=seed, note=f"tension after p_c = {pc:g}, coulomb {c}")
-                     for pc in (100, 500, 2000) for c in ("repulsive", "net") for seed in SEEDS3]
-                    + [spec(**pull, stargets=f"{pc:g}", kc=0, seed=4711, note=f"tension after p_c = {pc:g}, no adhesion")
-                       for pc in (100, 500, 2000)]
-                    + [spec(**{**pull, "tension": 0.1}, stargets="500", seed=seed, note="tension, strain rate halved")
-                       for seed in SEEDS3]
-                    + [spec(**pull, stargets="500", tlateral="fixed", seed=seed, note="tension, lateral sides fixed")
-                       for seed in SEEDS3])
-    # what the seed paper held fixed (issue 13): adhesion k_c/k_2, the plastic depth phi_f, k_1/k_2
-    # (1: no plasticity) and the size distribution, one at a time from Table 2; 3 seeds, both
-    # readings, at mu = 1 and mu = 0.01 (mu_r = 0.1). Adhesion with make run's method; the plastic
-    # and size parts, each with its own Table-2 point, with MAP_FAST, which the adhesion row shows
-    # equal to make run's method within the seeds' errors (map_cheap, results/map/cheaper.md)
-    def mapped(note: str, method: dict = MAKE_RUN, **knobs) -> list[Spec]:
-        return [spec(mu=mu, mur=0.1, gr=0.2, **method, coulomb=c, seed=seed, **knobs,
-                     note=f"map: {note}, mu = {mu:g}, coulomb {c}")
-                for mu in (1, 0.01) for c in ("repulsive", "net") for seed in SEEDS3]
-    s["map_adhesion"] = [r for kc in (0, 10, 30, 100, 300) for r in mapped(f"k_c/k_2 = {kc / 100:g}", kc=kc)]
-    s["map_plastic"] = ([r for phif in (0.01, 0.05, 0.2) for r in mapped(f"phi_f = {phif:g}", MAP_FAST, phif=phif)]
-                        + [r for k1 in (20, 50, 100) for r in mapped(f"k_1/k_2 = {k1 / 100:g}", MAP_FAST, k1=k1)])
-    s["map_dist"] = [r for dist, w in (("mono", 1), ("uniform", 1.5), ("uniform", 2), ("uniform", 3))
-                     for r in mapped(f"{dist} w = {w:g}", MAP_FAST, dist=dist, width=w)]
-    s["map"] = list({r.id: r for name in ("map_adhesion", "map_plastic", "map_dist") for r in s[name]}.values())
-    # issue 13 part 4, a cheaper path: the adhesion row of the map where it moves e(p) most (mu = 1,
-    # Luding 2008's reading) and least (mu = 0.01, coulomb net) again with MAP_FAST (3.5x fewer
-    # steps), and the first with 512 spheres (3.4x fewer); each against the map's own points
-    # (make run's method, 1728 spheres)
-    cheap = [(MAP_FAST, ((1, "repulsive"), (0.01, "net"))), (dict(N=8, **MAKE_RUN), ((1, "repulsive"),))]
-    s["map_cheap"] = [spec(mu=mu, mur=0.1, gr=0.2, **method, coulomb=c, seed=seed, kc=kc,
-                           note=f"map, cheaper path: k_c/k_2 = {kc / 100:g}, mu = {mu:g}, coulomb {c}")
-                      for method, cases in cheap for mu, c in cases for kc in (0, 10, 30, 100, 300) for seed in SEEDS3]
-    # the plastic and size parts with make run's method where they ran with it before the switch to
-    # MAP_FAST (this VM is 2x slower than the last), and at both ends of those axes at mu = 1 in
-    # Luding 2008's reading: the check of MAP_FAST off the adhesion row
-    check = dict(mu=1, mur=0.1, gr=0.2, **MAKE_RUN)
-    s["map_check"] = ([spec(**check, seed=seed, **knobs, note=f"map check, make run's method: {label}, mu = 1, coulomb repulsive")
-                       for label, knobs in (("phi_f = 0.01", dict(phif=0.01)), ("phi_f = 0.2", dict(phif=0.2)),
-                                            ("uniform w = 1.5", dict(dist="uniform", width=1.5)),
-                                            ("uniform w = 3", dict(dist="uniform", width=3)))
-                       for seed in SEEDS3]
-                      + [spec(**check, coulomb="net", seed=4711, dist="uniform", width=1.5,
-                              note="map check, make run's method: uniform w = 1.5, mu = 1, coulomb net (one seed)")])
-    # the physical reference for the growth rate: the paper's slow growth, 3 seeds of the same gases
-    s["paired_slow"] = [spec(**before, dtF=25, gr=0.02, seed=seed, note="paired: slow growth g_r = 0.02 (the paper's)")
-                        for seed in SEEDS3]
-    seen, every = set(), []
-    for name in ("default", "default_seeds", "fig3", "fig2mu", "fig2mur", "fig1", "size", "details", "speed", "details_fast",
-                 "fig2mur_fast", "fig2mu_fast", "fig2_net", "paired", "paired_slow",
-                 "paired_dense", "drivers", "drivers_damped", "tension", "map", "map_cheap", "map_check"):
-        for r in s[name]:
-            if r.id not in seen:
-                seen.add(r.id)
-                every.append(r)
-    s["all"] = every
-    return s
+    """Every study of inputs/studies.toml, and all, as Specs (luding_analysis.studies.catalogue)."""
+    return {name: [spec(np=r.np, note=r.note, **r.knobs) for r in runs]
+            for name, runs in STUDIES.studies().items()}
 
 
 def resolve_targets(targets: list[str]) -> list[Spec]:
@@ -409,33 +178,10 @@ def resolve_targets(targets: list[str]) -> list[Spec]:
 
 
 def parse_id(rid: str) -> Spec | None:
-    """A run id not in any study (e.g. another seed) made into a Spec."""
-    m = re.fullmatch(r"mu([\d.e+-]+)_mur([\d.e+-]+)_gr([\d.e+-]+)_N(\d+)_s(\d+)(.*)", rid)
-    if not m:
-        return None
-    kw = dict(mu=float(m[1]), mur=float(m[2]), gr=float(m[3]), N=int(m[4]), seed=int(m[5]))
-    np_ = 1
-    for part in filter(None, m[6].split("_")):
-        if mm := re.fullmatch(r"dtF([\d.e+-]+)", part):
-            kw["dtF"] = float(mm[1])
-        elif mm := re.fullmatch(r"un([\d.e+-]+?)(?:at([\d.e+-]+))?", part):
-            kw["unload"] = float(mm[1])
-            if mm[2]:
-                kw["gru"] = float(mm[2])
-        elif mm := re.fullmatch(r"(numax|dt|gbr|gb|lever|tdis|startnu|kc|tension|width|k1|phif)([\d.e+-]+)", part):
-            kw[mm[1]] = float(mm[2])
-        elif mm := re.fullmatch(r"stargets([\d.e+-]+)", part):
-            kw["stargets"] = mm[1].replace("-", " ")
-        elif mm := re.fullmatch(r"(spring)(after|before)|(coulomb)(repulsive|net)|(model)(granular)|(drive)(box|stress)|(gas)(start)|(tlateral)(fixed)|(dist)(uniform|lognormal)",
-                                part):
-            name = next(g for g in mm.groups()[0::2] if g)
-            kw[name] = next(g for g in mm.groups()[1::2] if g)
-        elif mm := re.fullmatch(r"np(\d+)", part):
-            np_ = int(mm[1])
-        else:
-            return None
-    s = spec(np=np_, **kw)
-    return s if s.id == rid else None
+    """A run id not in any study (e.g. another seed) made into a Spec; None for what is no run id
+    (the schema's parser: luding_analysis.io.decks)."""
+    got = COMPRESS.parse_id(rid)
+    return None if got is None else spec(np=got[1], **got[0])
 
 
 # ------------------------------------------------------------------ progress and cost model

@@ -1,4 +1,4 @@
-"""Command line: luding-analysis {inspect,fit,structure,figures,compare,report,reduce,derive,table,packing}."""
+"""Command line: luding-analysis {inspect,fit,structure,figures,compare,report,reduce,derive,table,packing,knobs}."""
 
 from __future__ import annotations
 
@@ -261,6 +261,43 @@ def cmd_packing(args: argparse.Namespace) -> int:
     return 0
 
 
+def _repository(start: Path) -> Path:
+    """The checkout the docs are in: LUDING_ROOT, else the first folder up from `start` with inputs/in.compress."""
+    import os
+
+    if os.environ.get("LUDING_ROOT"):
+        return Path(os.environ["LUDING_ROOT"])
+    for d in (start, *start.parents):
+        if (d / "inputs" / "in.compress").is_file():
+            return d
+    raise AnalysisError(f"no checkout (inputs/in.compress) above {start}: give --root")
+
+
+def cmd_knobs(args: argparse.Namespace) -> int:
+    from luding_analysis.presentation.knobs import SECTIONS, current, rewrite
+
+    root = Path(args.root) if args.root else _repository(Path.cwd().resolve())
+    if args.write:
+        for path in rewrite(root):
+            print(f"rewrote {path}")
+        return 0
+    def state(s) -> str:
+        try:
+            return "current" if current(root, s) == s.make() else "differs from the schema"
+        except AnalysisError:
+            return "missing"
+
+    states = {s: state(s) for s in SECTIONS}
+    if args.check:
+        for s, st in states.items():
+            if st != "current":
+                print(f"{s.path}: section knobs:{s.name} {st} (luding-analysis knobs --write)")
+        return EXIT_ERROR if set(states.values()) != {"current"} else 0
+    for s, st in states.items():
+        print(f"{s.path}, section knobs:{s.name} (there: {st}):\n\n{s.make()}\n")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="luding-analysis",
@@ -367,6 +404,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--slab", type=float, default=1.0, help="slab thickness in mean diameters (default 1)")
     _common(p)
     p.set_defaults(func=cmd_packing)
+
+    p = sub.add_parser("knobs", help="the decks' knob tables (run ids, provenance names, defaults) for the docs",
+                       description="Print the knob tables made from the decks' schemas (luding_analysis.io.decks): "
+                                   "the run-id parts (results/README.md) and every knob of inputs/in.compress and "
+                                   "inputs/in.plates (docs/scene.md); --write rewrites those sections in place "
+                                   "between their marker comments, --check exits 1 where one differs.")
+    p.add_argument("--write", action="store_true", help="rewrite the sections in the docs")
+    p.add_argument("--check", action="store_true", help="only say which sections differ (exit 1 if any)")
+    p.add_argument("--root", metavar="DIR", help="the checkout (default: LUDING_ROOT, else found from here up)")
+    p.set_defaults(func=cmd_knobs)
     return parser
 
 

@@ -12,6 +12,7 @@ from typing import Any
 
 from luding_analysis import __version__
 from luding_analysis.errors import AnalysisError
+from luding_analysis.io.decks import COMPRESS, schema_for
 
 # the deck's JSON key names are not fixed yet: accept the usual spellings
 _KEYS = {
@@ -21,12 +22,9 @@ _KEYS = {
     "command": ("command", "cmd", "command_line"),
     "deck": ("deck", "input", "input_file", "script"),
 }
-#: The one table of parameter aliases (docs/scene.md): deck knob and run-id spellings -> the
-#: provenance's names, which the analysis uses.  Provenance params are read through it.
-PARAM_ALIASES: dict[str, str] = {
-    "gr": "g_r", "mur": "mu_r", "gb": "gamma_b", "gbr": "gamma_br", "spring": "spring_update",
-    "gru": "g_r_unload", "tdis": "disorder_time",
-}
+#: inputs/in.compress's knob -> provenance names where they differ (gr -> g_r), from its schema
+#: (luding_analysis.io.decks, docs/scene.md): a provenance that names no deck is read through them.
+PARAM_ALIASES: dict[str, str] = dict(COMPRESS.aliases)
 #: Parameters shown in run labels, in this order, when the provenance has them.
 LABEL_KEYS: tuple[str, ...] = ("g_r", "mu", "mu_r", "seed")
 #: Parameters that only tell repetitions apart (ignored when grouping runs into ensembles).
@@ -81,14 +79,26 @@ def read_provenance(path: Path | None) -> Provenance:
     params = _pick(raw, _KEYS["params"]) or {}
     if not isinstance(params, dict):
         params = {}
-    params = {PARAM_ALIASES.get(k, k): v for k, v in params.items()}
+    deck = str(_pick(raw, _KEYS["deck"]) or "")
+    aliases = param_aliases(deck)
+    params = {aliases.get(k, k): v for k, v in params.items()}
     return Provenance(
         source=str(path), params=dict(params),
         lammps_version=str(_pick(raw, _KEYS["lammps_version"]) or ""),
         git_commit=str(_pick(raw, _KEYS["git_commit"]) or ""),
         command=str(_pick(raw, _KEYS["command"]) or ""),
-        deck=str(_pick(raw, _KEYS["deck"]) or ""), raw=raw,
+        deck=deck, raw=raw,
     )
+
+
+def param_aliases(deck: str) -> dict[str, str]:
+    """The knob -> provenance renames of the deck a provenance names: each deck's own (in.plates'
+    tmax is not in.compress' tmax), none for a deck without a schema (LIGGGHTS' writes provenance
+    names), in.compress' for a provenance that names no deck (what the analysis was first for)."""
+    if not deck:
+        return PARAM_ALIASES
+    schema = schema_for(deck)
+    return schema.aliases if schema else {}
 
 
 def analysis_commit(start: Path | None = None) -> str:

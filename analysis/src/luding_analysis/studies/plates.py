@@ -6,7 +6,6 @@ their figures."""
 from __future__ import annotations
 
 import csv
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
@@ -14,6 +13,7 @@ from typing import Sequence
 import numpy as np
 
 from luding_analysis.errors import AnalysisError
+from luding_analysis.io.provenance import read_provenance
 
 PHASES = ("load", "hold", "unload", "pull")
 
@@ -78,7 +78,7 @@ def read_plates(run: Path) -> PlatesRun:
         raise AnalysisError(f"{path}: unknown phases {sorted(unknown)}")
     columns = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "phase"}
     prov = run / "provenance.json"
-    params = json.loads(prov.read_text()).get("params", {}) if prov.is_file() else {}
+    params = read_provenance(prov).params if prov.is_file() else {}   # through in.plates' names
     return PlatesRun(run, params, phase, columns)
 
 
@@ -87,7 +87,7 @@ def plates_figure(die: dict[str, Sequence[Path]], tension: dict[str, Sequence[Pa
     """Two panels: e against the piston's stress (loading and unloading; one colour per group of
     die compactions) and the pulled plate's tensile stress against strain (one colour per group)."""
     from luding_analysis.presentation.figures import plt, save
-    from luding_analysis.io.provenance import product_provenance, read_provenance
+    from luding_analysis.io.provenance import product_provenance
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.5))
     used = []
