@@ -36,9 +36,10 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from luding_analysis.io.decks import COMPRESS, fmt, id_part  # noqa: F401 (id_part: for callers)
+from luding_analysis.io.decks import COMPRESS, deck_numbers, fmt, id_part  # noqa: F401 (id_part: for callers)
 from luding_analysis.io.deck_runs import COMPRESS_RUNS
 from luding_analysis.jobs import runner
+from luding_analysis.physics.stability import contact_duration
 from luding_analysis.studies.catalogue import read_catalogue
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -186,6 +187,12 @@ def parse_id(rid: str) -> Spec | None:
 
 # ------------------------------------------------------------------ progress and cost model
 
+# the contact duration of two spheres of radius a0 with Table 2's k2 and gamma_n (Eq. 3), what
+# dt/contact's dt = t_c/dtF starts from: from inputs/table2.in, so the cost model follows the deck
+T2 = deck_numbers(ROOT / "inputs" / "table2.in")
+TC0 = contact_duration(T2["k2"], T2["gn"], T2["rho"] * 4 / 3 * math.pi * T2["a0"] ** 3 / 2)
+
+
 def total_work(k: dict, t_now: float) -> tuple[float, float]:
     """(steps done by simulated time t_now, steps of the whole run), from the deck's schedule:
     disordering at dt, growth to numax (dt fixed, or dt/contact: dt grows as a^1.5), unloading."""
@@ -194,7 +201,7 @@ def total_work(k: dict, t_now: float) -> tuple[float, float]:
     t1 = k["tdis"]
     t2 = t1 + math.log(k["numax"] / NU0) / (3 * gr)
     t3 = t2 + (math.log(k["numax"] / k["unload"]) / (3 * gru) if k["unload"] else 0.0)
-    tc0 = 2.27e-4  # contact duration at a0 (Eq. 3)
+    tc0 = TC0
 
     def steps(t: float) -> float:
         w = min(t, t1) / dt0

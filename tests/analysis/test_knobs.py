@@ -142,3 +142,14 @@ def test_provenance_is_read_through_the_names_of_its_deck(tmp_path: Path):
     old = {"gr": "g_r", "mur": "mu_r", "gb": "gamma_b", "gbr": "gamma_br", "spring": "spring_update",
            "gru": "g_r_unload", "tdis": "disorder_time"}
     assert old.items() <= PARAM_ALIASES.items() and PARAM_ALIASES == COMPRESS.aliases
+
+
+def test_the_cost_model_takes_its_contact_duration_from_table_2(reproduce):
+    from luding_analysis.io.decks import deck_numbers
+    from luding_analysis.physics.stability import contact_duration
+
+    t2 = deck_numbers(ROOT / "inputs" / "table2.in")
+    assert (t2["a0"], t2["rho"], t2["k2"], t2["gn"]) == (5e-4, 2000.0, 100.0, 2e-4)
+    # the paper's dt = 2e-6 is t_c/113 at a0 (docs/fix_dt_contact.md)
+    assert reproduce.TC0 == contact_duration(100.0, 2e-4, 2000 * 4 / 3 * 3.141592653589793 * 5e-4 ** 3 / 2)
+    assert reproduce.TC0 / 2e-6 == pytest.approx(113.7, abs=0.05)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from functools import cached_property
-from pathlib import PurePath
+from pathlib import Path, PurePath
 from typing import Mapping, Union
 
 from luding_analysis.errors import AnalysisError
@@ -193,6 +193,13 @@ class Schema:
         if knob.type is str and not knob.choices:
             return text.replace("-", " ")
         return knob.type(text)
+
+
+def deck_numbers(path: Path) -> dict[str, float]:
+    """The `variable NAME equal|index NUMBER` lines of a deck file with a plain number (Table 2's
+    a0, rho, k2, gn, ... of inputs/table2.in), so that what is computed from them follows the deck."""
+    line = re.compile(rf"^\s*variable\s+(\w+)\s+(?:equal|index)\s+({_NUMBER})\s*(?:#.*)?$", re.M)
+    return {name: float(v) for name, v in line.findall(Path(path).read_text())}
 
 
 def schema_for(deck: str) -> Schema | None:

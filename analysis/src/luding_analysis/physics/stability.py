@@ -30,6 +30,14 @@ MODES = {
 }
 
 
+def contact_duration(k: float, gamma: float, m12: float) -> float:
+    """Eq. (3) of the paper: t_c = pi/omega, omega = sqrt(k/m12 - eta^2), eta = gamma/(2 m12), for
+    a normal contact of stiffness k (k2 unloading) and viscosity gamma between two spheres of
+    reduced mass m12 (m/2 for equal ones): what fix dt/contact divides by F."""
+    eta = gamma / (2 * m12)
+    return math.pi / math.sqrt(k / m12 - eta**2)
+
+
 def limit(k: float, gamma: float, inv_mass: float, lagged: bool) -> float:
     """Largest stable step: the spectral radius of one step of the linear map
     (x, v, xi, f) -> next, for unit mass, equals 1 there."""
