@@ -17,8 +17,10 @@ TARGET is a run id (see --list all) or a study: default, default_seeds, quick, f
 details_fast, fig2mur_fast, fig2mu_fast, fig2_net, paired, paired_dense, paired_slow, drivers, drivers_damped, tension,
 map_adhesion, map_plastic, map_dist, map (issue 13: what the paper held fixed), map_cheap (its cheaper path),
 map_check, all.
-This file is the catalogue of inputs/in.compress: its knobs and their defaults, the run ids, the
-studies, the deck's cost model and which runs go into which figure.  The driver itself (running,
+This file is the catalogue of inputs/in.compress: its runs (Spec), the deck's cost model and which
+runs go into which figure.  The deck's knobs, their defaults and the run ids are its schema,
+luding_analysis.io.decks.COMPRESS; the studies are data, inputs/studies.toml (read by
+luding_analysis.studies.catalogue).  The driver itself (running,
 resume, progress, --check, Slurm) is luding_analysis.jobs.runner, also installed as `luding-run`
 (`luding-run --catalogue inputs/reproduce.py ...` is this script); reduction into results/, the
 table and the drawing of figures are luding_analysis.jobs.results and .study_figures.
