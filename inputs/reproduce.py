@@ -38,7 +38,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from luding_analysis.io.decks import COMPRESS, deck_numbers, fmt, id_part  # noqa: F401 (id_part: for callers)
+from luding_analysis.io.decks import COMPRESS, deck_numbers, fmt
 from luding_analysis.io.deck_runs import COMPRESS_RUNS
 from luding_analysis.jobs import runner
 from luding_analysis.physics.stability import contact_duration
