@@ -324,6 +324,35 @@ def table(out: Path | None = None) -> Path:
     return write_table(RUNNER.results, out)
 
 
+# ------------------------------------------------------------------ the record's generated files
+
+def index() -> list[Path]:
+    """results/index.csv: every kept run of the catalogue with the studies it belongs to."""
+    from luding_analysis.jobs.record import IndexRow, knobs_text, write_index
+
+    st = studies()
+    member: dict[str, list[str]] = {}
+    for name, rs in st.items():
+        if name != "all":
+            for r in rs:
+                member.setdefault(r.id, []).append(name)
+    rows = [IndexRow(r.id, tuple(member.get(r.id, ())), r.np, knobs_text(r.k, DEFAULTS), RUNNER.state(r))
+            for r in st["all"] if (result_dir(r) / "run.json").is_file()]
+    return [write_index(rows, RUNNER.results, RUNNER.results / "index.csv")]
+
+
+def curves() -> list[Path]:
+    """results/<folder>/curves.csv.gz: the quasi-static e(p) of the runs each study folder reads."""
+    from luding_analysis.jobs.record import write_study_curves
+
+    st = studies()
+    made = []
+    for folder, names in STUDIES.folders.items():
+        runs = {r.id: result_dir(r) for name in names for r in st[name] if (result_dir(r) / "run.json").is_file()}
+        made.append(write_study_curves(list(runs.items()), RUNNER.results / folder / "curves.csv.gz"))
+    return made
+
+
 # ------------------------------------------------------------------ the driver
 
 # the driver of this catalogue's runs, handed the catalogue as the runner takes it (runner.Catalogue),
@@ -331,7 +360,7 @@ def table(out: Path | None = None) -> Path:
 RUNNER = runner.Runner(runner.Catalogue(
     root=ROOT, script=Path(__file__).resolve(), wrapper=WRAPPER, deck=COMPRESS_RUNS, defaults=DEFAULTS, doc=__doc__,
     resolve_targets=resolve_targets, run=lambda knobs, np: spec(np=np, **knobs), deck_version=deck_version,
-    total_work=total_work, figures=figures, prepare=prepare))
+    total_work=total_work, figures=figures, prepare=prepare, index=index, curves=curves))
 # what the driver does with a run, under the names this script has always had
 is_done, run_dir, result_dir, reduce, check = (COMPRESS_RUNS.is_done, RUNNER.run_dir, RUNNER.result_dir,
                                                RUNNER.reduce, RUNNER.check)

@@ -183,7 +183,7 @@ def test_reduce_and_table(big_run: Path, tmp_path: Path, capsys: pytest.CaptureF
     fit = json.loads((out / "fit" / "fit.json").read_text())
     assert fit["curve"]["points"] == len(read_csv(out / "e_p_loading.csv")["p"])
     info = json.loads((out / "run.json").read_text())
-    assert info["id"] == "run_two" and info["fit_rc"] == 0 and "two fixed windows" in (out / "fit.txt").read_text()
+    assert info["id"] == "run_two" and info["fit"] is True and "two fixed windows" in (out / "fit.txt").read_text()
     code, text, err = run_cli(capsys, "table", str(tmp_path / "results"))
     assert code == 0, err
     row = next(line for line in (tmp_path / "results" / "table.md").read_text().splitlines()
@@ -209,5 +209,5 @@ def test_reductions_from_two_threads_keep_their_own_text(big_run: Path, tmp_path
         t.join()
     for out in outs:
         assert "two fixed windows" in (out / "fit.txt").read_text()
-        assert json.loads((out / "run.json").read_text())["fit_rc"] == 0
+        assert json.loads((out / "run.json").read_text())["fit"] is True
     assert sys.stdout is stdout

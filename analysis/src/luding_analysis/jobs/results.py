@@ -122,8 +122,8 @@ def derive(result: Path, fit: bool = True, settings: FitSettings = DERIVE_FIT) -
     if fit:
         try:
             text = write_fit(load_run(result), settings, result / "fit")
-        except AnalysisError as exc:
-            text = f"luding-analysis: {exc}\n"
+        except (AnalysisError, ValueError) as exc:   # a run whose data determine no fit: say why, as the fit command
+            text = f"luding-analysis: error: {exc}\n"
         (result / "fit.txt").write_text(text)
         made += [result / "fit", result / "fit.txt"]
     structure = result / "structure"
@@ -163,6 +163,15 @@ def _derive_one(result: Path) -> tuple[Path, str]:
         return result, ""
     except (AnalysisError, OSError, ValueError) as exc:
         return result, str(exc)
+
+
+def ensure_derived(results: list[Path], jobs: int = 2) -> None:
+    """derive() the result folders that lack their curves (a fresh clone, before `make results`)."""
+    todo = [r for r in results if not (r / "e_p_loading.csv").is_file()]
+    if todo:
+        print(f"deriving {len(todo)} result folders (make results does them all)", flush=True)
+        for r, err in derive_all(todo, jobs):
+            raise AnalysisError(f"derive {r}: {err}")
 
 
 def derive_all(results: list[Path], jobs: int = 1) -> list[tuple[Path, str]]:

@@ -32,7 +32,7 @@ from luding_analysis.io import machine
 from luding_analysis.io.csvtable import read_csv
 from luding_analysis.io.deck_runs import DeckRuns
 from luding_analysis.io.logs import read_log
-from luding_analysis.jobs.results import reduce_run, write_table
+from luding_analysis.jobs.results import ensure_derived, kept_runs, reduce_run, write_table
 from luding_analysis.physics.curves import phases
 
 
@@ -66,7 +66,8 @@ class Catalogue:
     ranks; deck_version(): the deck's version (part of a result's key); total_work(knobs, t): (steps
     done by simulated time t, steps of the whole run), for the progress line; figures(extra): the
     studies' figures and tables from the results, with the runs `extra`; prepare(r): what r needs
-    made before it starts (e.g. the shared start state of paired runs)."""
+    made before it starts (e.g. the shared start state of paired runs); index(), curves(): the record's
+    generated files (results/index.csv, each study folder's curves.csv.gz)."""
 
     root: Path
     script: Path
@@ -80,6 +81,8 @@ class Catalogue:
     total_work: Callable[[dict, float], tuple[float, float]]
     figures: Callable[[list], list[Path]]
     prepare: Callable[[Any], None] = _nothing
+    index: Callable[[], list[Path]] = list
+    curves: Callable[[], list[Path]] = list
 
 
 def load_catalogue(path: Path) -> Runner:
@@ -596,6 +599,8 @@ class Runner:
         ap.add_argument("--reduce", action="store_true", help="reduce the targets' finished runs again")
         ap.add_argument("--table", action="store_true", help="write results/table.md from all committed results")
         ap.add_argument("--figures", action="store_true", help="results/figures/ from all committed results")
+        ap.add_argument("--index", action="store_true", help="write results/index.csv (every kept run, its studies)")
+        ap.add_argument("--curves", action="store_true", help="write each study folder's curves.csv.gz")
         ap.add_argument("--queue", type=Path, metavar="FILE", help="run the targets listed in FILE, re-read after each run")
         ap.add_argument("--force", action="store_true", help="run even if current")
         ap.add_argument("--progress", type=float, default=10.0, help="seconds between progress lines")
@@ -617,6 +622,13 @@ class Runner:
                     return 0
                 tried.add(todo[0].id)
                 self.run_all([todo[0]], a.jobs, False, a.progress)
+        if a.table or a.figures or a.index or a.curves or a.check:
+            # what these read is derived (git-ignored): made for the kept runs that lack it
+            ensure_derived(kept_runs(self.results))
+        if a.index or a.curves:
+            for p in (cat.index() if a.index else []) + (cat.curves() if a.curves else []):
+                print(p)
+            return 0
         if a.table:
             print(write_table(self.results))
             return 0

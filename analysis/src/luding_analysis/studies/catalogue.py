@@ -69,9 +69,9 @@ class Catalogue:
 
     def __init__(self, data: dict[str, Any], schema: Schema, source: str):
         self.schema, self.source = schema, source
-        unknown = set(data) - {"seeds", "methods", "study", "all"}
+        unknown = set(data) - {"seeds", "methods", "study", "all", "folders"}
         if unknown:
-            raise CatalogueError(f"{source}: unknown tables {sorted(unknown)} (seeds, methods, study, all)")
+            raise CatalogueError(f"{source}: unknown tables {sorted(unknown)} (seeds, methods, study, all, folders)")
         self.seeds: dict[str, list[int]] = {n: [self._value(f"seeds {n!r}", "seed", s) for s in v]
                                             for n, v in data.get("seeds", {}).items()}
         self.methods = {n: {k: self._value(f"method {n!r}", k, v) for k, v in m.items()}
@@ -81,6 +81,12 @@ class Catalogue:
         for name in self.excluded:
             if name not in self.blocks:
                 raise CatalogueError(f"{source}: [all] except names no study: {name!r}")
+        # results/<folder>/ of a study's tables and figures -> the studies whose runs it reads
+        self.folders: dict[str, list[str]] = data.get("folders", {})
+        for folder, names in self.folders.items():
+            missing = [n for n in names if n not in self.blocks]
+            if missing:
+                raise CatalogueError(f"{source}: [folders] {folder} = {names}: no such study {missing}")
 
     def _value(self, where: str, name: str, value: object) -> Value | int:
         """A knob's value checked (and as its type), or np's."""
