@@ -326,8 +326,8 @@ def table(out: Path | None = None) -> Path:
 
 # ------------------------------------------------------------------ the record's generated files
 
-def index() -> list[Path]:
-    """results/index.csv: every kept run of the catalogue with the studies it belongs to."""
+def index(out: Path | None = None) -> list[Path]:
+    """results/index.csv (or out): every kept run of the catalogue with the studies it belongs to."""
     from luding_analysis.jobs.record import IndexRow, knobs_text, write_index
 
     st = studies()
@@ -338,7 +338,7 @@ def index() -> list[Path]:
                 member.setdefault(r.id, []).append(name)
     rows = [IndexRow(r.id, tuple(member.get(r.id, ())), r.np, knobs_text(r.k, DEFAULTS), RUNNER.state(r))
             for r in st["all"] if (result_dir(r) / "run.json").is_file()]
-    return [write_index(rows, RUNNER.results, RUNNER.results / "index.csv")]
+    return [write_index(rows, RUNNER.results, out or RUNNER.results / "index.csv")]
 
 
 def curves() -> list[Path]:
