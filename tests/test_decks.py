@@ -175,6 +175,26 @@ def test_paired_runs_start_from_the_same_gas(tmp_path):
     assert prov["gas"] == "start" and prov["gasfile"] == str(gas)
 
 
+def test_rolling_and_torsion_off_keep_their_blocks_and_start_from_the_gas(tmp_path):
+    """-var rolling off / -var torsion off (the model ladder) set that block's coefficient to 1e-12 in
+    the growth stage and keep the block, so a run starts from the gas of a full-model run (the pair
+    refuses a restart whose blocks differ); each switch alone touches only its own block."""
+    short = ["-var", "N", "6", "-var", "tdis", "0.01", "-var", "gr", "2", "-var", "stopnu", "0.1", "-var", "rsteps", "0"]
+    run_compress(tmp_path / "gas", *short, "-var", "gas", "save")
+    gas = tmp_path / "gas" / "restart.gas"
+    mid = "normal 20 100 100 0.05 0.0002 tangential 20 5e-05 1 1"
+    for rolling, torsion in (("off", "on"), ("on", "off"), ("off", "off")):
+        out = tmp_path / f"r{rolling}_t{torsion}"
+        run_compress(out, *short, "-var", "gas", "start", "-var", "gasfile", str(gas),
+                     "-var", "rolling", rolling, "-var", "torsion", torsion)
+        mr, mo = ("1e-12" if rolling == "off" else "0.1"), ("1e-12" if torsion == "off" else "0.1")
+        coeffs = [c for c in executed(out / "log.lammps") if c.startswith("pair_coeff")]
+        assert coeffs == [f"pair_coeff * * {mid} rolling 20 5e-05 {mr} {mr} twisting 20 5e-05 {mo} {mo}"]
+        assert "compress: done at nu" in (out / "log.lammps").read_text()
+        prov = json.loads((out / "provenance.json").read_text())["params"]
+        assert (prov["rolling"], prov["torsion"], prov["mu_r"]) == (rolling, torsion, 0.1)
+
+
 def test_the_default_deck_has_the_table2_damping(tmp_path):
     run_compress(tmp_path, "-var", "N", "6", "-var", "tdis", "0.002", "-var", "stopnu", "0.06", "-var", "rsteps", "0")
     cmds = executed(tmp_path / "log.lammps")

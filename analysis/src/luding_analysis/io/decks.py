@@ -257,6 +257,10 @@ COMPRESS = Schema("inputs/in.compress", (
     K("width", F, 1.0, "width", "width", "uniform: a_max/a_min; lognormal: standard deviation of ln a"),
     K("k1", F, 20.0, "k1", "k1", "loading stiffness k₁ (Table 2: 20; k₁ = k₂ = 100: no plasticity)"),
     K("phif", F, 0.05, "phif", "phi_f", "plasticity depth φ_f (Table 2: 0.05)"),
+    K("rolling", S, "on", "rolling", "rolling", "rolling resistance; off: its block kept with μ_r = 1e-12 "
+      "(the gas's blocks, so a paired run can start from it; the kernel still runs)", ("on", "off")),
+    K("torsion", S, "on", "torsion", "torsion", "torsion resistance; off: its block kept with μ_o = 1e-12 "
+      "(as rolling)", ("on", "off")),
     # the deck's other knobs: never in a run id
     K("stopnu", F, 1.0, None, "stop_nu", "end the run when loading reaches this ν (1: never; --check)", **_DECK_ONLY),
     K("sgain", F, 1.0, None, "stress_gain", "drive stress: servo gain (1/time)", **_DECK_ONLY),
