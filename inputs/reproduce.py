@@ -41,6 +41,7 @@ from pathlib import Path
 from luding_analysis.io.decks import COMPRESS, deck_numbers, fmt
 from luding_analysis.io.deck_runs import COMPRESS_RUNS
 from luding_analysis.jobs import runner
+from luding_analysis.physics.paper import EKEP_MAX
 from luding_analysis.physics.stability import contact_duration
 from luding_analysis.studies.catalogue import read_catalogue
 
@@ -264,7 +265,7 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
             group = [result_dir(r) for r in rs if r.k[key] == v]
             series.append(Series(f"{names[key]} = {fmt(v)}" + (f" ({len(group)} seeds)" if len(group) > 1 else ""),
                                  group, f"C{i}"))
-        draw([Panel(f"Fig. 2: {title}, E_k/E_p < 0.1", series)], f"fig2_{'top_mu' if key == 'mu' else 'bottom_mur'}",
+        draw([Panel(f"Fig. 2: {title}, E_k/E_p < {EKEP_MAX:g}", series)], f"fig2_{'top_mu' if key == 'mu' else 'bottom_mur'}",
              f"Fig. 2 of the paper: e against p for {names[key]} swept ({title}); quasi-static states only.", (6, 4.5))
 
     # Fig. 3: the Fig.-3 parameters with their two-branch fits and the paper's

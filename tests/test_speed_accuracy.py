@@ -9,13 +9,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from luding_analysis.jobs.results import P_NU_COLUMNS
 from luding_analysis.studies import accuracy as sa
 
 
 def write_curve(root: Path, run: str, p: np.ndarray, e: np.ndarray) -> None:
+    """A reduced run's p_nu.csv whose every line is a quasi-static loading state."""
     (root / run).mkdir(parents=True)
-    rows = ["Step,nu,p,e"] + [f"{i},{1 / (1 + ei)},{pi},{ei}" for i, (pi, ei) in enumerate(zip(p, e))]
-    (root / run / "e_p_loading.csv").write_text("\n".join(rows) + "\n")
+    rows = [",".join(P_NU_COLUMNS)] + [f"{i},{i * 1e-3},{1 / (1 + ei)},{ei},{pi},{pi * 1e-5},6,0.01,100,20,1"
+                                       for i, (pi, ei) in enumerate(zip(p, e))]
+    (root / run / "p_nu.csv").write_text("\n".join(rows) + "\n")
 
 
 @dataclass

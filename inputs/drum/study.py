@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from luding_analysis.physics.stats import seed_mean
 from luding_analysis.studies.drum import drum_angles, steady_mean
 from luding_analysis.presentation.figures import save
 from luding_analysis.jobs import scene_study
@@ -125,9 +126,8 @@ def table() -> list[Path]:
             rows.append({"run": r, "method": label, "angle (°)": v["mean"], "± (frames)": v["err"],
                          "ns per particle-step": v["ns"]})
         if runs:
-            means = np.array([v["mean"] for v in runs.values()])
-            summary.append({"method": label, "seeds": len(means), "angle (°)": float(means.mean()),
-                            "± (seeds)": float(means.std(ddof=1) / np.sqrt(len(means))) if len(means) > 1 else float("nan"),
+            angle, err = seed_mean([v["mean"] for v in runs.values()])
+            summary.append({"method": label, "seeds": len(runs), "angle (°)": angle, "± (seeds)": err,
                             "ns per particle-step (median)": float(np.median([v["ns"] for v in runs.values()]))})
     paired = []
     for peer in ("gran", "lig"):

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from luding_analysis.physics.stats import seed_mean
 from luding_analysis.presentation.figures import save
 from luding_analysis.studies.hopper import (Discharge, fit_beverloo, fit_beverloo_C, read_discharge, time_to_precision,
                                     wall_time_to_precision)
@@ -153,8 +154,9 @@ def orifice_means(have: dict[str, tuple[dict[str, str], Discharge]], which: str)
         # the seeds' standard error, but never below the runs' own (batch) errors: two or three
         # seeds can agree by chance
         batches = float(np.sqrt(sum((q.rate_err / q.rho_b) ** 2 for q in flowing)) / len(flowing))
-        err = max(scaled.std(ddof=1) / np.sqrt(len(scaled)), batches) if len(scaled) > 1 else batches
-        rows.append({"method": which, "D": D, "seeds": f"{len(flowing)} of {len(runs)}", "W/ρ_b": float(scaled.mean()),
+        mean, seeds_err = seed_mean(scaled)
+        err = max(seeds_err, batches) if len(scaled) > 1 else batches
+        rows.append({"method": which, "D": D, "seeds": f"{len(flowing)} of {len(runs)}", "W/ρ_b": mean,
                      "±": float(err), "error from": "seeds" if len(scaled) > 1 and err > batches else "batches",
                      "ρ_b": float(np.mean([q.rho_b for q in flowing])), "W": float(np.mean([q.rate for q in flowing]))})
     return rows

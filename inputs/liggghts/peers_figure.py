@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from luding_analysis.physics.curves import e_at, ep_curve, phases
-from luding_analysis.physics.paper import FIXED_PRESSURES
+from luding_analysis.physics.paper import EKEP_MAX, FIXED_PRESSURES
 from luding_analysis.physics.runs import FitSettings, fit_run, load_run
 
 
@@ -49,7 +49,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", help="LABEL=RUN_DIR")
     ap.add_argument("--out", default="results/peers")
-    ap.add_argument("--ekep-max", type=float, default=0.1)
+    ap.add_argument("--ekep-max", type=float, default=EKEP_MAX)
     ap.add_argument("--bootstrap", type=int, default=100)
     ap.add_argument("--qs", choices=["own", "estimate"], default="own",
                     help="E_k/E_p of each log (own) or, for every code alike, E_p estimated from the "

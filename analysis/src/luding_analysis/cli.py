@@ -35,8 +35,8 @@ def _curve_opts(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("e(p) curve")
     g.add_argument("--branch", choices=("loading", "unloading", "all"), default="loading",
                    help="which lines to use (default: loading; from the 'grow' column, else from nu rising)")
-    g.add_argument("--no-qs-filter", action="store_true", help="keep all states, not only E_k/E_p < EKEP_MAX")
-    g.add_argument("--ekep-max", type=float, default=EKEP_MAX, help="quasi-static threshold on E_k/E_p (default 0.1)")
+    g.add_argument("--no-qs-filter", action="store_true", help=f"keep all states, not only E_k/E_p < {EKEP_MAX:g}")
+    g.add_argument("--ekep-max", type=float, default=EKEP_MAX, help=f"quasi-static threshold on E_k/E_p (default {EKEP_MAX:g})")
 
 
 def _fit_opts(p: argparse.ArgumentParser) -> None:

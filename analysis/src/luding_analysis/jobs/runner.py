@@ -29,11 +29,10 @@ from pathlib import Path
 from typing import Any, Callable, Protocol
 
 from luding_analysis.io import machine
-from luding_analysis.io.csvtable import read_csv
 from luding_analysis.io.deck_runs import DeckRuns
 from luding_analysis.io.logs import read_log
 from luding_analysis.jobs.results import ensure_derived, kept_runs, reduce_run, write_table
-from luding_analysis.physics.curves import phases
+from luding_analysis.physics.curves import phases, run_states
 
 
 class Run(Protocol):
@@ -458,7 +457,7 @@ class Runner:
             return 0.1, "no committed result with other seeds or ranks to measure the scatter: 0.1"
 
         def means(d: Path) -> np.ndarray:
-            c = read_csv(d / "p_nu.csv")
+            c = run_states(d)
             return np.array(window_means(c["nu"], c["p"], c["phase"], edges))
 
         ref = means(self.result_dir(r))
@@ -476,7 +475,7 @@ class Runner:
         if not ref.is_file():
             print(f"reproduce --check: no committed result {ref}", file=sys.stderr)
             return 1
-        c = read_csv(ref)
+        c = run_states(ref.parent)   # every loading line (no quasi-static filter: the trajectory itself)
         work = workdir or (self.runs / "check" / r.id)
         if work.exists():
             shutil.rmtree(work)

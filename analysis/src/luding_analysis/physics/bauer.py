@@ -19,7 +19,7 @@ from scipy.optimize import OptimizeWarning, curve_fit
 from luding_analysis.errors import AnalysisError, FitWindowError
 from luding_analysis.physics.paper import FIXED_PRESSURES, PAPER_BAUER, PAPER_WINDOWS
 from luding_analysis.physics.stats import (ar1_autocorr_time, block_length, block_resample, information_criteria,
-                    integrated_autocorr_time)
+                                           integrated_autocorr_time, seed_mean)
 
 #: Reference pressure of the power law e = e_ref (p/P_REF)^(-beta); near the middle of the data.
 P_REF = 100.0
@@ -636,11 +636,11 @@ def ensemble(fits: Sequence[Fit]) -> dict[str, dict[str, float]]:
     P = np.array([f.params for f in fits])
     E = np.array([f.e_fixed for f in fits])
     m = len(fits)
+    columns = [(name, P[:, i]) for i, name in enumerate(names)] + \
+        [(f"e({pr:g})", E[:, j]) for j, pr in enumerate(fits[0].pressures)]
     out: dict[str, dict[str, float]] = {}
-    for i, name in enumerate(names):
-        sd = float(np.std(P[:, i], ddof=1)) if m > 1 else math.nan
-        out[name] = {"mean": float(P[:, i].mean()), "std": sd, "sem": sd / math.sqrt(m), "n_runs": m}
-    for j, pr in enumerate(fits[0].pressures):
-        sd = float(np.std(E[:, j], ddof=1)) if m > 1 else math.nan
-        out[f"e({pr:g})"] = {"mean": float(E[:, j].mean()), "std": sd, "sem": sd / math.sqrt(m), "n_runs": m}
+    for name, values in columns:
+        mean, sem = seed_mean(values)   # a NaN (a pressure a seed did not reach) stays NaN
+        sd = float(np.std(values, ddof=1)) if m > 1 else math.nan   # beside it, one run's scatter
+        out[name] = {"mean": mean, "std": sd, "sem": sem, "n_runs": m}
     return out

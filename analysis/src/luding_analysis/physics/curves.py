@@ -1,16 +1,25 @@
-"""Curves from thermo logs: growth phase of each line and the e(p) curve."""
+"""Curves from thermo logs: growth phase of each line, the quasi-static filter, the e(p) curve, and
+the one reader of a reduced run's curves (results/<run>/p_nu.csv)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
+from luding_analysis.io.csvtable import read_csv
 from luding_analysis.io.logs import ThermoLog
 from luding_analysis.physics.paper import EKEP_MAX, FIXED_PRESSURES
 
 LOADING, HOLD, UNLOADING = 1, 0, -1
 BRANCHES = {"loading": (LOADING,), "unloading": (UNLOADING,), "all": (LOADING, HOLD, UNLOADING)}
+
+
+def is_quasistatic(ek_ep, ekep_max: float = EKEP_MAX) -> np.ndarray:
+    """The quasi-static filter: E_k/E_p below ekep_max (the paper's EKEP_MAX unless told otherwise).
+    A NaN compares False, so a state whose E_k/E_p is not known counts as not quasi-static."""
+    return np.asarray(ek_ep, dtype=float) < ekep_max
 
 
 def phases(log: ThermoLog) -> dict[str, np.ndarray]:
@@ -67,9 +76,30 @@ class EpCurve:
                 f"{self.n_removed_nonpositive}, {len(self)} points left")
 
 
+def curve_mask(rows: dict[str, np.ndarray], branch: str = "loading", quasistatic: bool = True,
+               ekep_max: float = EKEP_MAX) -> tuple[np.ndarray, int, int, int]:
+    """The states of one branch that an e(p) curve keeps, from rows with a 'phase' column (phases()
+    or a reduced run's p_nu.csv): the branch's lines with finite p and e, quasi-static
+    (is_quasistatic) unless told otherwise, p > 0.  Returns the mask, the branch's lines before
+    the filters, and how many the quasi-static filter and p <= 0 removed."""
+    if branch not in BRANCHES:
+        raise ValueError(f"branch must be one of {', '.join(BRANCHES)}, not {branch!r}")
+    sel = np.isin(rows["phase"], BRANCHES[branch]) & np.isfinite(rows["p"]) & np.isfinite(rows["e"])
+    n_branch = int(sel.sum())
+    removed_qs = 0
+    if quasistatic:
+        qs = is_quasistatic(rows["Ek_Ep"], ekep_max)
+        removed_qs = int((sel & ~qs).sum())
+        sel &= qs
+    positive = rows["p"] > 0
+    removed_np = int((sel & ~positive).sum())
+    return sel & positive, n_branch, removed_qs, removed_np
+
+
 def ep_curve(log: ThermoLog, branch: str = "loading", quasistatic: bool = True,
              ekep_max: float = EKEP_MAX) -> EpCurve:
-    """e(p) of one branch; by default only quasi-static states (E_k/E_p < 0.1, as in the paper)."""
+    """e(p) of one branch; by default only quasi-static states (is_quasistatic: E_k/E_p < EKEP_MAX,
+    as in the paper)."""
     if branch not in BRANCHES:
         raise ValueError(f"branch must be one of {', '.join(BRANCHES)}, not {branch!r}")
     needed = ["p", "e"] + (["Ek_Ep"] if quasistatic else [])
@@ -77,22 +107,32 @@ def ep_curve(log: ThermoLog, branch: str = "loading", quasistatic: bool = True,
     if branch != "all" and "grow" not in log.names:
         log.require(["nu"], "telling loading from unloading (or add a 'grow' column)")
     rows = phases(log)
-    sel = np.isin(rows["phase"], BRANCHES[branch]) & np.isfinite(rows["p"]) & np.isfinite(rows["e"])
-    n_branch = int(sel.sum())
-    removed_qs = 0
-    if quasistatic:
-        qs = rows["Ek_Ep"] < ekep_max  # NaN compares False: removed, as it is not known quasi-static
-        removed_qs = int((sel & ~qs).sum())
-        sel &= qs
-    positive = rows["p"] > 0
-    removed_np = int((sel & ~positive).sum())
-    sel &= positive
+    sel, n_branch, removed_qs, removed_np = curve_mask(rows, branch, quasistatic, ekep_max)
     nan = np.full(len(rows["p"]), np.nan)
     return EpCurve(
         p=rows["p"][sel], e=rows["e"][sel], nu=rows.get("nu", nan)[sel], step=rows.get("Step", nan)[sel],
         branch=branch, n_branch=n_branch, n_removed_qs=removed_qs, n_removed_nonpositive=removed_np,
         ekep_max=ekep_max if quasistatic else None,
     )
+
+
+def run_states(result: Path) -> dict[str, np.ndarray]:
+    """Every thermo line of a reduced run (results/<run>/p_nu.csv, in time order): its columns
+    (Step, Time, nu, e, p, pdk, C, Ek_Ep, Ncontact, Nslide, phase) and slide, the fraction of
+    contacts sliding (nan without contacts)."""
+    c = read_csv(Path(result) / "p_nu.csv")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        c["slide"] = np.where(c["Ncontact"] > 0, c["Nslide"] / c["Ncontact"], np.nan)
+    return c
+
+
+def loading_states(result: Path) -> dict[str, np.ndarray]:
+    """The quasi-static loading states of a reduced run, in time order: the lines of run_states that
+    curve_mask() keeps on the loading branch (E_k/E_p < EKEP_MAX, finite p and e, p > 0), every column.
+    The same states as the run's e_p_loading.csv, which ep_curve wrote from the log."""
+    c = run_states(result)
+    keep = curve_mask(c, "loading")[0]
+    return {k: v[keep] for k, v in c.items()}
 
 
 def e_at(p: np.ndarray, e: np.ndarray, pressures: tuple[float, ...] | list[float],

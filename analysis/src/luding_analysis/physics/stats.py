@@ -1,10 +1,41 @@
-"""Small statistics helpers: autocorrelation, block bootstrap, information criteria."""
+"""Small statistics helpers: the mean over seeds with its standard error, autocorrelation, block
+bootstrap, information criteria."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
+
+
+def seed_mean(values, axis: int | None = None, omit_nan: bool = False):
+    """The mean over seeds (or any independent repetitions) and its standard error s/sqrt(n), s the
+    sample standard deviation (ddof = 1): the one statistic every study's "mean ± standard error
+    over the seeds" prints.
+
+    One value: error nan; none: both nan.  axis None: the values flattened, two floats; an axis:
+    the statistic along it, two arrays.  omit_nan: non-finite values are left out (each column
+    counting its own finite values, the map's and the ensembles' way); otherwise a NaN makes the
+    mean and the error NaN.
+    """
+    v = np.asarray(values, dtype=float)
+    if axis is None:
+        v = v.ravel()
+        if omit_nan:
+            v = v[np.isfinite(v)]
+        n = len(v)
+        if n == 0:
+            return math.nan, math.nan
+        return float(v.mean()), float(v.std(ddof=1) / math.sqrt(n)) if n > 1 else math.nan
+    v = np.moveaxis(v, axis, 0)
+    n = len(v)
+    if n == 0:
+        return np.full(v.shape[1:], np.nan), np.full(v.shape[1:], np.nan)
+    if omit_nan:
+        pairs = np.array([seed_mean(c, omit_nan=True) for c in v.reshape(n, -1).T]).reshape(-1, 2)
+        return pairs[:, 0].reshape(v.shape[1:]), pairs[:, 1].reshape(v.shape[1:])
+    mean = v.mean(axis=0)
+    return mean, (v.std(axis=0, ddof=1) / np.sqrt(n) if n > 1 else np.full_like(mean, np.nan))
 
 
 def integrated_autocorr_time(x: np.ndarray) -> float:

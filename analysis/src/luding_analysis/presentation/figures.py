@@ -14,6 +14,7 @@ import numpy as np  # noqa: E402
 
 from luding_analysis.physics import bauer as B  # noqa: E402
 from luding_analysis.physics.curves import LOADING, UNLOADING, ep_curve, phases  # noqa: E402
+from luding_analysis.physics.paper import EKEP_MAX  # noqa: E402
 from luding_analysis.physics.runs import Run, RunFits  # noqa: E402
 from luding_analysis.physics.structure import PairCorrelation  # noqa: E402
 
@@ -76,7 +77,7 @@ def pressure_density(runs: Sequence[Run], out: Path, provenance: dict[str, Any])
 
 
 def pore_number_sweep(runs: Sequence[Run], out: Path, provenance: dict[str, Any], quasistatic: bool = True,
-                      ekep_max: float = 0.1) -> list[Path]:
+                      ekep_max: float = EKEP_MAX) -> list[Path]:
     """Fig. 2 of the paper: e against p (log p) for a set of runs, loading branch."""
     fig, ax = plt.subplots(figsize=(6, 4.5))
     removed = []

@@ -14,6 +14,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from luding_analysis.io.dumps import Frame, list_frames, load_frames
+from luding_analysis.physics.curves import is_quasistatic
 from luding_analysis.physics.paper import EKEP_MAX
 from luding_analysis.physics.runs import Run
 from luding_analysis.physics.structure import coordination
@@ -32,7 +33,7 @@ class Snapshot:
 
     @property
     def stable(self) -> bool:
-        return self.p > 0 and self.ek_ep < EKEP_MAX
+        return self.p > 0 and bool(is_quasistatic(self.ek_ep))
 
 
 def snapshots(run: Run) -> list[Snapshot]:
@@ -104,5 +105,5 @@ def figure(run: Run, out: Path, provenance: dict[str, Any], count: int = 3, slab
     bar.set_label(f"contacts per particle ({MAX_CONTACTS}: {MAX_CONTACTS} or more)")
     caption = (f"{run.name}: slabs {slab:g} mean diameters thick through the middle of the periodic box, "
                "viewed along z (far spheres lighter), coloured by each sphere's contact number, at the loosest "
-               "quasi-static dump (E_k/E_p < 0.1), the densest and between.")
+               f"quasi-static dump (E_k/E_p < {EKEP_MAX:g}), the densest and between.")
     return save(fig, out, stem, caption, provenance)

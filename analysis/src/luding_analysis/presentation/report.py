@@ -10,7 +10,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from luding_analysis.physics import bauer as B
-from luding_analysis.physics.curves import e_at_fixed, first_stable
+from luding_analysis.physics.curves import e_at_fixed, first_stable, is_quasistatic
 from luding_analysis.physics.paper import EKEP_MAX, FIXED_PRESSURES, PAPER_BAUER, PAPER_WINDOWS
 from luding_analysis.physics.runs import Run, RunFits
 
@@ -73,7 +73,7 @@ def peer_from_csv(path: Path, label: str) -> Peer:
     from luding_analysis.io.csvtable import read_csv
 
     c = read_csv(path)
-    keep = (c["p"] >= 1) & (c["Ek_Ep"] < EKEP_MAX if "Ek_Ep" in c else True)
+    keep = (c["p"] >= 1) & (is_quasistatic(c["Ek_Ep"]) if "Ek_Ep" in c else True)
     return Peer(label, c["p"][keep], c["e"][keep])
 
 
@@ -103,7 +103,7 @@ def e_table(fits: Sequence[RunFits], tags: Sequence[str]) -> list[str]:
             row += f" {_value(e[i], wide[i]):>12} {d:>7}"
         lines.append(row)
     lines.append(f"  paper: its low branch up to p = {B.paper_crossing():.4g} (where its branches meet), its high "
-                 "branch above; runs: read off the quasi-static loading data (E_k/E_p < 0.1, local line in "
+                 f"branch above; runs: read off the quasi-static loading data (E_k/E_p < {EKEP_MAX:g}, local line in "
                  "ln p within ±5 %; ~: ±15 %; n/a: no such points)")
     return lines
 
@@ -181,7 +181,7 @@ def figure(fits: Sequence[RunFits], out: Path, provenance: dict[str, Any], peer:
     ax.set_ylabel("e")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=6.5, frameon=False, markerscale=4)
-    caption = ("Pore number e against pressure p: quasi-static loading states (E_k/E_p < 0.1) of each run "
+    caption = (f"Pore number e against pressure p: quasi-static loading states (E_k/E_p < {EKEP_MAX:g}) of each run "
                "with its two-branch Bauer fits where the run determines them (lines), the paper's two branches "
                "(black) and, in grey, " + (peer.label if peer else "no peer") + ".")
     return save(fig, out, stem, caption, provenance)

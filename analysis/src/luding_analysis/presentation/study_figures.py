@@ -13,9 +13,9 @@ from typing import Sequence
 import numpy as np
 
 from luding_analysis.physics import bauer as B
+from luding_analysis.physics.curves import loading_states, run_states
 from luding_analysis.presentation.figures import plt, save
 from luding_analysis.io.provenance import product_provenance, read_provenance
-from luding_analysis.io.csvtable import read_csv
 
 
 @dataclass
@@ -37,7 +37,7 @@ class Panel:
 
 
 def _ep(result: Path) -> tuple[np.ndarray, np.ndarray]:
-    c = read_csv(result / "e_p_loading.csv")
+    c = loading_states(result)
     keep = c["p"] >= 1   # as the paper's axes
     return c["p"][keep], c["e"][keep]
 
@@ -69,7 +69,7 @@ def _draw(ax, panel: Panel) -> None:
     if panel.kind == "pdk":
         for s in panel.series:
             for r in s.runs:
-                c = read_csv(r / "p_nu.csv")
+                c = run_states(r)   # every line, quasi-static or not, as the paper's Fig. 1
                 for phase, ls, what in ((1, "-", ""), (-1, "--", " (unloading)")):
                     m = c["phase"] == phase
                     ax.plot(c["nu"][m], c["pdk"][m], ls, color=s.color, label=s.label + what if m.any() else None)

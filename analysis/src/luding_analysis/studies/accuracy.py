@@ -11,7 +11,8 @@ from typing import Protocol, Sequence, TypeVar
 
 import numpy as np
 
-from luding_analysis.io.csvtable import read_csv
+from luding_analysis.physics.curves import loading_states
+from luding_analysis.physics.stats import seed_mean
 
 P_RANGE = (50.0, 2000.0)       # where the fast growth is quasi-static (the chart's error)
 P_LOW = (20.0, 50.0)           # where it is not yet (reported apart)
@@ -21,14 +22,12 @@ Curve = tuple[np.ndarray, np.ndarray]
 
 
 def curve(result: Path) -> Curve:
-    """The quasi-static e(p) of a reduced run (result/e_p_loading.csv) from its continuous stretch
-    up to the highest pressure: isolated quasi-static states far below it (a gas, a passing lull)
-    are left out, so that no comparison interpolates across a gap."""
-    c = read_csv(result / "e_p_loading.csv")
-    p, e = c["p"], c["e"]
-    keep = p > 0
-    order = np.argsort(p[keep])
-    p, e = p[keep][order], e[keep][order]
+    """The quasi-static e(p) of a reduced run (curves.loading_states) from its continuous stretch
+    up to the highest pressure, in order of p: isolated quasi-static states far below it (a gas, a
+    passing lull) are left out, so that no comparison interpolates across a gap."""
+    s = loading_states(result)
+    order = np.argsort(s["p"])
+    p, e = s["p"][order], s["e"][order]
     gaps = np.flatnonzero(np.diff(np.log(p)) > MAX_LN_GAP)
     start = gaps[-1] + 1 if len(gaps) else 0
     return p[start:], e[start:]
@@ -73,8 +72,7 @@ class PairedError:
         """The method's average relative difference over the grid (inside p_range), seed by seed
         averaged over log p, and its standard error over the seeds: a systematic offset shows
         here far above the noise that the largest difference over 100 pressures picks up."""
-        each = self.seed_biases(p_range)
-        return float(each.mean()), float(each.std(ddof=1) / np.sqrt(len(each)))
+        return seed_mean(self.seed_biases(p_range))
 
     def seed_biases(self, p_range: tuple[float, float] | None = None) -> np.ndarray:
         """Each seed's relative difference averaged over the grid (inside p_range)."""
@@ -131,9 +129,9 @@ def paired_error(method: Sequence[Curve], reference: Sequence[Curve], p_range: t
     em, er = _on(grid, method), _on(grid, reference)
     n = len(method)
     diff = em - er
-    sem = diff.std(axis=0, ddof=1) / np.sqrt(n)
+    mean, sem = seed_mean(diff, axis=0)
     unpaired = np.sqrt((em.var(axis=0, ddof=1) + er.var(axis=0, ddof=1)) / n)
-    return PairedError(grid, diff.mean(axis=0), sem, unpaired, er.mean(axis=0), n, True, diff)
+    return PairedError(grid, mean, sem, unpaired, er.mean(axis=0), n, True, diff)
 
 
 def unpaired_error(method: Sequence[Curve], reference: Sequence[Curve], p_range: tuple[float, float] = (20.0, 2000.0),

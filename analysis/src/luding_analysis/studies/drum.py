@@ -10,6 +10,7 @@ import numpy as np
 
 from luding_analysis.io.dumps import read_frames
 from luding_analysis.errors import AnalysisError
+from luding_analysis.physics.stats import seed_mean
 
 #: The surface's height in a bin of x is this quantile of the particles' heights there (the top
 #: of the bed without the grains that fly off it).
@@ -57,4 +58,4 @@ def steady_mean(angles: np.ndarray, fraction: float = 0.5) -> tuple[float, float
     tail = np.asarray(angles, dtype=float)[int(len(angles) * (1 - fraction)):]
     if len(tail) < 2:
         raise AnalysisError(f"need 2 frames or more in the steady part, got {len(tail)}")
-    return float(tail.mean()), float(tail.std(ddof=1) / np.sqrt(len(tail)))
+    return seed_mean(tail)

@@ -11,22 +11,12 @@ from typing import Sequence
 
 import numpy as np
 
-from luding_analysis.physics.curves import e_at
+from luding_analysis.physics.curves import e_at, loading_states
 from luding_analysis.physics.paper import EKEP_MAX
+from luding_analysis.physics.stats import seed_mean
 from luding_analysis.io.csvtable import read_csv
 
 QUANTITIES = ("e", "C", "slide")   # void ratio, contacts per particle, fraction of contacts sliding
-
-
-def loading_states(result: Path) -> dict[str, np.ndarray]:
-    """The quasi-static loading states of a reduced run (p_nu.csv: phase 1, E_k/E_p below the
-    paper's threshold, p > 0): p, p d/k and the quantities compared."""
-    c = read_csv(result / "p_nu.csv")
-    keep = (c["phase"] == 1) & (c["Ek_Ep"] < EKEP_MAX) & (c["p"] > 0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        slide = np.where(c["Ncontact"] > 0, c["Nslide"] / c["Ncontact"], np.nan)
-    out = {"p": c["p"], "pdk": c["pdk"], "e": c["e"], "C": c["C"], "slide": slide}
-    return {k: v[keep] for k, v in out.items()}
 
 
 @dataclass
@@ -52,12 +42,8 @@ def group_at(label: str, runs: Sequence[Path], x: np.ndarray, axis: str = "p", h
             values[q].append(e_at(s[axis][order][ok], s[q][order][ok], tuple(x), half_width))
     mean, sem = {}, {}
     for q in QUANTITIES:
-        v = np.array(values[q])
-        n = np.sum(np.isfinite(v), axis=0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            mean[q] = np.nanmean(np.where(np.isfinite(v), v, np.nan), axis=0) if len(v) else np.full(len(x), np.nan)
-            sd = np.array([np.nanstd(col, ddof=1) if k > 1 else np.nan for col, k in zip(v.T, n)])
-            sem[q] = sd / np.sqrt(np.maximum(n, 1))
+        v = np.array(values[q]).reshape(len(runs), len(x))
+        mean[q], sem[q] = seed_mean(v, axis=0, omit_nan=True)   # each abscissa over the runs that reach it
     return Group(label, len(runs), np.asarray(x, float), mean, sem)
 
 
@@ -173,8 +159,7 @@ def unloading_slope(runs: Sequence[Path]) -> tuple[float, float, int]:
             kappas.append(-np.polyfit(np.log(p), e, 1)[0])
     if not kappas:
         return float("nan"), float("nan"), 0
-    k = np.array(kappas)
-    return float(k.mean()), float(k.std(ddof=1) / np.sqrt(len(k))) if len(k) > 1 else float("nan"), len(k)
+    return (*seed_mean(kappas), len(kappas))
 
 
 def drivers_report(runs: Sequence[tuple[dict, Path]], out: Path) -> list[Path]:
@@ -198,7 +183,8 @@ def drivers_report(runs: Sequence[tuple[dict, Path]], out: Path) -> list[Path]:
     lines = ["# Compression by the box against growth (study `drivers`)", "",
              f"Made by `inputs/reproduce.py --figures` at commit {analysis_commit()} from the runs of "
              "`inputs/reproduce.py drivers` (deck `inputs/in.compress`, `-var drive grow|box`, g_r = 0.2, "
-             "Δt = t_c/25, springs first, 3 seeds each). Quasi-static loading states (E_k/E_p < 0.1); e read "
+             "Δt = t_c/25, springs first, 3 seeds each). Quasi-static loading states (E_k/E_p < "
+             f"{EKEP_MAX:g}); e read "
              "off each run's local line (±10 % in the abscissa), mean ± standard error over the seeds; in "
              "brackets the difference to growth. Verdict: 'same' when every difference is within two "
              "standard errors or below 1 %.", "", "## At equal pressure in paper units", ""]

@@ -13,6 +13,7 @@ from scipy.optimize import curve_fit
 
 from luding_analysis.errors import AnalysisError
 from luding_analysis.io.logs import read_log
+from luding_analysis.physics.stats import seed_mean
 
 #: Thermo columns of the discharge (in.hopper's thermo_modify colname).
 COLUMNS = ("Time", "Mout", "rho_b", "Nsilo")
@@ -69,7 +70,7 @@ def read_discharge(log: Path, skip: float) -> Discharge:
     rate = float(np.polyfit(time[keep], mout[keep], 1)[0])
     batches = np.array_split(np.flatnonzero(keep), BATCHES)
     rates = [np.polyfit(time[b], mout[b], 1)[0] for b in batches]
-    err = float(np.std(rates, ddof=1) / np.sqrt(BATCHES))
+    err = seed_mean(rates)[1]   # the batches' standard error (the rate itself is the whole window's slope)
     return Discharge(time, mout, float(np.mean(rho[keep])), rate, err, (t0, float(t1)), None, cost)
 
 

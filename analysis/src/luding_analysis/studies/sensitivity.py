@@ -14,10 +14,9 @@ from typing import Sequence
 
 import numpy as np
 
-from luding_analysis.physics.curves import e_at, first_stable
-from luding_analysis.studies.ensembles import loading_states
-from luding_analysis.physics.paper import FIXED_PRESSURES
-from luding_analysis.io.csvtable import read_csv
+from luding_analysis.physics.curves import e_at, first_stable, loading_states
+from luding_analysis.physics.paper import EKEP_MAX, FIXED_PRESSURES
+from luding_analysis.physics.stats import seed_mean
 
 PRESSURES = (100.0, 1000.0)
 # the quantities of one run, in the order of the table
@@ -38,9 +37,7 @@ def run_quantities(result: Path) -> dict[str, float]:
     for q, pressures in (("e", tuple(sorted(set(PRESSURES + FIXED_PRESSURES)))), ("C", PRESSURES)):
         for pressure, v in zip(pressures, e_at(s["p"][order], s[q][order], pressures, 0.1)):
             out[f"{q}({pressure:g})"] = float(v)
-    c = read_csv(result / "p_nu.csv")
-    keep = (c["phase"] == 1) & (c["Ek_Ep"] < 0.1) & (c["p"] > 0)
-    fs = first_stable(c["nu"][keep], c["p"][keep])
+    fs = first_stable(s["nu"], s["p"])
     out["nu_min"] = fs[0] if fs else math.nan
     out["crystal(0.75)"] = math.nan
     structure = result / "structure" / "structure.csv"
@@ -77,11 +74,8 @@ class MapPoint:
 
     def compute(self) -> "MapPoint":
         rows = [run_quantities(r) for r in self.runs]
-        for q in rows[0]:
-            v = np.array([row[q] for row in rows], dtype=float)
-            v = v[np.isfinite(v)]
-            self.mean[q] = float(v.mean()) if len(v) else math.nan
-            self.sem[q] = float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else math.nan
+        for q in rows[0]:   # over the seeds that have the quantity
+            self.mean[q], self.sem[q] = seed_mean([row[q] for row in rows], omit_nan=True)
         return self
 
 
@@ -307,7 +301,8 @@ def map_report(studies: dict[str, Sequence[tuple[dict, Path]]], out: Path, defau
              "changed from Table 2 at a time). k_c/k_2 with make run's method (dt = 8e-6 fixed, springs first); φ_f, "
              "k_1/k_2 and the size distribution, each with its own Table-2 point, with dt = t_c/10 (springs first), "
              "which gives the adhesion row's slopes within their errors (`cheaper.md`). Mean ± standard "
-             "error over the seeds. e and C at p from the quasi-static loading states (E_k/E_p < 0.1); ν_min: the "
+             "error over the seeds. e and C at p from the quasi-static loading states (E_k/E_p < "
+             f"{EKEP_MAX:g}); ν_min: the "
              "first quasi-static loading state with p >= 1; crystal(0.75): the crystal-like fraction (q6, 7 of 12 "
              "bonds) at ν = 0.75; Bauer branches and p_x from each run's crossover search. Every point with e at "
              "the paper's seven fixed pressures too: `points.csv`.", ""]

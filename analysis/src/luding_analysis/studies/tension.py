@@ -11,6 +11,7 @@ from typing import Sequence
 import numpy as np
 
 from luding_analysis.io.csvtable import read_csv
+from luding_analysis.physics.stats import seed_mean
 
 
 @dataclass
@@ -61,8 +62,6 @@ def tension_report(runs: Sequence[tuple[dict, Path]], out: Path) -> list[Path]:
     consolidation pressure p_c, per reading, without adhesion, at half the strain rate and with the
     lateral sides fixed. `runs`: each run's knobs and its reduced folder; those without tension.csv
     are left out (none: nothing written)."""
-    import statistics
-
     from luding_analysis.io.provenance import analysis_commit
 
     rs = [(k, d) for k, d in runs if (d / "tension.csv").is_file()]
@@ -84,10 +83,9 @@ def tension_report(runs: Sequence[tuple[dict, Path]], out: Path) -> list[Path]:
              "| variant | p_c | seeds | σ_t | σ_t / p_c | strain at the peak |", "|---|---:|---:|---:|---:|---:|"]
     for (variant, pc), group in sorted(groups.items(), key=lambda g: (g[0][0], g[0][1])):
         curves = [read_tension(d) for d in group]
-        st_ = [c.strength for c in curves]
-        sem = statistics.stdev(st_) / len(st_) ** 0.5 if len(st_) > 1 else float("nan")
-        lines.append(f"| {variant} | {pc:g} | {len(st_)} | {statistics.mean(st_):.3g} ± {sem:.2g} | "
-                     f"{statistics.mean(st_) / pc:.4f} | {statistics.mean(c.strain_at_peak for c in curves):.4f} |")
+        strength, sem = seed_mean([c.strength for c in curves])
+        lines.append(f"| {variant} | {pc:g} | {len(curves)} | {strength:.3g} ± {sem:.2g} | "
+                     f"{strength / pc:.4f} | {np.mean([c.strain_at_peak for c in curves]):.4f} |")
     (out / "table.md").write_text("\n".join(lines) + "\n")
     curves = {f"{v}, p_c = {pc:g}": g for (v, pc), g in sorted(groups.items())}
     return [out / "table.md"] + tension_figure(curves, out, "tension_curves", "Uniaxial tension after "
