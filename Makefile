@@ -1,12 +1,14 @@
 # The two commands a user needs (both set up whatever is missing first):
 #   make run    set up, then run the main job on its default case
 #   make test   set up, then run every test (CTest and pytest) with one summary
+# and, apart from them, the data checks of the committed results under results/:
+#   make check-results   make results, then run tests/results/ (tests/check_results.sh), one summary
 SHELL := /bin/bash
 BUILD_DIR ?= $(CURDIR)/build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 export BUILD_DIR JOBS
 
-.PHONY: setup run test reproduce results clean
+.PHONY: setup run test check-results reproduce results clean
 
 setup:
 	@bash cmake/setup.sh
@@ -16,6 +18,11 @@ run: setup
 
 test: setup
 	@bash tests/run_all.sh
+
+# the data checks of every committed result (re-read, re-run): tests/results/ and the tests marked
+# results_data, on the files make results derives; not part of make test
+check-results: results
+	@bash tests/check_results.sh
 
 # the paper's runs: make reproduce ARGS="fig2mu --jobs 2" (see inputs/reproduce.py --help)
 reproduce: setup

@@ -1,6 +1,8 @@
 """inputs/reproduce.py and make run's pipeline (cmake/run_main.sh) on the short deck (216 spheres,
 g_r = 2): reduced outputs end to end, skip when current, resume after a kill, --check, the Slurm
-job array (dry run and one task executed by bash), and the table of every committed result."""
+job array (dry run and one task executed by bash).  The checks against every committed result (the
+table of them all, the default case rerun against its committed curve) are in
+tests/results/test_reproduce_committed.py (make check-results)."""
 
 from __future__ import annotations
 
@@ -17,6 +19,7 @@ import numpy as np
 import pytest
 
 from lammps_helpers import ROOT, _child_env, load_script
+from luding_analysis.io.deck_runs import COMPRESS_RUNS
 
 R = load_script(ROOT / "inputs" / "reproduce.py", "reproduce")   # the catalogue of studies and runs
 
@@ -128,24 +131,6 @@ def test_check_reproduces_the_committed_curve_and_catches_a_changed_one(main_job
     assert p.returncode == 1 and "DIFFERS" in p.stdout and "p identical" not in p.stdout
 
 
-def test_check_reruns_the_committed_default_case_within_its_measured_scatter(tmp_path):
-    """make run's case (committed with two more seeds, study default_seeds) rerun to nu = 0.7 against
-    its committed curve: the tolerance is 1.5 x the windowed p(nu) scatter of those siblings."""
-    rid = R.studies()["default"][0].id
-    env = _child_env()
-    env.update(LUDING_RUNS=str(tmp_path / "runs"))   # the committed results/ are the reference
-    p = subprocess.run([PY, str(ROOT / "inputs" / "reproduce.py"), "--check", rid, "--check-numax", "0.7"],
-                       cwd=ROOT, capture_output=True, text=True, timeout=600, env=env)
-    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
-    tol = re.search(r"\[check\] tolerance ([\d.e-]+): 1.5 x the largest windowed difference .* to 2 committed", p.stdout)
-    assert tol and 0.01 < float(tol.group(1)) < 0.4, p.stdout   # measured 0.30 (two siblings)
-    assert len(re.findall(r"\[check\] nu in .* p committed ([\d.e+]+)", p.stdout)) >= 2
-    # 'identical' is said only when every common line is
-    same = re.search(r"p identical \(to 1e-8\) on all (\d+) common lines", p.stdout)
-    assert same or re.search(r"p differs from step \d+", p.stdout)
-    assert "OK" in p.stdout
-
-
 def test_a_killed_run_resumes_from_its_last_restart_file(tmp_path):
     d = tmp_path / "runs" / QUICK
     proc = subprocess.Popen([PY, str(ROOT / "inputs" / "reproduce.py"), QUICK, "--progress", "1"], cwd=ROOT,
@@ -154,6 +139,12 @@ def test_a_killed_run_resumes_from_its_last_restart_file(tmp_path):
     t0 = time.time()
     while time.time() - t0 < 120 and not list(d.glob("restart.load.1[5-9]0000")):
         time.sleep(0.2)
+    # kill once that file is whole, its step behind the log's last thermo line: LAMMPS writes a
+    # restart file in place, and on a loaded machine (make test's parallel workers) a kill as the file
+    # appears can cut it short, which this test is not about
+    seen = max([int(f.suffix[1:]) for f in d.glob("restart.load.1[5-9]0000")], default=0)
+    while time.time() - t0 < 120 and seen and (COMPRESS_RUNS.last_thermo(d / COMPRESS_RUNS.log) or (0,))[0] <= seen:
+        time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)   # the driver, the wrapper and LAMMPS
     proc.wait()
     assert list(d.glob("restart.load.*")), "no restart file before the kill"
@@ -207,19 +198,6 @@ def test_every_study_id_parses_back_and_the_cost_model():
     ratio = (fixed.expected_steps() - tdis_steps) / (fast.expected_steps() - tdis_steps)
     assert ratio == pytest.approx(1.77, rel=0.02)
     assert fixed.expected_steps() == pytest.approx(2.18e6, rel=0.02)
-
-
-def test_the_table_reads_every_committed_result(tmp_path, monkeypatch):
-    committed = sorted((ROOT / "results").glob("*/run.json"))
-    out = R.table(tmp_path / "table.md")
-    first = out.read_text().split("## ")[0]
-    rows = [line for line in first.splitlines() if line.startswith("| mu")]
-    assert len(rows) == len(committed)
-    for rj in committed:
-        info = json.loads(rj.read_text())
-        assert (rj.parent / "p_nu.csv").is_file() and (rj.parent / "e_p_loading.csv").is_file(), rj.parent
-        assert (rj.parent / "fit" / "fit.json").is_file() or info.get("fit_rc"), rj.parent
-        assert R.parse_id(info["id"]) is not None
 
 
 def test_an_unloading_run_starts_from_its_loading_runs_restart(main_job):
