@@ -5,6 +5,7 @@ LIGGGHTS' luding and hooke/hysteresis models on one dense, contact-rich state,
 measured side by side in one run.
 
     python bench/bench_contact.py [--steps 2000] [--repeats 3] [--only NAME ...] [--baseline DIR] [--out FILE]
+    python bench/bench_contact.py --ladder [--csv FILE]   the model ladder's rungs, ratios to its full model
 
 The state: 1728 spheres on a jittered 12^3 lattice, 6% wider than its spacing
 (nu = 0.62), relaxed under background damping until about 5.5 contacts per
@@ -12,7 +13,8 @@ particle remain.  Every variant then reads the same data file (LIGGGHTS: the
 same positions, radii and velocities through inputs/liggghts/write_data.py, its
 coefficients from the same mapping as the peer decks) and runs the same steps; the runs are alternated and repeated, and the table gives the median and
 the spread (min-max) of the loop time per particle-step and its ratio to the
-full Luding model.  --baseline DIR adds the full model with the plugin built in DIR (another
+full Luding model (--ladder: the rungs of the model ladder, results/ladder/, each with the scene's
+background damping, against their full model).  --baseline DIR adds the full model with the plugin built in DIR (another
 commit's build, e.g. the last landed one) as one more variant, alternated with the rest: a change's
 cost on the same state, side by side.  This is a benchmark, not a test: nothing asserts on time.
 """
@@ -70,6 +72,29 @@ VARIANTS = {
     "LIGGGHTS hooke/hysteresis": ("liggghts", "hysteresis off", [], 1),
 }
 LEGACY = "pair_style gran/hooke/history 100 20 200 50 1 1\npair_coeff * *"
+
+# the model ladder's rungs (results/ladder/, issue 26) as a user would leave each piece out: a block
+# dropped (not kept at mu = 1e-12, as the ladder's runs keep it to start from the paired gas), k_c = 0,
+# k_1 = k_2, the rotational background damping left out, LAMMPS granular; all with the scene's spring
+# order (before) and background damping (viscous and viscous/sphere, Table 2's gamma_b, gamma_br)
+LADDER_DAMPING = "variable a2 atom radius*radius\nfix dampr all viscous/sphere 1e-5 scale v_a2"
+_N, _T, _R, _O = TABLE2["normal"], TABLE2["tangential"], TABLE2["rolling"], TABLE2["twisting"]
+_BEFORE = "luding spring_update before"
+LADDER = {
+    "ladder: full model": (_BEFORE, LUDING_FULL, LADDER_DAMPING),
+    "ladder: torsion off": (_BEFORE, f"{_N} {_T} {_R}", LADDER_DAMPING),
+    "ladder: rolling off": (_BEFORE, f"{_N} {_T} {_O}", LADDER_DAMPING),
+    "ladder: rolling and torsion off": (_BEFORE, f"{_N} {_T}", LADDER_DAMPING),
+    "ladder: sliding only": (_BEFORE, f"normal 100 100 0 0.05 2e-4 {_T}", LADDER_DAMPING),
+    "ladder: no plasticity": (_BEFORE, f"normal 100 100 100 0.05 2e-4 {_T} {_R} {_O}", LADDER_DAMPING),
+    "ladder: no adhesion": (_BEFORE, f"normal 20 100 0 0.05 2e-4 {_T} {_R} {_O}", LADDER_DAMPING),
+    "ladder: no rotational background damping": (_BEFORE, LUDING_FULL, ""),
+    "ladder: LAMMPS granular (the peer)": (
+        "granular", "hooke 100 2e-4 tangential linear_history 20 0.25 1 rolling sds 20 5e-5 0.1 "
+        "twisting sds 20 5e-5 0.1 damping velocity", LADDER_DAMPING),
+}
+EXTRA_COMMANDS = {name: extra for name, (_, _, extra) in LADDER.items()}
+VARIANTS.update({name: (style, coeff, [], 1) for name, (style, coeff, _) in LADDER.items()})
 
 PREPARE = """
 units        lj
@@ -183,7 +208,10 @@ def pair_commands(name: str) -> tuple[str, list[str], int]:
     style, coeff, extra, ranks = VARIANTS[name]
     if extra == ["__legacy__"]:
         return LEGACY, [], ranks
-    return f"pair_style {style}\npair_coeff * * {coeff}", extra, ranks
+    pair = f"pair_style {style}\npair_coeff * * {coeff}"
+    if EXTRA_COMMANDS.get(name):
+        pair += "\n" + EXTRA_COMMANDS[name]
+    return pair, extra, ranks
 
 
 BASELINE = "luding full, baseline plugin"
@@ -224,8 +252,18 @@ def main() -> int:
     parser.add_argument("--only", nargs="*", help="variant names to run (default: all)")
     parser.add_argument("--baseline", type=Path, help="a folder with another build of ludingplugin.so")
     parser.add_argument("--out", type=Path, help="also write the table (Markdown) here")
+    parser.add_argument("--ladder", action="store_true",
+                        help="the model ladder's rungs (ratios to 'ladder: full model')")
+    parser.add_argument("--csv", type=Path, help="also write the numbers (one row per variant) here")
+    parser.add_argument("--reference", default="luding full",
+                        help="the variant the ratios are taken to (default: luding full; the ladder's: "
+                             "'ladder: full model')")
     args = parser.parse_args()
-    names = list(args.only or VARIANTS)
+    if args.ladder:
+        names = list(args.only or LADDER)
+        args.reference = "ladder: full model" if args.reference == "luding full" else args.reference
+    else:
+        names = list(args.only or (n for n in VARIANTS if n not in LADDER))
     if args.baseline:
         if not (args.baseline / "ludingplugin.so").is_file():
             parser.error(f"--baseline {args.baseline}: no ludingplugin.so there")
@@ -235,8 +273,10 @@ def main() -> int:
         names = [n for n in names if n not in skipped]
         if skipped:
             print(f"bench_contact: liggghts not found, skipping {', '.join(skipped)}", file=sys.stderr)
-    if "luding full" not in names:
-        names.insert(0, "luding full")
+    if args.reference not in VARIANTS:
+        parser.error(f"--reference {args.reference!r}: no such variant")
+    if args.reference not in names:
+        names.insert(0, args.reference)
 
     with tempfile.TemporaryDirectory() as tmp:
         workdir = Path(tmp)
@@ -247,21 +287,34 @@ def main() -> int:
             for name in names:
                 samples[name].append(time_variant(name, data, args.steps, workdir, natoms, args.baseline))
 
-    reference = statistics.median(samples["luding full"])
+    ref = args.reference
+    reference = statistics.median(samples[ref])
     lines = [f"Machine: {machine.describe()}",
              f"State: 1728 spheres, nu = 0.62, {state}; {args.steps} steps, "
              f"{args.repeats} alternated repeats; loop time per particle-step",
-             "", "| variant | ns per particle-step (median) | spread (min-max) | ratio to luding full | "
+             "", f"| variant | ns per particle-step (median) | spread (min-max) | ratio to {ref} | "
              "ratio, median of the rounds' |", "|---|---|---|---|---|"]
+    rows = []
     for name in names:
         s = samples[name]
         med = statistics.median(s)
         # paired by round: the runs of one round had the machine in the same state
-        paired = statistics.median(a / b for a, b in zip(s, samples["luding full"]))
+        paired = statistics.median(a / b for a, b in zip(s, samples[ref]))
         lines.append(f"| {name} | {med:.1f} | {min(s):.1f}-{max(s):.1f} | {med / reference:.2f} | {paired:.3f} |")
+        rows.append((name, med, min(s), max(s), med / reference, paired))
     command = f"python bench/bench_contact.py --steps {args.steps} --repeats {args.repeats}"
     if args.only:
         command += " --only " + " ".join(f"'{n}'" for n in args.only)
+    if args.ladder:
+        command += " --ladder"
+    if ref != ("ladder: full model" if args.ladder else "luding full"):
+        command += f" --reference '{ref}'"
+    if args.csv:
+        import csv
+        with open(args.csv, "w", newline="") as fh:
+            w = csv.writer(fh, lineterminator="\n")
+            w.writerow(["variant", "ns_median", "ns_min", "ns_max", "ratio", "ratio_paired", "reference"])
+            w.writerows([n, f"{a:.4g}", f"{b:.4g}", f"{c:.4g}", f"{d:.4g}", f"{e:.4g}", ref] for n, a, b, c, d, e in rows)
     if args.baseline:
         command += f" --baseline {args.baseline}"
     report(lines, args.out, command)

@@ -233,6 +233,7 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
     provenance and captions the analysis package's (luding_analysis.presentation.study_figures)."""
     from luding_analysis.presentation.study_figures import Panel, Series, study_figure
     from luding_analysis.studies.ensembles import drivers_report
+    from luding_analysis.studies.ladder import ladder_report
     from luding_analysis.studies.sensitivity import map_report
     from luding_analysis.studies.tension import tension_report
 
@@ -309,6 +310,7 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
     made += drivers_report(as_data(st["drivers"]), RUNNER.results / "drivers")
     made += tension_report(as_data(st["tension"]), RUNNER.results / "tension")
     made += map_report({name: as_data(rs) for name, rs in st.items()}, RUNNER.results / "map", DEFAULTS, MAKE_RUN["dt"])
+    made += ladder_report(as_data(st["ladder"]), RUNNER.results / "ladder")
     return made
 
 

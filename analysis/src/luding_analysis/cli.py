@@ -202,7 +202,8 @@ def cmd_report(args: argparse.Namespace) -> int:
     settings = _settings(args)
     fits = [fit_run(r, settings) for r in runs]
     peer = R.peer_from_csv(Path(args.peer), args.peer_label) if args.peer else None
-    text = R.text(fits, peer)
+    ladder = Path(args.ladder) if args.ladder else _ladder_verdicts()
+    text = R.text(fits, peer, ladder)
     print(text)
     if args.out:
         out = Path(args.out)
@@ -214,6 +215,15 @@ def cmd_report(args: argparse.Namespace) -> int:
                                                     indent=1, default=json_default) + "\n")
         print(f"\nwrote {out / 'report.txt'}, {out / 'report.json'}, " + ", ".join(str(p) for p in written))
     return 0
+
+
+def _ladder_verdicts() -> Path | None:
+    """The model ladder's verdicts of the checkout (results/ladder/verdicts.csv), None outside one."""
+    try:
+        path = _repository(Path.cwd().resolve()) / "results" / "ladder" / "verdicts.csv"
+    except AnalysisError:
+        return None
+    return path if path.is_file() else None
 
 
 def cmd_reduce(args: argparse.Namespace) -> int:
@@ -366,6 +376,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR", help="write the figure and the report here")
     p.add_argument("--peer", metavar="CSV", help="another code's curve for the figure (columns p, e[, Ek_Ep])")
     p.add_argument("--peer-label", default="peer", help="its legend label")
+    p.add_argument("--ladder", metavar="CSV", help="the model ladder's verdicts (default: the checkout's "
+                   "results/ladder/verdicts.csv): a line per run it covers")
     _common(p)
     _fit_opts(p)
     p.set_defaults(func=cmd_report)

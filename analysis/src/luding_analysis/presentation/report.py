@@ -138,8 +138,9 @@ def fit_table(fits: Sequence[RunFits], tags: Sequence[str]) -> list[str]:
     return lines + notes
 
 
-def text(fits: Sequence[RunFits], peer: Peer | None = None) -> str:
-    """The report as printed by `luding-analysis report` and `make run`."""
+def text(fits: Sequence[RunFits], peer: Peer | None = None, ladder: Path | None = None) -> str:
+    """The report as printed by `luding-analysis report` and `make run`; ladder: the model ladder's
+    verdicts.csv (a line per run it covers)."""
     tags = [f"{chr(65 + i)} {reading(f.run)}" for i, f in enumerate(fits)]
     lines = [INTRO, "", "runs:"]
     for f, t in zip(fits, tags):
@@ -148,6 +149,10 @@ def text(fits: Sequence[RunFits], peer: Peer | None = None) -> str:
         lines.append(f"  {t}: {f.run.name}: coulomb {reading(f.run)}; {method(f.run)}{loose}")
     if peer is not None:
         lines.append(f"  figure only: {peer.label}")
+    for f, t in zip(fits, tags):
+        line = ladder_line(f.run, ladder) if ladder else None
+        if line:
+            lines.append(f"  {t}: {line}")
     lines += ["", "e at fixed pressures against the paper's fitted curve (g_r = 0.02, mu = 0.01, mu_r = 0.1):"]
     lines += e_table(fits, tags)
     lines += [""] + fit_table(fits, tags)
@@ -185,3 +190,58 @@ def figure(fits: Sequence[RunFits], out: Path, provenance: dict[str, Any], peer:
                "with its two-branch Bauer fits where the run determines them (lines), the paper's two branches "
                "(black) and, in grey, " + (peer.label if peer else "no peer") + ".")
     return save(fig, out, stem, caption, provenance)
+
+
+# ------------------------------------------------------------------ the model ladder's verdicts
+
+#: Table 2's values of the pieces the ladder leaves out, and the scene it ran (a run elsewhere is not covered)
+LADDER_TABLE2 = {"kc": 100.0, "k1": 20.0, "phi_f": 0.05, "lever": 1.0, "dist": "mono", "rolling": "on",
+                 "torsion": "on", "model": "luding", "drive": "grow", "tension_rate": 0.0}
+
+
+def _same(a: Any, b: Any) -> bool:
+    try:
+        return abs(float(a) - float(b)) <= 1e-9 * max(1.0, abs(float(b)))
+    except (TypeError, ValueError):
+        return str(a) == str(b)
+
+
+def ladder_rows(run: Run, verdicts: Path) -> list[dict[str, str]]:
+    """The rows of the model ladder's verdicts file (results/ladder/verdicts.csv, written by
+    studies.ladder) for a run of the compression scene at its μ, μ_r and reading, Table 2 otherwise;
+    [] for any other run or without the file."""
+    import csv
+
+    params = run.prov.params
+    if not run.prov.deck.endswith("in.compress") or not Path(verdicts).is_file():
+        return []
+    if any(k in params and not _same(params[k], v) for k, v in LADDER_TABLE2.items()):
+        return []
+    with open(verdicts, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    return [r for r in rows if r.get("scene") == "compression" and _same(r["mu"], params.get("mu"))
+            and _same(r["mu_r"], params.get("mu_r")) and r["coulomb"] == reading(run)]
+
+
+def ladder_line(run: Run, verdicts: Path) -> str | None:
+    """One line: the pieces the model ladder found not needed (each left out alone, or the rung's
+    set together) at 1 % and at 3 % for this run's μ, μ_r and reading, with the table it comes
+    from; None where the ladder does not cover the run."""
+    rows = ladder_rows(run, verdicts)
+    if not rows:
+        return None
+    r0 = rows[0]
+
+    def pieces(column: str) -> str:
+        names = [r["pieces"] if " and " not in r["pieces"] else f"({r['pieces']})"
+                 for r in rows if r[column] == "not needed"]
+        return ", ".join(names) or "none"
+
+    table = Path(verdicts).parent / "table.md"
+    try:
+        table = table.resolve().relative_to(Path.cwd().resolve())
+    except ValueError:
+        pass
+    return (f"model ladder ({table}; mu = {r0['mu']}, mu_r = {r0['mu_r']}, coulomb {r0['coulomb']}, "
+            f"g_r = {r0['g_r']}, N = {r0['N']}, {r0['seeds']} paired seeds, e(p) over p = 50-2000): not needed at 1 %: "
+            f"{pieces('verdict_1pct')}; at 3 %: {pieces('verdict_3pct')}")
