@@ -20,8 +20,10 @@ test: setup
 	@bash tests/run_all.sh
 
 # the data checks of every committed result (re-read, re-run): tests/results/ and the tests marked
-# results_data, on the files make results derives; not part of make test
-check-results: results
+# results_data, on the files luding-analysis derive makes; not part of make test. It does not
+# rewrite index.csv or the curves.csv.gz (make results does): the checks hold those to what comes back
+check-results: setup
+	@source $(BUILD_DIR)/env.sh && luding-analysis derive results --jobs $(JOBS)
 	@bash tests/check_results.sh
 
 # the paper's runs: make reproduce ARGS="fig2mu --jobs 2" (see inputs/reproduce.py --help)
