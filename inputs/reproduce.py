@@ -304,7 +304,7 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
             panels.append(Panel(f"{names[key]} = {fmt(v)}, g_r = 0.2, dt = t_c/25, springs first",
                                 [Series(n, g, f"C{i}") for i, (n, g) in enumerate(groups.items())], kind="mean"))
         if rs:
-            draw(panels, f"{study}_e_p", f"Study {study}: e(p) averaged over random seeds (band: ±1 std), make run's "
+            draw(panels, f"{study}_e_p", f"Study {study}: e(p) averaged over random seeds (band: ±1 std), the fast "
                  "method.")
     # the studies' tables and figures (luding_analysis.studies: ensembles, tension, sensitivity)
     made += drivers_report(as_data(st["drivers"]), RUNNER.results / "drivers")
