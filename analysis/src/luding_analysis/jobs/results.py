@@ -21,13 +21,12 @@ from typing import Any
 import numpy as np
 
 from luding_analysis.errors import AnalysisError
-from luding_analysis.io.csvtable import read_csv
 from luding_analysis.io.logs import read_log
 from luding_analysis.io.provenance import read_provenance
 from luding_analysis.io.rundir import find_log
 from luding_analysis.physics.bauer import paper_curve
-from luding_analysis.physics.curves import e_at_fixed, ep_curve, first_stable, phases
-from luding_analysis.physics.paper import FIXED_PRESSURES
+from luding_analysis.physics.curves import e_at_fixed, ep_curve, first_stable, loading_states, phases
+from luding_analysis.physics.paper import EKEP_MAX, FIXED_PRESSURES
 from luding_analysis.physics.runs import FitSettings, load_run
 from luding_analysis.presentation.run_products import draw_structure, write_fit, write_structure
 
@@ -187,15 +186,16 @@ def derive_all(results: list[Path], jobs: int = 1) -> list[tuple[Path, str]]:
 
 
 def e_fixed(result: Path) -> list[tuple[float, bool]]:
-    """e at the fixed pressures read off result/e_p_loading.csv, and whether the wider window was needed."""
-    c = read_csv(result / "e_p_loading.csv")
+    """e at the fixed pressures read off the run's quasi-static loading states, and whether the wider
+    window was needed."""
+    c = loading_states(result)
     values, wide = e_at_fixed(c["p"], c["e"])
     return [(float(v), bool(w)) for v, w in zip(values, wide)]
 
 
 def first_stable_text(result: Path) -> str:
     """'nu, p' of the run's loosest stable packing (curves.first_stable), for the table."""
-    c = read_csv(result / "e_p_loading.csv")
+    c = loading_states(result)
     fs = first_stable(c["nu"], c["p"])
     return f"{fs[0]:.4f}, {fs[1]:.3g}" if fs else ""
 
@@ -264,7 +264,7 @@ def write_table(results: Path, out: Path | None = None) -> Path:
         cmp.append(f"| {gid} | {len(es)} | " + " | ".join(cells) + " |")
     out = out or results / "table.md"
     out.write_text("# All committed results (written by `inputs/reproduce.py --table`)\n\n"
-                   "e(p): model-free, read off the quasi-static loading data (E_k/E_p < 0.1), local straight "
+                   f"e(p): model-free, read off the quasi-static loading data (E_k/E_p < {EKEP_MAX:g}), local straight "
                    "line in ln p within ±5 % (~: within ±15 %, where the thermo output is sparse); empty where "
                    "the run has no such points. Wall time: all segments. Bauer parameters of the two windows "
                    "[20, 200] ; [500, 2000]: n.d. where the run does not determine them (fewer than 20 "
