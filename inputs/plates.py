@@ -14,16 +14,15 @@ what results/ holds.
 
 from __future__ import annotations
 
-import argparse
 import gzip
 import shutil
 import subprocess
 import sys
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from luding_analysis.io.decks import PLATES
 from luding_analysis.io.provenance import read_provenance
+from luding_analysis.jobs import scene_study
 from luding_analysis.jobs.launch import child_env
 from luding_analysis.studies.plates import plates_figure, read_plates
 from luding_analysis.presentation.tables import markdown
@@ -127,25 +126,7 @@ def table() -> list[Path]:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("prefixes", nargs="*", metavar="PREFIX", help="only the runs whose id starts so")
-    parser.add_argument("--jobs", type=int, default=1)
-    parser.add_argument("--list", action="store_true")
-    parser.add_argument("--table", action="store_true", help="only rewrite table.md and the figure")
-    args = parser.parse_args()
-    runs = {r: k for r, k in catalogue().items() if not args.prefixes or r.startswith(tuple(args.prefixes))}
-    if args.list:
-        for r, k in runs.items():
-            print(f"{r:32s} {'current' if is_current(r, k) else 'not run'}  {k}")
-        return 0
-    if not args.table:
-        todo = {r: k for r, k in runs.items() if not is_current(r, k)}
-        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-            for message in pool.map(lambda item: run_one(*item), todo.items()):
-                print(f"[plates] {message}", flush=True)
-    for path in table():
-        print(f"[plates] wrote {path.relative_to(ROOT)}")
-    return 0
+    return scene_study.main(__doc__.split("\n\n")[0], "plates", ROOT, catalogue, is_current, run_one, table)
 
 
 if __name__ == "__main__":

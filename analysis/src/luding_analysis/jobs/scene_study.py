@@ -69,18 +69,30 @@ def figure_provenance(root: Path, results: Path, runs: Sequence[str], script: st
 def main(description: str, tag: str, root: Path, catalogue: Callable[[], dict[str, dict[str, str]]],
          is_current: Callable[[str, dict[str, str]], bool], run_one: Callable[[str, dict[str, str]], str],
          table: Callable[[], list[Path]]) -> int:
-    """`[PREFIX ...] [--list] [--table]`: list the runs and their state, or run those (whose id
-    starts with a PREFIX) that are not current, one after another, then rewrite the products."""
+    """`[PREFIX ...] [--jobs J] [--list] [--table]`: list the runs and their state, or run those
+    (whose id starts with a PREFIX) that are not current, J at a time, then rewrite the products."""
+    from concurrent.futures import ThreadPoolExecutor
+
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("prefixes", nargs="*", metavar="PREFIX", help="only the runs whose id starts so")
+    parser.add_argument("--jobs", type=int, default=1, help="runs at a time (default 1)")
     parser.add_argument("--list", action="store_true", help="the runs and whether they are current")
     parser.add_argument("--table", action="store_true", help="only rewrite the table and the figure")
     args = parser.parse_args()
     runs = {r: k for r, k in catalogue().items() if not args.prefixes or r.startswith(tuple(args.prefixes))}
     if args.list:
+        width = max((len(r) for r in runs), default=0) + 2
         for r, k in runs.items():
-            print(f"{r:24s} {'current' if is_current(r, k) else 'not run'}  {k}")
+            print(f"{r:{width}s} {'current' if is_current(r, k) else 'not run'}  {k}")
         return 0
+    if not args.table:
+        todo = {r: k for r, k in runs.items() if not is_current(r, k)}
+        with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+            for message in pool.map(lambda item: run_one(*item), todo.items()):
+                print(f"[{tag}] {message}", flush=True)
+    for path in table():
+        print(f"[{tag}] wrote {path.relative_to(root)}")
+    return 0
     if not args.table:
         for run, knobs in runs.items():
             if not is_current(run, knobs):
