@@ -179,17 +179,23 @@ def fixed_pressure_problems() -> list[str]:
                 if not (v - h <= hi and v + h >= lo):
                     problems.append(f"{where}: README fit {fit['v']}, the low branch of {run} gives {lo:.4f}–{hi:.4f}")
                 continue
-            m, s = README_CELL.match(mine), SOURCE_CELL.match(theirs)
-            assert m, f"{where}: README cell {mine!r} not understood"
-            if not s:
-                problems.append(f"{where}: README {mine}, source cell {theirs!r}")
-                continue
-            problems += check_value(where, m["v"], s["v"])
-            if m["s"]:
-                problems += check_value(where + " ±", m["s"], s["s"])
-            if m["pct"]:
+            found, m, s = cell_problems(where, mine, theirs)
+            problems += found
+            if s and m["pct"]:
                 problems += check_value(where + " %", m["pct"], s["pct"])
     return problems
+
+
+def cell_problems(where: str, mine: str, theirs: str) -> tuple[list[str], re.Match, re.Match | None]:
+    """A README cell against its source cell: the value and its ± as printed; the matches back."""
+    m, s = README_CELL.match(mine), SOURCE_CELL.match(theirs)
+    assert m, f"{where}: README cell {mine!r} not understood"
+    if not s:
+        return [f"{where}: README {mine}, source cell {theirs!r}"], m, None
+    problems = check_value(where, m["v"], s["v"])
+    if m["s"]:
+        problems += check_value(where + " ±", m["s"], s["s"])
+    return problems, m, s
 
 
 def detail_problems() -> list[str]:
@@ -211,15 +217,9 @@ def detail_problems() -> list[str]:
             reference = cells
         for k, (p, mine) in enumerate(zip(mine_p, row[1:])):
             where = f"{label} at p = {p:g} ({group})"
-            m, s = README_CELL.match(clean(mine)), SOURCE_CELL.match(cells[k])
-            assert m, f"{where}: README cell {mine!r} not understood"
-            if not s:
-                problems.append(f"{where}: README {mine}, source cell {cells[k]!r}")
-                continue
-            problems += check_value(where, m["v"], s["v"])
-            if m["s"]:
-                problems += check_value(where + " ±", m["s"], s["s"])
-            if m["pct"]:
+            found, m, s = cell_problems(where, clean(mine), cells[k])
+            problems += found
+            if s and m["pct"]:
                 ref = SOURCE_CELL.match(reference[k])["v"]
                 change = (Decimal(s["v"]) / Decimal(ref) - 1) * 100
                 problems += check_value(f"{where} % against {ref}", m["pct"], str(change))
