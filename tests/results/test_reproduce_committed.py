@@ -42,5 +42,7 @@ def test_the_table_reads_every_committed_result(tmp_path, monkeypatch):
     for rj in committed:
         info = json.loads(rj.read_text())
         assert (rj.parent / "p_nu.csv").is_file() and (rj.parent / "e_p_loading.csv").is_file(), rj.parent
-        assert (rj.parent / "fit" / "fit.json").is_file() or info.get("fit_rc"), rj.parent
+        # a fit, or the reason the run's data determine none (derive writes it into fit.txt)
+        fitted = (rj.parent / "fit" / "fit.json").is_file()
+        assert fitted or (rj.parent / "fit.txt").read_text().startswith("luding-analysis: error:"), rj.parent
         assert R.parse_id(info["id"]) is not None
