@@ -5,10 +5,7 @@
 # They re-read or re-run every committed result, so make test leaves them out.  Prints one summary
 # line; exits non-zero if anything failed or nothing ran.
 set -uo pipefail
-ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-BUILD_DIR=${BUILD_DIR:-$ROOT/build}
-source "$BUILD_DIR/env.sh"
-source "$ROOT/tests/pytest_run.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/pytest_run.sh"   # ROOT, BUILD_DIR, build/env.sh, run_pytest
 
 log=$(mktemp)
 run_pytest "$log" tests -m results_data

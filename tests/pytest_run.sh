@@ -1,8 +1,13 @@
 # Sourced (not run) by tests/run_all.sh and tests/check_results.sh: how they run pytest in
 # parallel, and the counts of its closing line.  Shell only.
 #
+# It sets ROOT (the checkout) and BUILD_DIR (default ROOT/build) and sources build/env.sh.
+#
 # PYTEST_WORKERS  pytest-xdist workers (default: JOBS, else the number of cores; 0 runs the tests
 #                 in one process, in order)
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+BUILD_DIR=${BUILD_DIR:-$ROOT/build}
+source "$BUILD_DIR/env.sh"
 PYTEST_WORKERS=${PYTEST_WORKERS:-${JOBS:-$(nproc 2>/dev/null || echo 2)}}
 # whole files per worker (a module's fixtures run once), in the order tests/conftest.py gives them
 # (the slowest first), not xdist's own order by number of tests per file

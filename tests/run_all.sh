@@ -4,10 +4,7 @@
 # anything failed or nothing ran.  The data checks of the committed results (tests/results/, marker
 # results_data) are make check-results' (tests/check_results.sh), not this script's.
 set -uo pipefail
-ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-BUILD_DIR=${BUILD_DIR:-$ROOT/build}
-source "$BUILD_DIR/env.sh"
-source "$ROOT/tests/pytest_run.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/pytest_run.sh"   # ROOT, BUILD_DIR, build/env.sh, run_pytest
 
 ctest_log=$(mktemp)
 (cd "$BUILD_DIR/plugin" && ctest --output-on-failure) 2>&1 | tee "$ctest_log"
