@@ -244,7 +244,7 @@ def ladder_figure(rungs: Sequence[Rung], out: Path, stem: str, caption: str, pro
     from luding_analysis.presentation.figures import plt, save
 
     cases = list(dict.fromkeys(r.case for r in rungs))
-    fig, axes = plt.subplots(1, len(cases), figsize=(3.6 * len(cases), 3.8), squeeze=False, sharey=True)
+    fig, axes = plt.subplots(1, len(cases), figsize=(3.6 * len(cases), 3.8), squeeze=False, sharex=True, sharey=True)
     for ax, case in zip(axes[0], cases):
         for i, r in enumerate(x for x in rungs if x.case == case and math.isfinite(x.worst)):
             cost = r.cost_ratio if math.isfinite(r.cost_ratio) else 1.0
@@ -324,7 +324,8 @@ def ladder_report(runs: Sequence[tuple[dict, Path]], out: Path, cost_csv: Path |
                  "pair styles and damping fixes side by side on one dense state; a dropped block, not μ = 10⁻¹²)"
                  if cost else "Cost per particle-step: not measured (no cost.csv)")
     lines += ["", "### Cost", "", cost_note + ". The runs' own steps and wall times (run.json; "
-              f"{', '.join(cpus)}, one MPI rank per run, two runs at a time on 2 cores: upper bounds):", "",
+              f"{', '.join(cpus)}, one MPI rank per run, two runs at a time on 2 cores, beside whatever else ran "
+              "there: upper bounds, not the rungs' cost):", "",
               "| rung | runs | steps per run | wall per run [s] |", "|---|---:|---:|---:|"]
     for n in RUNGS:
         if n in steps:
