@@ -139,7 +139,8 @@ def test_the_verdicts_file_gives_the_report_its_line(tmp_path: Path):
     assert ladder_line(_Run(mu=0.01, mu_r=0.1, drive="stress", tension_rate=0.2), path) is None
     assert ladder_line(run, tmp_path / "missing.csv") is None
     net = _Run(mu=1, mu_r=0.1, coulomb="net")
-    assert ladder_line(net, path).endswith("not needed at 1 %: none; at 3 %: adhesion")
+    assert ladder_line(net, path).endswith("not needed at 1 %: none; at 3 %: adhesion (of those left out, each rung "
+                                           "alone: adhesion)")
     assert ladder_line(_Run(mu=1, mu_r=0.1, coulomb="repulsive"), path) is None
 
 

@@ -232,10 +232,11 @@ def ladder_line(run: Run, verdicts: Path) -> str | None:
         return None
     r0 = rows[0]
 
+    def name(r: dict[str, str]) -> str:
+        return r["pieces"] if " and " not in r["pieces"] else f"({r['pieces']})"
+
     def pieces(column: str) -> str:
-        names = [r["pieces"] if " and " not in r["pieces"] else f"({r['pieces']})"
-                 for r in rows if r[column] == "not needed"]
-        return ", ".join(names) or "none"
+        return ", ".join(name(r) for r in rows if r[column] == "not needed") or "none"
 
     table = Path(verdicts).parent / "table.md"
     try:
@@ -244,4 +245,5 @@ def ladder_line(run: Run, verdicts: Path) -> str | None:
         pass
     return (f"model ladder ({table}; mu = {r0['mu']}, mu_r = {r0['mu_r']}, coulomb {r0['coulomb']}, "
             f"g_r = {r0['g_r']}, N = {r0['N']}, {r0['seeds']} paired seeds, e(p) over p = 50-2000): not needed at 1 %: "
-            f"{pieces('verdict_1pct')}; at 3 %: {pieces('verdict_3pct')}")
+            f"{pieces('verdict_1pct')}; at 3 %: {pieces('verdict_3pct')} (of those left out, each rung alone: "
+            f"{', '.join(name(r) for r in rows)})")
