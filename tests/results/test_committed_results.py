@@ -69,8 +69,9 @@ def test_the_table_of_all_results_comes_back(tmp_path: Path):
 
 
 def test_the_study_reports_come_back(tmp_path: Path):
-    """drivers/, tension/ and map/ tables made again from the derived files, into a temp folder."""
+    """drivers/, tension/, map/ and ladder/ tables made again from the derived files, into a temp folder."""
     from luding_analysis.studies.ensembles import drivers_report
+    from luding_analysis.studies.ladder import ladder_report
     from luding_analysis.studies.sensitivity import map_report
     from luding_analysis.studies.tension import tension_report
 
@@ -79,6 +80,8 @@ def test_the_study_reports_come_back(tmp_path: Path):
     drivers_report(data["drivers"], tmp_path / "drivers")
     tension_report(data["tension"], tmp_path / "tension")
     map_report(data, tmp_path / "map", R.DEFAULTS, R.MAKE_RUN["dt"])
-    tables = ["drivers/table.md", "tension/table.md", "map/table.md", "map/points.csv", "map/cheaper.md"]
+    ladder_report(data["ladder"], tmp_path / "ladder", RESULTS / "ladder" / "cost.csv")
+    tables = ["drivers/table.md", "tension/table.md", "map/table.md", "map/points.csv", "map/cheaper.md",
+              "ladder/table.md", "ladder/verdicts.csv"]
     differ = [t for t in tables if not same_but_commit(tmp_path / t, RESULTS / t)]
     assert not differ, f"made again, these differ from the committed: {differ}"
