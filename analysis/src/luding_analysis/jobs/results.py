@@ -157,8 +157,14 @@ def wants_fit(result: Path) -> bool:
 
 
 def _derive_one(result: Path) -> tuple[Path, str]:
+    import warnings
+
     try:
-        derive(result, wants_fit(result))
+        with warnings.catch_warnings():
+            # the fits' trial parameters overflow exp() on the way to a minimum: 659 runs' worth of
+            # such lines buried what derive has to say (a failed run is reported below)
+            warnings.simplefilter("ignore", RuntimeWarning)
+            derive(result, wants_fit(result))
         return result, ""
     except (AnalysisError, OSError, ValueError) as exc:
         return result, str(exc)
