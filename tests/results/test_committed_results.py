@@ -53,8 +53,8 @@ def test_a_changed_curve_is_caught(tmp_path: Path):
     cells[-1] = repr(float(cells[-1]) * (1 + 1e-6))
     lines[5] = ",".join(cells)
     (copy / "e_p_loading.csv").write_text("\n".join(lines) + "\n")
-    folder = next(f for f in sorted(R.STUDIES.folders)
-                  if run.name in {r.id for n in R.STUDIES.folders[f] for r in R.studies()[n]})
+    st = R.studies()
+    folder = next(f for f in sorted(R.STUDIES.folders) if run.name in {r.id for n in R.STUDIES.folders[f] for r in st[n]})
     assert curves_match(RESULTS / folder / "curves.csv.gz", [(run.name, copy)]) == [run.name]
 
 

@@ -17,9 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
-
-def _g(v: float | int | str) -> str:
-    return v if isinstance(v, str) else f"{v:g}"
+from luding_analysis.io.decks import fmt
 
 
 @dataclass(frozen=True)
@@ -70,7 +68,7 @@ class DeckRuns:
 
     def stop_at(self, nu: float) -> list[str]:
         """The knobs that end loading at volume fraction nu (a prefix of the same trajectory)."""
-        return ["-var", self.stop_knob, _g(nu)]
+        return ["-var", self.stop_knob, fmt(nu)]
 
     # ------------------------------------------------------------ what the run folder says
 

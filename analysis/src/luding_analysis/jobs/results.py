@@ -21,7 +21,8 @@ from typing import Any
 import numpy as np
 
 from luding_analysis.errors import AnalysisError
-from luding_analysis.io.logs import read_log
+from luding_analysis.io.decks import fmt
+from luding_analysis.io.logs import ThermoLog, read_log
 from luding_analysis.io.provenance import read_provenance
 from luding_analysis.io.rundir import find_log
 from luding_analysis.physics.bauer import paper_curve
@@ -88,10 +89,9 @@ def keep_run(run_dir: Path, out: Path, info: dict[str, Any], structure: bool = T
     return out
 
 
-def write_curves(log_path: Path, out: Path) -> list[Path]:
+def write_curves(log: ThermoLog, out: Path) -> list[Path]:
     """out/p_nu.csv (every thermo line with its phase) and e_p_loading.csv, e_p_unloading.csv (the
     quasi-static states of each branch)."""
-    log = read_log(log_path)
     rows = phases(log)
     n = len(rows["phase"])
     # a column the log has not (LIGGGHTS reports no sliding contacts) is written as nan
@@ -117,10 +117,11 @@ def derive(result: Path, fit: bool = True, settings: FitSettings = DERIVE_FIT) -
     """Everything of result/ that its kept files make again: the curves, fit/ and fit.txt, the g(r)
     picture from the structure tables.  Idempotent; the same bytes each time but for the commit that
     fit/ names."""
-    made = write_curves(find_log(result), result)
+    run = load_run(result)   # the log read once, for the curves and the fit
+    made = write_curves(run.log, result)
     if fit:
         try:
-            text = write_fit(load_run(result), settings, result / "fit")
+            text = write_fit(run, settings, result / "fit")
         except (AnalysisError, ValueError) as exc:   # a run whose data determine no fit: say why, as the fit command
             text = f"luding-analysis: error: {exc}\n"
         (result / "fit.txt").write_text(text)
@@ -206,10 +207,6 @@ def first_stable_text(result: Path) -> str:
     return f"{fs[0]:.4f}, {fs[1]:.3g}" if fs else ""
 
 
-def _fmt(v: float | str) -> str:
-    return v if isinstance(v, str) else f"{v:g}"
-
-
 def _branches(result: Path) -> str:
     fj = result / "fit" / "fit.json"
     tw = (json.loads(fj.read_text()).get("two_windows") or {}) if fj.is_file() else {}
@@ -243,8 +240,8 @@ def write_table(results: Path, out: Path | None = None) -> Path:
         info = json.loads(rj.read_text())
         k = _knobs(rj.parent, info)
         ef = e_fixed(rj.parent)
-        rows.append([info["id"], _fmt(k["mu"]), _fmt(k["mur"]), _fmt(k["gr"]), str(k["N"] ** 3), str(k["seed"]),
-                     _fmt(k["dtF"]) if k["dtF"] else "fixed", str(info.get("np", 1)), str(info.get("steps", "")),
+        rows.append([info["id"], fmt(k["mu"]), fmt(k["mur"]), fmt(k["gr"]), str(k["N"] ** 3), str(k["seed"]),
+                     fmt(k["dtF"]) if k["dtF"] else "fixed", str(info.get("np", 1)), str(info.get("steps", "")),
                      f"{info.get('wall_s', 0) / 60:.1f}"]
                     + [("" if not math.isfinite(v) else f"{'~' if w else ''}{v:.4f}") for v, w in ef]
                     + [_branches(rj.parent), first_stable_text(rj.parent)])

@@ -10,7 +10,6 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 
 from luding_analysis.physics import bauer as B
-from luding_analysis.errors import AnalysisError
 from luding_analysis.io.csvtable import write_csv
 from luding_analysis.physics.paper import FIXED_PRESSURES, PAPER_BAUER
 from luding_analysis.physics.runs import RunFits
@@ -71,11 +70,6 @@ def _fmt(v: Any) -> str:
             return ""
         return f"{v:.4g}"
     return str(v)
-
-
-def knob_value(v: float | str) -> str:
-    """A deck knob's value as a study's tables and run ids name it: a number in %g, a word as it is."""
-    return v if isinstance(v, str) else f"{v:g}"
 
 
 def markdown(rows: Sequence[dict[str, Any]], columns: Sequence[str]) -> str:

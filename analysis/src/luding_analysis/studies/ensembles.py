@@ -170,7 +170,7 @@ def drivers_report(runs: Sequence[tuple[dict, Path]], out: Path) -> list[Path]:
     nothing written)."""
     from luding_analysis.io.provenance import analysis_commit
     from luding_analysis.presentation.study_figures import Panel, Series, study_figure
-    from luding_analysis.presentation.tables import knob_value as fmt
+    from luding_analysis.io.decks import fmt
 
     rs = [(k, d) for k, d in runs if (d / "p_nu.csv").is_file()]
     if not rs:

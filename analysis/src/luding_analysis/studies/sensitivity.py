@@ -262,9 +262,9 @@ def map_coordinates(k: dict, defaults: dict) -> list[tuple[str, float]]:
 
 def map_case(k: dict) -> str:
     """The friction and reading of a map run, as its tables name them."""
-    from luding_analysis.presentation.tables import knob_value
+    from luding_analysis.io.decks import fmt
 
-    return f"μ = {knob_value(k['mu'])}, coulomb {k['coulomb']}"
+    return f"μ = {fmt(k['mu'])}, coulomb {k['coulomb']}"
 
 
 def _reduced(runs: Sequence[tuple[dict, Path]]) -> list[tuple[dict, Path]]:
@@ -332,12 +332,12 @@ def cheaper_report(studies: dict[str, Sequence[tuple[dict, Path]]], out: Path, d
     each method's work in particle-steps. `studies` and `defaults` as for map_report; nothing written
     without reduced reference runs and one other method."""
     from luding_analysis.io.provenance import analysis_commit
-    from luding_analysis.presentation.tables import knob_value
+    from luding_analysis.io.decks import fmt
 
     def method(k: dict) -> str:
         if k["dt"] == reference_dt and not k["dtF"]:
             return "reference" if k["N"] == 12 else f"{k['N'] ** 3} spheres"
-        return f"dt = t_c/{knob_value(k['dtF'])}"
+        return f"dt = t_c/{fmt(k['dtF'])}"
 
     groups: dict[tuple[str, str, str, float], list[Path]] = {}
     work: dict[str, list[float]] = {}
