@@ -85,6 +85,7 @@ LADDER = {
     "ladder: torsion off": (_BEFORE, f"{_N} {_T} {_R}", LADDER_DAMPING),
     "ladder: rolling off": (_BEFORE, f"{_N} {_T} {_O}", LADDER_DAMPING),
     "ladder: rolling and torsion off": (_BEFORE, f"{_N} {_T}", LADDER_DAMPING),
+    "ladder: rolling off and no rotational background damping": (_BEFORE, f"{_N} {_T} {_O}", ""),
     "ladder: sliding only": (_BEFORE, f"normal 100 100 0 0.05 2e-4 {_T}", LADDER_DAMPING),
     "ladder: no plasticity": (_BEFORE, f"normal 100 100 100 0.05 2e-4 {_T} {_R} {_O}", LADDER_DAMPING),
     "ladder: no adhesion": (_BEFORE, f"normal 20 100 0 0.05 2e-4 {_T} {_R} {_O}", LADDER_DAMPING),

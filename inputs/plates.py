@@ -33,6 +33,14 @@ RESULTS = ROOT / "results" / "plates"
 SEEDS = (4711, 4712, 4713)
 CONSOLIDATION = (100, 500, 2000)
 DIES = {"periodic": "laterally periodic", "walls": "side walls", "smooth": "smooth side walls (no friction)"}
+# the model ladder of the die (issue 26; results/ladder/die.md): the laterally periodic die of
+# five seeds (die_periodic_s*: the full model), and a rung per piece left out, each from the same
+# random start per seed; the peer (LAMMPS granular) has no servo-driven plate and is not run
+LADDER_SEEDS = (4711, 4712, 4713, 4714, 4715)
+LADDER_RUNGS = {"no_torsion": {"torsion": "off"}, "no_rolling": {"rolling": "off"},
+                "no_rolling_torsion": {"rolling": "off", "torsion": "off"},
+                "sliding_only": {"rolling": "off", "torsion": "off", "kc": "0", "k1": "100"},
+                "no_plasticity": {"k1": "100"}, "no_adhesion": {"kc": "0"}, "no_gbr": {"gbr": "0"}}
 # the deck's knob -> the provenance name it is stored under (in.plates' schema)
 PARAM = PLATES.provenance_names
 
@@ -51,6 +59,11 @@ def catalogue() -> dict[str, dict[str, str]]:
             runs[f"pull_pc{pc}_s{seed}"] = {"test": "tension", "ptarget": str(pc), "seed": str(seed)}
         runs[f"pull_pc500_rate0.1_s{seed}"] = {"test": "tension", "ptarget": "500", "pullrate": "0.1",
                                                "seed": str(seed)}
+    for seed in LADDER_SEEDS:
+        die = {"test": "compact", "lateral": "periodic", "ptarget": "1000", "seed": str(seed)}
+        runs.setdefault(f"die_periodic_s{seed}", die)
+        for rung, knobs in LADDER_RUNGS.items():
+            runs[f"ladder_die_{rung}_s{seed}"] = {**die, **knobs}
     return runs
 
 

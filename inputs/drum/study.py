@@ -2,8 +2,8 @@
 """The drum study (inputs/drum/in.drum): the dynamic angle of repose of LAMMPS' rotating drum in
 this plugin (the drum's mixture of plain and sticky grains; both types plain) and in LAMMPS'
 pair_style granular hooke + linear_history with fix wall/gran/region (both types plain, the same
-stiffness, damping and friction), three pour seeds each, and the cost per particle-step of each
-run.  Results in results/drum/ (each run's log.lammps.gz, provenance.json and angles.csv;
+stiffness, damping and friction), three pour seeds each (five for the model ladder's: plain, granular
+and both types rough with a piece left out each), and the cost per particle-step of each run.  Results in results/drum/ (each run's log.lammps.gz, provenance.json and angles.csv;
 table.md, drum.png).
 
     python inputs/drum/study.py [PREFIX ...] [--list] [--table]
@@ -15,7 +15,6 @@ in angles.csv).  A run whose results/drum/<run>/ holds its files and knobs is cu
 
 from __future__ import annotations
 
-import csv
 import shutil
 import subprocess
 import sys
@@ -24,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from luding_analysis.physics.stats import seed_mean
-from luding_analysis.studies.drum import drum_angles, steady_mean
+from luding_analysis.studies.drum import drum_angles, read_angles, steady_mean, write_angles
 from luding_analysis.presentation.figures import save
 from luding_analysis.jobs import scene_study
 from luding_analysis.jobs.launch import child_env
@@ -45,7 +44,20 @@ METHODS = {
     "plain": ({"grains": "plain", "model": "luding"}, "pair_style luding, both types plain"),
     "gran": ({"grains": "plain", "model": "granular"}, "LAMMPS granular hooke + linear_history, both types plain"),
     "lig": ({"grains": "plain", "program": "liggghts"}, "LIGGGHTS 3.8.0 model luding, a turning mesh drum, both types plain"),
+    # the model ladder's drum (issue 26; results/ladder/drum.md): a cohesionless rough powder (the
+    # sticky law without adhesion) and rungs that each leave a piece out; plain is its sliding only,
+    # gran its peer
+    "rough": ({"grains": "rough", "model": "luding"}, "pair_style luding, both types rough (k1 = k2/2, rolling, torsion; no adhesion)"),
+    "rough_notorsion": ({"grains": "rough", "model": "luding", "torsion": "off"}, "rough, torsion off"),
+    "rough_norolling": ({"grains": "rough", "model": "luding", "rolling": "off"}, "rough, rolling off"),
+    "rough_norollingtorsion": ({"grains": "rough", "model": "luding", "rolling": "off", "torsion": "off"},
+                               "rough, rolling and torsion off"),
+    "rough_elastic": ({"grains": "rough", "model": "luding", "k1": "10000"}, "rough, no plasticity (k1 = k2)"),
 }
+# the ladder's methods and the ones it shares with the study run five pour seeds
+LADDER_SEEDS = SEEDS + (4567, 5678)
+LADDER_METHODS = ("plain", "gran", "rough", "rough_notorsion", "rough_norolling", "rough_norollingtorsion",
+                  "rough_elastic")
 LIGGGHTS_DECK = "inputs/drum/in.drum_liggghts"
 LIGGGHTS_SEEDS = (1234,)          # a LIGGGHTS rotation takes about 5x this plugin's
 MESH_SEGMENTS = 96                # the drum's polygon: 0.008 from the circle, 3 % of the smallest radius
@@ -53,7 +65,7 @@ MESH_SEGMENTS = 96                # the drum's polygon: 0.008 from the circle, 3
 
 def catalogue() -> dict[str, dict[str, str]]:
     return {f"{m}_s{seed}": {**knobs, **SCENE, "seed": str(seed)} for m, (knobs, _) in METHODS.items()
-            for seed in (LIGGGHTS_SEEDS if m == "lig" else SEEDS)}
+            for seed in (LIGGGHTS_SEEDS if m == "lig" else LADDER_SEEDS if m in LADDER_METHODS else SEEDS)}
 
 
 def is_current(run: str, knobs: dict[str, str]) -> bool:
@@ -77,11 +89,7 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
         return f"{run}: FAILED\n{log.read_text()[-1500:] if log.is_file() else proc.stderr[-1500:]}"
     dest = RESULTS / run
     dest.mkdir(parents=True, exist_ok=True)
-    with open(dest / "angles.csv", "w", newline="") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(["step", "angle_deg", "bins"])
-        for a in drum_angles(work / "dump.rotation.lammpstrj"):
-            writer.writerow([a.step, f"{a.angle:.4f}", a.bins])
+    write_angles(dest / "angles.csv", drum_angles(work / "dump.rotation.lammpstrj"))
     keep_run(dest, log, root=ROOT, deck=LIGGGHTS_DECK if knobs.get("program") == "liggghts" else DECK, knobs=knobs,
              command=cmd, ranks=RANKS, version=read_log(log).version)
     return f"{run}: done"
@@ -106,11 +114,13 @@ def liggghts_command(work: Path, knobs: dict[str, str]) -> list[str]:
             "-var", "trot", knobs["trot"]]
 
 
+def method_of(run: str) -> str:
+    """The method (a key of METHODS) of a run id <method>_s<seed>."""
+    return run.rsplit("_s", 1)[0]
+
+
 def read_run(run: str) -> dict:
-    with open(RESULTS / run / "angles.csv") as fh:
-        rows = list(csv.DictReader(fh))
-    angles = np.array([float(r["angle_deg"]) for r in rows])
-    steps = np.array([int(r["step"]) for r in rows])
+    steps, angles = read_angles(RESULTS / run)
     mean, err = steady_mean(angles)
     # the rotation's loop: the longest (the pour has fewer steps, the report's run 0 none)
     seconds, steps_, atoms = max(read_log(RESULTS / run / "log.lammps.gz").loops, key=lambda loop: loop[1])
@@ -121,7 +131,7 @@ def table() -> list[Path]:
     have = {r: read_run(r) for r, k in catalogue().items() if is_current(r, k)}
     rows, summary = [], []
     for m, (_, label) in METHODS.items():
-        runs = {r: v for r, v in have.items() if r.startswith(f"{m}_")}
+        runs = {r: v for r, v in have.items() if method_of(r) == m}
         for r, v in runs.items():
             rows.append({"run": r, "method": label, "angle (°)": v["mean"], "± (frames)": v["err"],
                          "ns per particle-step": v["ns"]})
@@ -131,7 +141,7 @@ def table() -> list[Path]:
                             "ns per particle-step (median)": float(np.median([v["ns"] for v in runs.values()]))})
     paired = []
     for peer in ("gran", "lig"):
-        for seed in SEEDS:
+        for seed in LADDER_SEEDS:
             p, g = have.get(f"plain_s{seed}"), have.get(f"{peer}_s{seed}")
             if p and g:
                 paired.append({"peer": METHODS[peer][1], "seed": seed, "peer − this plugin (°)": g["mean"] - p["mean"],
@@ -143,7 +153,7 @@ def table() -> list[Path]:
              "(grains and walls), `coulomb repulsive`, 2 MPI ranks. The angle: a line fitted to the bed's surface "
              "(the 95th percentile of the heights in bins of width 1 across the middle 12 of the drum) in each "
              "frame (every 1000 steps), averaged over the second half of the turn; ± over frames for one run, "
-             "over the three pour seeds for the means. Cost: the rotation's loop time over particles and steps, runs one after another on the otherwise idle VM (not side by "
+             "over the pour seeds for the means (rough: the model ladder's, `results/ladder/drum.md`). Cost: the rotation's loop time over particles and steps, runs one after another on the otherwise idle VM (not side by "
              "side: the VM drifts 10–30 %). Made by `python inputs/drum/study.py`.", "",
              markdown(summary, ["method", "seeds", "angle (°)", "± (seeds)", "ns per particle-step (median)"]), "",
              "## Paired by pour seed: the peers against this plugin (both types plain)", "",
@@ -159,10 +169,10 @@ def figure(have: dict[str, dict]) -> list[Path]:
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6.5, 4))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for i, (m, (_, label)) in enumerate(METHODS.items()):
+    for i, (m, (_, label)) in enumerate((m, x) for m, x in METHODS.items() if not m.startswith("rough")):
         first = True
         for r, v in sorted(have.items()):
-            if r.startswith(f"{m}_"):
+            if method_of(r) == m:
                 turns = (v["steps"] - v["steps"][0]) * 5e-4 / 20.0
                 ax.plot(turns, v["angles"], color=colors[i], lw=0.9, label=label if first else None)
                 first = False
@@ -170,7 +180,7 @@ def figure(have: dict[str, dict]) -> list[Path]:
     ax.set_ylabel("surface angle (°)")
     ax.legend(fontsize=7)
     prov = scene_study.figure_provenance(ROOT, RESULTS, list(have), "inputs/drum/study.py")
-    return save(fig, RESULTS, "drum", "The bed's surface angle during one turn of LAMMPS' drum, three pour seeds per "
+    return save(fig, RESULTS, "drum", "The bed's surface angle during one turn of LAMMPS' drum, every pour seed of each "
                 "method: this plugin with the drum's mixture, with both types plain, and LAMMPS granular "
                 "(hooke + linear_history, both types plain); LIGGGHTS (model luding, a turning mesh drum) from the "
                 "first seed's poured drum.", prov, pdf=False)

@@ -85,6 +85,7 @@ def test_the_rungs_of_the_study_are_named_from_their_knobs():
     assert L.rung_of({**full, "torsion": "off"}) == "torsion off"
     assert L.rung_of({**full, "rolling": "off"}) == "rolling off"
     assert L.rung_of({**full, "rolling": "off", "torsion": "off"}) == "rolling and torsion off"
+    assert L.rung_of({**full, "rolling": "off", "gbr": 0.0}) == "rolling off and no rotational background damping"
     assert L.rung_of({**full, "rolling": "off", "torsion": "off", "kc": 0.0, "k1": 100.0}) == "sliding only"
     assert L.rung_of({**full, "k1": 100.0}) == "no plasticity"
     assert L.rung_of({**full, "kc": 0.0}) == "no adhesion"
@@ -115,7 +116,7 @@ def test_the_table_names_each_reading_and_every_verdict():
     row = next(line for line in text.splitlines() if line.startswith("| no adhesion (adhesion)"))
     cells = [c.strip() for c in row.split("|")[1:-1]]
     assert cells[2].endswith("needed / needed") and cells[3].endswith("unresolved / not needed")
-    assert "| μ = 1, coulomb net | no adhesion | 5 | 50–2000 |" in text
+    assert "| μ = 1, coulomb net | no adhesion | 5 | e(p), 50–2000 |" in text
 
 
 class _Run:
@@ -136,7 +137,8 @@ def test_the_verdicts_file_gives_the_report_its_line(tmp_path: Path):
     assert ladder_line(_Run(mu=1, mu_r=0.1), path) is None
     assert ladder_line(_Run(mu=0.01, mu_r=0.3), path) is None
     assert ladder_line(_Run(mu=0.01, mu_r=0.1, kc=0), path) is None
-    assert ladder_line(_Run(mu=0.01, mu_r=0.1, drive="stress", tension_rate=0.2), path) is None
+    assert ladder_line(_Run(mu=0.01, mu_r=0.1, drive="stress", tension_rate=0.2, stress_targets="500"), path) is None
+    assert ladder_line(_Run(mu=0.01, mu_r=0.1, drive="box"), path) is None
     assert ladder_line(run, tmp_path / "missing.csv") is None
     net = _Run(mu=1, mu_r=0.1, coulomb="net")
     assert ladder_line(net, path).endswith("not needed at 1 %: none; at 3 %: adhesion (of those left out, each rung "
@@ -153,3 +155,131 @@ def test_the_bench_costs_are_read_as_ratios(tmp_path: Path):
     assert L.read_cost(f) == {L.FULL: 1.0, "torsion off": 0.79}
     assert L.read_cost(tmp_path / "none.csv") == {}
     json.dumps(L.read_cost(f))
+
+
+# ------------------------------------------------------------------ one number per run: tension, the die
+
+def planted_scalars(scale: float, noise: float, base: float = 40.0) -> tuple[dict[int, float], dict[int, float]]:
+    """(rung, full model) per seed: the full model's values scatter by 10 % around `base`; the
+    rung's differ from them by base (scale + noise z_seed), so the relative paired difference is
+    `scale` with the standard error noise/sqrt(5)."""
+    full = {s: base * (1 + 0.1 * math.sin(i + 1)) for i, s in enumerate(SEEDS)}
+    mean = float(np.mean(list(full.values())))
+    return {s: full[s] + mean * (scale + noise * Z[i]) for i, s in enumerate(SEEDS)}, full
+
+
+def test_a_scalar_observable_is_compared_seed_by_seed():
+    s5 = math.sqrt(5)
+    for scale, noise, want in ((0.002, 0.001, ("not needed", "not needed")), (0.02, 0.001, ("needed", "not needed")),
+                               (-0.3, 0.02, ("needed", "needed")), (0.02, 0.02, ("unresolved", "unresolved"))):
+        rung, full = planted_scalars(scale, noise)
+        r = L.compare_scalar("σ_t", 1.0, "repulsive", "torsion off", rung, full, "σ_t")
+        assert r.seeds == SEEDS and r.observable == "σ_t" and r.span == "σ_t"
+        assert r.bias == pytest.approx(scale, abs=1e-12) and r.bias_sem == pytest.approx(noise / s5)
+        assert r.bound == pytest.approx(abs(scale) + 2 * noise / s5) and r.lower == pytest.approx(abs(scale) - 2 * noise / s5)
+        assert r.verdicts() == want, (scale, noise, r)
+    # the pairing matters: the full model's own 10 % scatter between seeds is not the rung's error
+    rung, full = planted_scalars(0.0, 0.0)
+    assert L.compare_scalar("c", 1.0, "repulsive", "x", rung, full, "K₀").bound == pytest.approx(0, abs=1e-12)
+    # no strength without adhesion: -100 %, needed at both tolerances
+    r = L.compare_scalar("c", 1.0, "repulsive", "no adhesion", {s: 0.0 for s in SEEDS}, full, "σ_t")
+    assert r.bias == pytest.approx(-1.0) and r.verdicts() == ("needed", "needed")
+    one = L.compare_scalar("c", 1, "repulsive", "x", {4711: 1.0}, full, "σ_t")
+    assert "1 paired seed(s)" in one.note and one.verdicts() == ("unresolved", "unresolved")
+
+
+def test_the_die_compares_its_loading_front_and_k0(tmp_path: Path):
+    """Planted in.plates runs: the die ladder finds its runs by their provenance, reads e on the
+    loading front and K₀ at the hold, and leaves out another scene's run."""
+    def write(name: str, seed: int, e_shift: float, k0: float, **params) -> None:
+        d = tmp_path / name
+        d.mkdir()
+        sig = np.geomspace(1, 1100, 60)
+        wobble = sig * (1 - 0.3 * (np.arange(60) % 3 == 1))      # every third row falls back: not the front
+        rows = ["phase,time,H,e,sigma_top,sigma_bottom,sigma_xx,sigma_yy,K0,C,Ek_Ep"]
+        for i, (s, w) in enumerate(zip(sig, wobble)):
+            e = 2.0 - 0.15 * math.log(s) + e_shift
+            rows.append(f"load,{i},1,{e},{w if i % 3 == 1 else s},{s},0,0,0,3,0.1")
+        rows.append(f"hold,61,1,1.0,1050,1050,{k0 * 1050},{k0 * 1050},{k0},4,0.01")
+        rows.append("unload,62,1,1.01,10,10,1,1,0.1,3,0.01")
+        (d / "plates.csv").write_text("\n".join(rows) + "\n")
+        (d / "provenance.json").write_text(json.dumps({"deck": "inputs/in.plates", "params": {
+            "test": "compact", "lateral": "periodic", "sides": "pair", "ptarget": 1000, "seed": seed, **params}}))
+
+    for i, s in enumerate(SEEDS):
+        write(f"die_periodic_s{s}", s, 0.01 * i, 0.15 + 0.01 * i)
+        write(f"ladder_die_no_rolling_s{s}", s, 0.01 * i - 0.05, (0.15 + 0.01 * i) * 1.2, rolling="off")
+    write("die_walls_s4711", 4711, 0.0, 0.2, lateral="walls")          # another scene
+    write("pull_pc500_s4711", 4711, 0.0, 0.2, test="tension", ptarget=500)
+    runs = L.die_runs(tmp_path)
+    assert sorted(d.name for _, d in runs) == sorted([f"die_periodic_s{s}" for s in SEEDS]
+                                                     + [f"ladder_die_no_rolling_s{s}" for s in SEEDS])
+    rungs = L.die_rungs(runs, {"rolling off": 0.8})
+    assert [(r.rung, r.observable, r.scene) for r in rungs] == [("rolling off", "e(σ_top)", "die"),
+                                                                ("rolling off", "K₀", "die")]
+    e_rung, k0_rung = rungs
+    assert (e_rung.p_lo, e_rung.p_hi) == pytest.approx((50, 1000))
+    # Δe = -0.05 at every stress: relative -0.05/e, largest where e is smallest (σ_top = 1000)
+    e_1000 = 2.0 - 0.15 * math.log(1000) + 0.02
+    assert e_rung.worst == pytest.approx(0.05 / e_1000, rel=1e-3) and e_rung.worst_sem == pytest.approx(0, abs=1e-9)
+    assert k0_rung.bias == pytest.approx(0.2) and k0_rung.cost_ratio == 0.8
+    assert [r["observable"] for r in _csv(L.write_verdicts(rungs, tmp_path / "v.csv"))] == ["e(σ_top)", "K₀"]
+
+
+def _csv(path: Path) -> list[dict[str, str]]:
+    import csv
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_a_tension_run_gets_the_tension_ladders_line(tmp_path: Path):
+    rung, full = planted_scalars(0.002, 0.001)
+    r = L.compare_scalar("σ_t after p_c = 500, μ = 1, coulomb repulsive", 1.0, "repulsive", "torsion off", rung,
+                         full, "σ_t")
+    r.scene = "tension"
+    path = L.write_verdicts(planted_ladder() + [r], tmp_path / "verdicts.csv")
+    pull = _Run(mu=1, mu_r=0.1, drive="stress", tension_rate=0.2, stress_targets="500", tension_lateral="stress")
+    line = ladder_line(pull, path)
+    assert str(tmp_path / "tension.md") in line and "sigma_t after p_c = 500" in line
+    assert "not needed at 1 %: torsion; at 3 %: torsion" in line
+    # another p_c, lateral condition or a compression at mu = 1: not this scene's line
+    assert ladder_line(_Run(mu=1, mu_r=0.1, drive="stress", tension_rate=0.2, stress_targets="100"), path) is None
+    assert ladder_line(_Run(mu=1, mu_r=0.1, drive="stress", tension_rate=0.2, stress_targets="500",
+                            tension_lateral="fixed"), path) is None
+    assert "e(p) over p = 50-2000" in ladder_line(_Run(mu=1, mu_r=0.1, coulomb="net"), path)
+
+
+def test_the_drum_names_its_rungs_and_compares_the_angle(tmp_path: Path):
+    scene = {"tpour": "20000", "trot": "40000", "dumpevery": "1000"}
+    rough = {**scene, "grains": "rough", "model": "luding"}
+    assert L.drum_rung(rough) == L.FULL
+    assert L.drum_rung({**rough, "torsion": "off"}) == "torsion off"
+    assert L.drum_rung({**rough, "rolling": "off"}) == "rolling off"
+    assert L.drum_rung({**rough, "rolling": "off", "torsion": "off"}) == "rolling and torsion off"
+    assert L.drum_rung({**rough, "k1": "10000"}) == "no plasticity"
+    assert L.drum_rung({**scene, "grains": "plain", "model": "luding"}) == "sliding only"
+    assert L.drum_rung({**scene, "grains": "plain", "model": "granular"}) == L.PEER
+    # not the ladder's: the mixture, LIGGGHTS, another scene, two pieces at once
+    assert L.drum_rung({**scene, "grains": "mixture", "model": "luding"}) is None
+    assert L.drum_rung({**scene, "grains": "plain", "program": "liggghts"}) is None
+    assert L.drum_rung({**rough, "trot": "2000"}) is None
+    assert L.drum_rung({**rough, "k1": "10000", "rolling": "off"}) is None
+
+    def write(name: str, seed: int, angle: float, **params) -> None:
+        d = tmp_path / name
+        d.mkdir()
+        # the first half of the turn is not the steady part: only the second half counts
+        angles = [99.0] * 20 + [angle + 0.5 * (-1) ** i for i in range(20)]
+        (d / "angles.csv").write_text("step,angle_deg,bins\n" + "".join(f"{1000 * i},{a},12\n" for i, a in enumerate(angles)))
+        (d / "provenance.json").write_text(json.dumps({"deck": "inputs/drum/in.drum", "params": {**params, "seed": str(seed)}}))
+
+    for i, s in enumerate(SEEDS):
+        write(f"rough_s{s}", s, 30.0 + i, **rough)
+        write(f"rough_norolling_s{s}", s, 30.0 + i - 6.4, **rough, rolling="off")   # the full mean is 32: -20 %
+        write(f"mixture_s{s}", s, -40.0, **scene, grains="mixture", model="luding")
+    runs = L.drum_runs(tmp_path)
+    assert len(runs) == 10 and {k["rung"] for k, _ in runs} == {L.FULL, "rolling off"}
+    (r,) = L.drum_rungs(runs, {"rolling off": 0.8})
+    assert (r.rung, r.scene, r.observable, r.seeds) == ("rolling off", "drum", "angle", SEEDS)
+    assert r.bias == pytest.approx(-0.2) and r.bias_sem == pytest.approx(0, abs=1e-12)
+    assert r.verdicts() == ("needed", "needed") and r.cost_ratio == 0.8

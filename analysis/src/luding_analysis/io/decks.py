@@ -328,6 +328,8 @@ PLATES = Schema("inputs/in.plates", ("inputs/table2.in", "inputs/plates_row.in")
         ("skin", F, 2e-4, None, None, "neighbour skin"),
         ("out", S, "out", None, None, "output folder"),
         ("kc", F, 100.0, None, "kc", "adhesion stiffness k_c (Table 2: 100)"),
+        ("rolling", S, "on", None, "rolling", "rolling resistance; off: its block left out", ("on", "off")),
+        ("torsion", S, "on", None, "torsion", "torsion resistance; off: its block left out", ("on", "off")),
         ("k1", F, 20.0, None, "k1", "loading stiffness k₁ (Table 2: 20)"),
         ("phif", F, 0.05, None, "phi_f", "plasticity depth φ_f (Table 2: 0.05)"),
     )))

@@ -9,6 +9,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from luding_analysis.io.decks import COMPRESS
 from luding_analysis.physics import bauer as B
 from luding_analysis.physics.curves import e_at_fixed, first_stable, is_quasistatic
 from luding_analysis.physics.paper import EKEP_MAX, FIXED_PRESSURES, PAPER_BAUER, PAPER_WINDOWS
@@ -194,9 +195,14 @@ def figure(fits: Sequence[RunFits], out: Path, provenance: dict[str, Any], peer:
 
 # ------------------------------------------------------------------ the model ladder's verdicts
 
-#: Table 2's values of the pieces the ladder leaves out, and the scene it ran (a run elsewhere is not covered)
+#: Table 2's values of the pieces the ladder leaves out (a run elsewhere is not covered)
 LADDER_TABLE2 = {"kc": 100.0, "k1": 20.0, "phi_f": 0.05, "lever": 1.0, "dist": "mono", "rolling": "on",
-                 "torsion": "on", "model": "luding", "drive": "grow", "tension_rate": 0.0}
+                 "torsion": "on", "model": "luding"}
+#: the scenes of in.compress the ladder ran: what a run's provenance holds for each, and what the
+#: report's line says was compared
+LADDER_SCENES = {"compression": ({"drive": "grow", "tension_rate": 0.0}, "e(p) over p = 50-2000"),
+                 "tension": ({"drive": "stress", "tension_rate": 0.2, "stress_targets": "500",
+                              "tension_lateral": "stress"}, "sigma_t after p_c = 500")}
 
 
 def _same(a: Any, b: Any) -> bool:
@@ -206,20 +212,31 @@ def _same(a: Any, b: Any) -> bool:
         return str(a) == str(b)
 
 
+def ladder_scene(run: Run) -> str | None:
+    """The scene of LADDER_SCENES a run of in.compress is (None: none the ladder ran)."""
+    defaults = {k.provenance: k.default for k in COMPRESS.knobs if k.provenance}   # what a run left unwritten ran at
+    params = run.prov.params
+    for scene, (knobs, _) in LADDER_SCENES.items():
+        if all(_same(params.get(k, defaults[k]), v) for k, v in knobs.items()):
+            return scene
+    return None
+
+
 def ladder_rows(run: Run, verdicts: Path) -> list[dict[str, str]]:
     """The rows of the model ladder's verdicts file (results/ladder/verdicts.csv, written by
-    studies.ladder) for a run of the compression scene at its μ, μ_r and reading, Table 2 otherwise;
-    [] for any other run or without the file."""
+    studies.ladder) for a run of a scene the ladder ran (the compression, the tension after p_c = 500)
+    at its μ, μ_r and reading, Table 2 otherwise; [] for any other run or without the file."""
     import csv
 
     params = run.prov.params
     if not run.prov.deck.endswith("in.compress") or not Path(verdicts).is_file():
         return []
-    if any(k in params and not _same(params[k], v) for k, v in LADDER_TABLE2.items()):
+    scene = ladder_scene(run)
+    if scene is None or any(k in params and not _same(params[k], v) for k, v in LADDER_TABLE2.items()):
         return []
     with open(verdicts, newline="") as fh:
         rows = list(csv.DictReader(fh))
-    return [r for r in rows if r.get("scene") == "compression" and _same(r["mu"], params.get("mu"))
+    return [r for r in rows if r.get("scene") == scene and _same(r["mu"], params.get("mu"))
             and _same(r["mu_r"], params.get("mu_r")) and r["coulomb"] == reading(run)]
 
 
@@ -238,12 +255,13 @@ def ladder_line(run: Run, verdicts: Path) -> str | None:
     def pieces(column: str) -> str:
         return ", ".join(name(r) for r in rows if r[column] == "not needed") or "none"
 
-    table = Path(verdicts).parent / "table.md"
+    scene = r0.get("scene", "compression")
+    table = Path(verdicts).parent / ("table.md" if scene == "compression" else f"{scene}.md")
     try:
         table = table.resolve().relative_to(Path.cwd().resolve())
     except ValueError:
         pass
     return (f"model ladder ({table}; mu = {r0['mu']}, mu_r = {r0['mu_r']}, coulomb {r0['coulomb']}, "
-            f"g_r = {r0['g_r']}, N = {r0['N']}, {r0['seeds']} paired seeds, e(p) over p = 50-2000): not needed at 1 %: "
+            f"g_r = {r0['g_r']}, N = {r0['N']}, {r0['seeds']} paired seeds, {LADDER_SCENES[scene][1]}): not needed at 1 %: "
             f"{pieces('verdict_1pct')}; at 3 %: {pieces('verdict_3pct')} (of those left out, each rung alone: "
             f"{', '.join(name(r) for r in rows)})")

@@ -1,8 +1,10 @@
 """A rotating drum's dynamic angle of repose (inputs/drum/in.drum): the slope of the bed's free
-surface across the middle of the drum, from dump frames of the rotating phase."""
+surface across the middle of the drum, from dump frames of the rotating phase, and the angles
+file a drum run keeps (angles.csv: step, angle_deg, bins)."""
 
 from __future__ import annotations
 
+import csv
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -59,3 +61,24 @@ def steady_mean(angles: np.ndarray, fraction: float = 0.5) -> tuple[float, float
     if len(tail) < 2:
         raise AnalysisError(f"need 2 frames or more in the steady part, got {len(tail)}")
     return seed_mean(tail)
+
+
+def write_angles(path: Path, angles: list[SurfaceAngle]) -> Path:
+    """A run's angles.csv: one row per frame."""
+    with open(path, "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["step", "angle_deg", "bins"])
+        for a in angles:
+            writer.writerow([a.step, f"{a.angle:.4f}", a.bins])
+    return Path(path)
+
+
+def read_angles(run: Path) -> tuple[np.ndarray, np.ndarray]:
+    """(steps, angles in degrees) of a kept drum run's angles.csv."""
+    path = Path(run) / "angles.csv"
+    try:
+        with open(path, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    except OSError as exc:
+        raise AnalysisError(f"cannot read {path}: {exc}") from exc
+    return np.array([int(r["step"]) for r in rows]), np.array([float(r["angle_deg"]) for r in rows])

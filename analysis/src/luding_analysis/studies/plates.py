@@ -53,6 +53,15 @@ class PlatesRun:
         h_c = self.rows("unload")["H"][-1]
         return float((pull["H"][int(np.argmin(pull["sigma_top"]))] - h_c) / h_c)
 
+    def loading_curve(self) -> tuple[np.ndarray, np.ndarray]:
+        """e against the piston's stress on loading, in increasing σ_top: the rows where σ_top
+        exceeds every earlier one (the loading front; the stress of a freshly touched packing
+        wobbles), for a comparison on a common stress grid."""
+        load = self.rows("load")
+        s, e = load["sigma_top"], load["e"]
+        front = s > np.maximum.accumulate(np.concatenate(([0.0], s[:-1])))
+        return s[front], e[front]
+
     def loading_wall_friction(self, above: float = 0.1) -> float:
         """Mean sigma_bottom / sigma_top while the piston loads, over the rows above `above` of
         the target stress: 1 without side walls, below 1 where the side walls carry load."""
