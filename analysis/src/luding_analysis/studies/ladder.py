@@ -589,7 +589,12 @@ def die_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost: Ma
     seeds = sorted({k["seed"] for k, _ in have})
     rows: dict[str, list[dict]] = {}
     for k, d in have:
-        rows.setdefault(rung_of({**k, "model": "luding"}), []).append(read_plates(d).consolidated)
+        pr = read_plates(d)
+        sig, e = pr.loading_curve()
+        # the held state's e moves in steps of the piston's stroke per check (0.02 here): e on
+        # the loading front at the target stress says more
+        e_target = float(np.interp(np.log(DIE_RANGE[1]), np.log(sig), e))
+        rows.setdefault(rung_of({**k, "model": "luding"}), []).append({**pr.consolidated, "e_target": e_target})
     lines = ["# The model ladder: which pieces of the contact model the die compaction needs (`ladder_die_*`)", "",
              f"Made by `inputs/reproduce.py --figures` (luding_analysis.studies.ladder) at commit {analysis_commit()} "
              f"from the {len(have)} runs of `inputs/plates.py die_periodic ladder_die` in results/plates/ (deck "
@@ -604,10 +609,11 @@ def die_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost: Ma
              "each rung's paired relative difference to the full model ± σ and the bound |Δ/x| + 2σ (the curve: "
              "the largest over the grid). " + VERDICT_RULE + " The peer (LAMMPS granular) is not run: its walls "
              "(fix wall/gran) move only on a prescribed wiggle or shear, not under a stress servo.", "",
-             "| rung | seeds | σ_top held | e held | K₀ held |", "|---|---:|---:|---:|---:|"]
+             f"| rung | seeds | e at σ_top = {DIE_RANGE[1]:g} (loading) | σ_top held | K₀ held |",
+             "|---|---:|---:|---:|---:|"]
     for n in RUNGS:
         if n in rows:
-            cells = [seed_mean([c[q] for c in rows[n]]) for q in ("sigma_top", "e", "K0")]
+            cells = [seed_mean([c[q] for c in rows[n]]) for q in ("e_target", "sigma_top", "K0")]
             lines.append(f"| {n} | {len(rows[n])} | " + " | ".join(f"{m:.4g} ± {e:.2g}" for m, e in cells) + " |")
     lines += [""] + ladder_table(rungs)
     lines += ["", "### Cost", "", _cost_note(cost) + "; the die adds its two plates (fix wall/luding), which cost "
