@@ -11,6 +11,11 @@
 #   LUDING_CACHE       where the downloaded tarball is kept (~/.cache/luding)
 #   BUILD_DIR          build folder (./build)
 #   JOBS               parallel build jobs (number of cores)
+#   KOKKOS_SOURCE      optional: Kokkos 4.5.01, a source tarball or source tree, or an installed
+#                      Kokkos (a prefix with lib/cmake/Kokkos); then also build a LAMMPS with
+#                      the KOKKOS package (build/lammps-kokkos: OpenMP back end, CUDA where nvcc
+#                      and a GPU are present), the plugin against it (build/plugin-kokkos)
+#                      and build/lmp-kokkos ($LMP_KOKKOS in env.sh); once built, kept up to date
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -179,6 +184,104 @@ build_plugin() {
     { tail -30 "$BUILD_DIR/plugin-build.log" >&2; die "plugin build failed, see $BUILD_DIR/plugin-build.log"; }
 }
 
+# ----------------------------------------------- optional: KOKKOS (issue 28)
+KOKKOS_VERSION=4.5.01
+
+# Kokkos from KOKKOS_SOURCE: an installation is used as it is; a tarball or source tree is
+# built once into $BUILD_DIR/kokkos (shared libraries: liblammps.so and the plugin share one
+# Kokkos runtime)
+ensure_kokkos() {
+  local src=$KOKKOS_SOURCE prefix=$BUILD_DIR/kokkos d
+  for d in "$src/lib/cmake/Kokkos" "$src/lib64/cmake/Kokkos"; do
+    [ -f "$d/KokkosConfig.cmake" ] && { KOKKOS_DIR=$d; return; }
+  done
+  if [ -f "$src" ]; then
+    local sum stamp
+    sum=$(sha256sum "$src" | cut -c1-16)
+    stamp=$BUILD_DIR/kokkos-src/.unpacked-$sum
+    if [ ! -f "$stamp" ]; then
+      say "unpacking $(basename "$src")"
+      rm -rf "$BUILD_DIR/kokkos-src" && mkdir -p "$BUILD_DIR/kokkos-src"
+      tar -xf "$src" -C "$BUILD_DIR/kokkos-src" --strip-components=1 || die "KOKKOS_SOURCE=$src: cannot unpack"
+      touch "$stamp"
+    fi
+    src=$BUILD_DIR/kokkos-src
+  fi
+  [ -f "$src/CMakeLists.txt" ] && grep -q 'Kokkos_VERSION_MAJOR 4' "$src/CMakeLists.txt" ||
+    die "KOKKOS_SOURCE=$KOKKOS_SOURCE is not a Kokkos source tarball, source tree or installation"
+  grep -q 'Kokkos_VERSION_MINOR 5' "$src/CMakeLists.txt" && grep -q 'Kokkos_VERSION_PATCH 1' "$src/CMakeLists.txt" ||
+    die "KOKKOS_SOURCE=$KOKKOS_SOURCE is not Kokkos $KOKKOS_VERSION (LAMMPS 4 Feb 2025 needs exactly that)"
+  local backend=(-DKokkos_ENABLE_OPENMP=on)
+  if command -v nvcc >/dev/null && nvidia-smi -L >/dev/null 2>&1; then
+    backend+=(-DKokkos_ENABLE_CUDA=on -DKokkos_ENABLE_CUDA_LAMBDA=on -DCMAKE_CXX_COMPILER="$src/bin/nvcc_wrapper")
+    say "nvcc and a GPU found: Kokkos with the CUDA back end (and OpenMP on the host)"
+  fi
+  if [ ! -f "$prefix/lib/cmake/Kokkos/KokkosConfig.cmake" ]; then
+    say "building Kokkos $KOKKOS_VERSION into $prefix"
+    cmake -S "$src" -B "$BUILD_DIR/kokkos-build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$prefix" \
+      -DCMAKE_INSTALL_LIBDIR=lib -DBUILD_SHARED_LIBS=on -DCMAKE_CXX_STANDARD=17 "${backend[@]}" \
+      "${KOKKOS_LAUNCHER[@]}" >"$BUILD_DIR/kokkos-configure.log" 2>&1 ||
+      die "Kokkos configuration failed, see $BUILD_DIR/kokkos-configure.log"
+    cmake --build "$BUILD_DIR/kokkos-build" -j "$JOBS" --target install >"$BUILD_DIR/kokkos-build.log" 2>&1 ||
+      die "Kokkos build failed, see $BUILD_DIR/kokkos-build.log"
+  fi
+  KOKKOS_DIR=$prefix/lib/cmake/Kokkos
+}
+
+# a second LAMMPS with the KOKKOS package and only the packages the styles need
+build_lammps_kokkos() {
+  local bld=$BUILD_DIR/lammps-kokkos
+  if [ ! -f "$bld/Makefile" ]; then
+    say "configuring LAMMPS with KOKKOS in $bld"
+    cmake -S "$LAMMPS_SRC/cmake" -B "$bld" -DCMAKE_BUILD_TYPE=Release \
+      -DBUILD_SHARED_LIBS=on -DBUILD_MPI=on -DBUILD_OMP=on -DLAMMPS_EXCEPTIONS=on \
+      -DPKG_KOKKOS=on -DEXTERNAL_KOKKOS=on -DKokkos_DIR="$KOKKOS_DIR" \
+      -DPKG_GRANULAR=on -DPKG_PLUGIN=on -DPKG_EXTRA-FIX=on \
+      -DWITH_JPEG=off -DWITH_PNG=off -DWITH_FFMPEG=off "${KOKKOS_LAUNCHER[@]}" >"$BUILD_DIR/lammps-kokkos-configure.log" 2>&1 ||
+      die "LAMMPS (KOKKOS) configuration failed, see $BUILD_DIR/lammps-kokkos-configure.log"
+  fi
+  say "building LAMMPS with KOKKOS (nothing is recompiled when up to date)"
+  cmake --build "$bld" -j "$JOBS" >"$BUILD_DIR/lammps-kokkos-build.log" 2>&1 ||
+    die "LAMMPS (KOKKOS) build failed, see $BUILD_DIR/lammps-kokkos-build.log"
+}
+
+# the plugin again, against the KOKKOS LAMMPS: its CPU styles and the kk ones
+build_plugin_kokkos() {
+  local bld=$BUILD_DIR/plugin-kokkos
+  if [ ! -f "$bld/Makefile" ]; then
+    say "configuring the plugin's KOKKOS build in $bld"
+    cmake -S "$ROOT/plugin" -B "$bld" -DCMAKE_BUILD_TYPE=Release -DLAMMPS_SOURCE_DIR="$LAMMPS_SRC" \
+      -DLUDING_OPENMP=off -DLUDING_KOKKOS=on -DKokkos_DIR="$KOKKOS_DIR" "${KOKKOS_LAUNCHER[@]}" \
+      >"$BUILD_DIR/plugin-kokkos-configure.log" 2>&1 ||
+      die "plugin (KOKKOS) configuration failed, see $BUILD_DIR/plugin-kokkos-configure.log"
+  fi
+  say "building the plugin's KOKKOS styles"
+  cmake --build "$bld" -j "$JOBS" >"$BUILD_DIR/plugin-kokkos-build.log" 2>&1 ||
+    { tail -30 "$BUILD_DIR/plugin-kokkos-build.log" >&2; die "plugin (KOKKOS) build failed, see $BUILD_DIR/plugin-kokkos-build.log"; }
+}
+
+setup_kokkos() {
+  # once built, kept up to date without being named again
+  [ -z "${KOKKOS_SOURCE:-}" ] && [ -f "$BUILD_DIR/kokkos/lib/cmake/Kokkos/KokkosConfig.cmake" ] &&
+    KOKKOS_SOURCE=$BUILD_DIR/kokkos
+  [ -n "${KOKKOS_SOURCE:-}" ] || return 0
+  KOKKOS_LAUNCHER=()
+  command -v ccache >/dev/null && KOKKOS_LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  ensure_kokkos
+  build_lammps_kokkos
+  build_plugin_kokkos
+  # the KOKKOS lmp with its own liblammps, Kokkos and plugin (env.sh's are the CPU build's)
+  cat >"$BUILD_DIR/lmp-kokkos" <<EOF
+#!/usr/bin/env bash
+# LAMMPS with the KOKKOS package and the plugin built for it: run as lmp (-k on -sf kk ...)
+export LD_LIBRARY_PATH="$BUILD_DIR/lammps-kokkos:$BUILD_DIR/kokkos/lib\${LD_LIBRARY_PATH:+:\$LD_LIBRARY_PATH}"
+export LAMMPS_PLUGIN_PATH="$BUILD_DIR/plugin-kokkos"
+exec "$BUILD_DIR/lammps-kokkos/lmp" "\$@"
+EOF
+  chmod +x "$BUILD_DIR/lmp-kokkos"
+  echo "export LMP_KOKKOS=\"$BUILD_DIR/lmp-kokkos\"" >>"$BUILD_DIR/env.sh"
+}
+
 write_env() {
   cat >"$BUILD_DIR/env.sh" <<EOF
 # source this file: puts the project's LAMMPS, MPI, LIGGGHTS and Python on PATH
@@ -201,6 +304,7 @@ main() {
   build_lammps
   build_plugin
   write_env
+  setup_kokkos
   say "ready: source $BUILD_DIR/env.sh"
 }
 

@@ -44,6 +44,20 @@ if(LUDING_OPENMP)
   target_link_libraries(ludingplugin PRIVATE OpenMP::OpenMP_CXX)
 endif()
 
+# The kk styles (pair_style luding/kk) against a LAMMPS built with the KOKKOS package and the Kokkos
+# it used (Kokkos_DIR); every source then sees the kernel as device functions (LUDING_KOKKOS)
+option(LUDING_KOKKOS "Build the KOKKOS styles (LAMMPS must have the KOKKOS package; set Kokkos_DIR)" OFF)
+if(LUDING_KOKKOS)
+  if(LUDING_OPENMP)
+    message(FATAL_ERROR "LUDING_KOKKOS=on: set LUDING_OPENMP=off (the KOKKOS LAMMPS has no OPENMP package)")
+  endif()
+  find_package(Kokkos 4.5.01 REQUIRED CONFIG)
+  target_sources(ludingplugin PRIVATE pair_luding_kokkos.cpp fix_neigh_history_luding_kokkos.cpp)
+  target_include_directories(ludingplugin PRIVATE "${LAMMPS_SOURCE_DIR}/src/KOKKOS")
+  target_compile_definitions(ludingplugin PRIVATE LUDING_KOKKOS LMP_KOKKOS)
+  target_link_libraries(ludingplugin PRIVATE Kokkos::kokkos)
+endif()
+
 install(TARGETS ludingplugin LIBRARY DESTINATION lib/lammps/plugins)
 
 # Tests (CTest, with -DLUDING_TESTS=on as the project's set-up configures them) need a LAMMPS

@@ -17,11 +17,23 @@
 // same holds for the pair loop's per-contact lambda (LUDING_LAMBDA_INLINE:
 // without it the Table-2 scene ran 2-4% slower, bench_contact.py --baseline)
 #if defined(__GNUC__)
-#define LUDING_ALWAYS_INLINE inline __attribute__((always_inline))
 #define LUDING_LAMBDA_INLINE __attribute__((always_inline))
 #else
-#define LUDING_ALWAYS_INLINE inline
 #define LUDING_LAMBDA_INLINE
+#endif
+// built against a LAMMPS with KOKKOS (the plugin's kk styles) every function of the kernel is
+// also a device function: pair_style luding/kk runs this same source on the GPU
+#ifdef LUDING_KOKKOS
+#include <Kokkos_Macros.hpp>
+#define LUDING_FUNCTION KOKKOS_INLINE_FUNCTION
+#define LUDING_ALWAYS_INLINE KOKKOS_FORCEINLINE_FUNCTION
+#else
+#define LUDING_FUNCTION inline
+#if defined(__GNUC__)
+#define LUDING_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define LUDING_ALWAYS_INLINE inline
+#endif
 #endif
 
 namespace LAMMPS_NS {
@@ -60,12 +72,12 @@ namespace Luding {
     int sliding;    // Mode bits of the modes that slipped
   };
 
-  inline double dot3(const double *a, const double *b)
+  LUDING_FUNCTION double dot3(const double *a, const double *b)
   {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
   }
 
-  inline void cross3(const double *a, const double *b, double *c)
+  LUDING_FUNCTION void cross3(const double *a, const double *b, double *c)
   {
     c[0] = a[1] * b[2] - a[2] * b[1];
     c[1] = a[2] * b[0] - a[0] * b[2];
@@ -74,7 +86,7 @@ namespace Luding {
 
   // keep a tangential spring in the tangent plane as the contact turns:
   // project it onto the plane normal to n and restore its length
-  inline void rotate_into_plane(double *xi, const double *n)
+  LUDING_FUNCTION void rotate_into_plane(double *xi, const double *n)
   {
     const double old2 = dot3(xi, xi);
     if (old2 == 0.0) return;
@@ -110,7 +122,7 @@ namespace Luding {
   // force f from spring xi and relative velocity v under the Coulomb force
   // f_coulomb; advances xi over the time step.  Returns true when the mode slips.
   template <int DIM>
-  inline bool stick_slip(const Friction &c, double f_coulomb, const double *v, double *xi,
+  LUDING_FUNCTION bool stick_slip(const Friction &c, double f_coulomb, const double *v, double *xi,
                          double *f, const Scheme &scheme)
   {
     if (scheme.spring_first)
@@ -137,7 +149,7 @@ namespace Luding {
 
   // Elasto-plastic adhesive normal law: returns f_hys, updates delta_max and
   // stores the unloading stiffness k2 (for the energy f_hys^2 / 2 k2).
-  inline double hysteretic_force(const Coeffs &c, double delta, double a12, double &delta_max,
+  LUDING_FUNCTION double hysteretic_force(const Coeffs &c, double delta, double a12, double &delta_max,
                                  double &k2)
   {
     const double delta_star = c.plastic_depth * 2.0 * a12;
@@ -163,7 +175,7 @@ namespace Luding {
   };
 
   // two spheres, del = x_i - x_j, rsq = |del|^2 < (radi + radj)^2
-  inline Touch sphere_touch(const double *del, double rsq, double radi, double radj)
+  LUDING_FUNCTION Touch sphere_touch(const double *del, double rsq, double radi, double radj)
   {
     const double r = std::sqrt(rsq);
     const double rinv = 1.0 / r;
@@ -176,7 +188,7 @@ namespace Luding {
   // a sphere against a wall, the limit of a sphere j of infinite radius and mass:
   // a12 = a_i, a'_ij = 2 a'_i; the wall does not spin, so its arm aj is never used (0).
   // n: unit normal from the wall into the sphere; distance: centre to wall (< radi)
-  inline Touch wall_touch(const double *n, double distance, double radi)
+  LUDING_FUNCTION Touch wall_touch(const double *n, double distance, double radi)
   {
     const double delta = radi - distance;
     const double ai = radi - 0.5 * delta;

@@ -13,6 +13,10 @@
 #ifdef LUDING_OPENMP
 #include "pair_luding_omp.h"
 #endif
+#ifdef LUDING_KOKKOS
+#include "fix_neigh_history_luding_kokkos.h"
+#include "pair_luding_kokkos.h"
+#endif
 
 using namespace LAMMPS_NS;
 
@@ -25,6 +29,16 @@ Pair *luding_creator(LAMMPS *lmp)
 Pair *luding_omp_creator(LAMMPS *lmp)
 {
   return new PairLudingOMP(lmp);
+}
+#endif
+#ifdef LUDING_KOKKOS
+template <class DeviceType> Pair *luding_kokkos_creator(LAMMPS *lmp)
+{
+  return new PairLudingKokkos<DeviceType>(lmp);
+}
+template <class DeviceType> Fix *history_kokkos_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixNeighHistoryLudingKokkos<DeviceType>(lmp, argc, argv);
 }
 #endif
 Fix *grow_creator(LAMMPS *lmp, int argc, char **argv)
@@ -63,6 +77,19 @@ extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void *l
   (*register_plugin)(&plugin, lmp);
 #endif
 
+#ifdef LUDING_KOKKOS
+  // as LAMMPS' own kk styles: luding/kk and luding/kk/device on the device, luding/kk/host on the host
+  plugin.name = "luding/kk";
+  plugin.info = "Luding contact model, KOKKOS";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &luding_kokkos_creator<LMPDeviceType>;
+  (*register_plugin)(&plugin, lmp);
+  plugin.name = "luding/kk/device";
+  (*register_plugin)(&plugin, lmp);
+  plugin.name = "luding/kk/host";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &luding_kokkos_creator<LMPHostType>;
+  (*register_plugin)(&plugin, lmp);
+#endif
+
   plugin.style = "fix";
   plugin.name = "grow";
   plugin.info = "Exponential growth of particle radii at fixed density";
@@ -78,4 +105,14 @@ extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void *l
   plugin.info = "Time step following the contact duration of pair luding";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &dt_contact_creator;
   (*register_plugin)(&plugin, lmp);
+
+#ifdef LUDING_KOKKOS
+  plugin.name = "NEIGH_HISTORY/LUDING/KK/DEVICE";
+  plugin.info = "Contact histories of pair luding/kk (made by the pair style)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &history_kokkos_creator<LMPDeviceType>;
+  (*register_plugin)(&plugin, lmp);
+  plugin.name = "NEIGH_HISTORY/LUDING/KK/HOST";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &history_kokkos_creator<LMPHostType>;
+  (*register_plugin)(&plugin, lmp);
+#endif
 }

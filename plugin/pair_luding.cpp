@@ -190,7 +190,7 @@ void PairLuding::init_style()
         if (history_pair_modes[i * n + j] != pair_modes[i * n + j])
           changed = fmt::format("types {} {}: '{}', before '{}'", i, j, modes_text(pair_modes[i * n + j]),
                                 modes_text(history_pair_modes[i * n + j]));
-  const std::string args = " all NEIGH_HISTORY " + std::to_string(size_history);
+  const std::string args = " all " + history_fix_style() + " " + std::to_string(size_history);
   if (fix_history == nullptr) {
     if (!changed.empty())
       error->all(FLERR, "Pair luding: the blocks differ from the restart file's ({}): its contact "

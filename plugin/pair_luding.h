@@ -89,6 +89,9 @@ class PairLuding : public Pair {
     return coeffs[itype * (atom->ntypes + 1) + jtype];
   }
 
+  // the style of its history fix (pair_style luding/kk: the Kokkos one)
+  virtual std::string history_fix_style() const { return "NEIGH_HISTORY"; }
+
   void allocate();
   void mix(int, int);
   void set_max_radii();

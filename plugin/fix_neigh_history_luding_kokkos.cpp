@@ -1,0 +1,50 @@
+/* ----------------------------------------------------------------------
+   fix NEIGH_HISTORY/LUDING/KK: restart files read into the Kokkos arrays
+------------------------------------------------------------------------- */
+
+#include "fix_neigh_history_luding_kokkos.h"
+
+#include "atom.h"
+
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+// the record of atom i as FixNeighHistory writes it, from host rows that hold the device's values
+// (copy_arrays of an atom onto itself syncs the host first: the Kokkos arrays are the fix's own)
+template <class DeviceType> int FixNeighHistoryLudingKokkos<DeviceType>::pack_restart(int i, double *buf)
+{
+  this->copy_arrays(i, i, 0);
+  return FixNeighHistory::pack_restart(i, buf);
+}
+
+// the partner list of atom nlocal from its restart record (what FixNeighHistory::pack_restart
+// wrote: the record's length, the count, then per partner its tag and dnum values), written
+// through the host rows of the Kokkos arrays and marked as changed on the host
+template <class DeviceType> void FixNeighHistoryLudingKokkos<DeviceType>::unpack_restart(int nlocal, int nth)
+{
+  double **extra = this->atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  m++;
+  const int n = static_cast<int>(extra[nlocal][m++]);
+  if (n > this->maxpartner) {
+    this->maxpartner = n;
+    this->grow_arrays(this->atom->nmax);
+  }
+  this->npartner[nlocal] = n;
+  for (int p = 0; p < n; p++) {
+    this->partner[nlocal][p] = static_cast<tagint>(ubuf(extra[nlocal][m++]).i);
+    memcpy(&this->valuepartner[nlocal][this->dnum * p], &extra[nlocal][m], this->dnum * sizeof(double));
+    m += this->dnum;
+  }
+  // its copy onto itself flags the host arrays as changed: the device takes them at the next sync
+  this->copy_arrays(nlocal, nlocal, 0);
+}
+
+namespace LAMMPS_NS {
+template class FixNeighHistoryLudingKokkos<LMPDeviceType>;
+#ifdef LMP_KOKKOS_GPU
+template class FixNeighHistoryLudingKokkos<LMPHostType>;
+#endif
+}    // namespace LAMMPS_NS

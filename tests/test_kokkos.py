@@ -1,0 +1,172 @@
+"""pair_style luding/kk (issue 28) against pair_style luding: the same scene run by the CPU style
+(the project's LAMMPS) and by the kk style (the KOKKOS LAMMPS, OpenMP back end, 2 threads), on 1
+and 2 MPI ranks and through a restart; every mode, both spring orders, both Coulomb readings, a
+mixture whose type pairs have different modes.
+
+Needs the KOKKOS build (KOKKOS_SOURCE=... make setup: $LMP_KOKKOS); without it the tests are
+skipped, unless LUDING_REQUIRE_KOKKOS=1 (CI), where a missing build fails."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lammps_helpers import _child_env
+
+LMP_KOKKOS = os.environ.get("LMP_KOKKOS", "")
+if not (LMP_KOKKOS and Path(LMP_KOKKOS).is_file()):
+    if os.environ.get("LUDING_REQUIRE_KOKKOS") == "1":
+        raise RuntimeError("LUDING_REQUIRE_KOKKOS=1 but no KOKKOS build ($LMP_KOKKOS): "
+                           "KOKKOS_SOURCE=/path/to/kokkos-4.5.01.tar.xz make setup")
+    pytest.skip("no KOKKOS build ($LMP_KOKKOS; KOKKOS_SOURCE=... make setup)", allow_module_level=True)
+
+KK = ["-k", "on", "t", "2", "-sf", "kk", "-pk", "kokkos", "newton", "off", "neigh", "half"]
+TABLE2 = ("normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 rolling 20 5e-5 0.1 0.1 "
+          "twisting 20 5e-5 0.1 0.1")
+PLAIN = "normal 100 100 0 0.05 2e-4 tangential 20 5e-5 0.5 0.5"
+
+
+L = 6 * 0.00099   # the periodic box: 6 x 6 x 6 lattice sites 0.99 diameters apart
+
+
+def write_spheres(path: Path) -> Path:
+    """216 spheres of Table 2 (a0 = 5e-4, radii 0.97-1.03 a0, two types) on a simple cubic lattice
+    1 % closer than touching, with random velocities and spins (one seed: the same start on any
+    number of ranks): contacts load, unload, slide, roll and twist at once."""
+    rng = np.random.default_rng(4711)
+    site = np.arange(6) * 0.00099 + 0.0005
+    xyz = np.array(np.meshgrid(site, site, site, indexing="ij")).reshape(3, -1).T.tolist()
+    n = len(xyz)
+    d = (1e-3 * (0.97 + 0.06 * rng.random(n))).tolist()
+    v = (1e-3 * rng.standard_normal((n, 3))).tolist()
+    w = (4 * (rng.random((n, 3)) - 0.5)).tolist()
+    lines = ["spheres for tests/test_kokkos.py", "", f"{n} atoms", "2 atom types", "",
+             f"0 {L!r} xlo xhi", f"0 {L!r} ylo yhi", f"0 {L!r} zlo zhi", "", "Atoms # sphere", ""]
+    lines += [f"{k + 1} {1 + k % 2} {d[k]!r} 2000 {xyz[k][0]!r} {xyz[k][1]!r} {xyz[k][2]!r}" for k in range(n)]
+    lines += ["", "Velocities", ""]
+    lines += [f"{k + 1} {v[k][0]!r} {v[k][1]!r} {v[k][2]!r} {w[k][0]!r} {w[k][1]!r} {w[k][2]!r}" for k in range(n)]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def scene(pair_style: str, coeffs: str, runs: tuple[int, ...], *, start: str = "read_data spheres.data",
+          restart: str = "") -> str:
+    """The spheres of write_spheres (or a restart file: start), periodic, damped as the compression
+    deck is, run for each of `runs` steps; ends with a dump of the state."""
+    return f"""
+        units lj
+        atom_style sphere
+        atom_modify map array
+        boundary p p p
+        newton off
+        comm_modify vel yes
+        {start}
+        {pair_style}
+        {coeffs}
+        neighbor 2e-4 bin
+        neigh_modify delay 0 every 1 check yes
+        fix nve all nve/sphere
+        fix damp all viscous 2e-5
+        timestep 2e-6
+        thermo_style custom step pe press
+        thermo_modify format float %.15g
+        thermo 100
+        {chr(10).join(f"run {n}" for n in runs)}
+        {f"write_restart {restart}" if restart else ""}
+        write_dump all custom state.dump id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz &
+            modify sort id format float %.17g
+    """
+
+
+def run(binary: list[str], deck: str, tmp: Path, np_: int = 1, args: list[str] = ()) -> np.ndarray:
+    tmp.mkdir(parents=True, exist_ok=True)
+    write_spheres(tmp / "spheres.data")
+    (tmp / "in.test").write_text(deck)
+    cmd = binary + ["-in", "in.test", "-log", "log.lammps", "-screen", "none", "-nocite", *args]
+    if np_ > 1:
+        cmd = ["mpirun", "-np", str(np_)] + cmd
+    env = {**_child_env(), "OMP_PROC_BIND": "false"}
+    proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, timeout=600, env=env)
+    log = (tmp / "log.lammps").read_text() if (tmp / "log.lammps").is_file() else ""
+    assert proc.returncode == 0, f"{' '.join(cmd)}:\n{log[-2000:]}\n{proc.stderr[-2000:]}"
+    return np.loadtxt(tmp / "state.dump", skiprows=9)
+
+
+def assert_same(kk: np.ndarray, cpu: np.ndarray, rtol: float = 1e-9) -> None:
+    """Positions, velocities and spins, forces and torques of every sphere equal to round-off
+    (each column against its own scale)."""
+    assert kk.shape == cpu.shape and np.array_equal(kk[:, 0], cpu[:, 0])
+    for col in range(1, kk.shape[1]):
+        diff = kk[:, col] - cpu[:, col]
+        if col <= 3:   # positions: the same sphere may be mapped to either side of the box
+            diff -= L * np.round(diff / L)
+        scale = max(np.abs(cpu[:, col]).max(), 1e-300)
+        assert np.abs(diff).max() <= rtol * scale, col
+
+
+def cpu() -> list[str]:
+    return ["lmp"]
+
+
+def kokkos() -> list[str]:
+    return [LMP_KOKKOS]
+
+
+@pytest.mark.parametrize("settings", ["", "spring_update before", "coulomb net", "spring_update before coulomb net"])
+def test_every_mode_equals_the_cpu_style(tmp_path: Path, settings: str):
+    deck = scene(f"pair_style luding {settings}", f"pair_coeff * * {TABLE2}", (300,))
+    ref = run(cpu(), deck, tmp_path / "cpu")
+    got = run(kokkos(), deck, tmp_path / "kk", args=KK)
+    assert_same(got, ref)
+    # the contacts did their work: forces, spins and torques are not zero
+    assert np.abs(ref[:, 10:13]).max() > 0 and np.abs(ref[:, 13:16]).max() > 0
+
+
+def test_a_mixture_of_modes_equals_the_cpu_style(tmp_path: Path):
+    """Type 1 plain (normal and tangential), type 2 all four modes, 1-2 plain: the kernel of each
+    pair's modes (luding/kk's MIXED loop)."""
+    coeffs = f"pair_coeff 1 1 {PLAIN}\n pair_coeff 2 2 {TABLE2}\n pair_coeff 1 2 {PLAIN}"
+    deck = scene("pair_style luding", coeffs, (300,))
+    assert_same(run(kokkos(), deck, tmp_path / "kk", args=KK), run(cpu(), deck, tmp_path / "cpu"))
+
+
+def test_two_ranks_and_a_restart_give_the_same_state(tmp_path: Path):
+    """2 MPI ranks (histories handed between ranks as spheres cross) against one; a run split by
+    a restart file against two runs in one deck (each run's set-up evaluates the forces once
+    without advancing the history: a continued run and a restarted one start alike)."""
+    deck = scene("pair_style luding", f"pair_coeff * * {TABLE2}", (200, 200))
+    ref = run(cpu(), deck, tmp_path / "cpu")
+    assert_same(run(kokkos(), deck, tmp_path / "kk2", np_=2, args=KK), ref)
+    first = scene("pair_style luding", f"pair_coeff * * {TABLE2}", (200,), restart="half.restart")
+    run(kokkos(), first, tmp_path / "split", args=KK)
+    second = scene("", "", (200,), start="read_restart half.restart")
+    assert_same(run(kokkos(), second, tmp_path / "split", args=KK), ref)
+
+
+def test_the_energy_and_pressure_equal_the_cpu_styles(tmp_path: Path):
+    deck = scene("pair_style luding", f"pair_coeff * * {TABLE2}", (100,))
+    run(cpu(), deck, tmp_path / "cpu")
+    run(kokkos(), deck, tmp_path / "kk", args=KK)
+
+    def last_thermo(path: Path) -> np.ndarray:
+        lines = path.read_text().splitlines()
+        i = max(k for k, line in enumerate(lines) if line.split()[:1] == ["Step"])
+        return np.array([float(v) for v in lines[i + 2].split()])
+
+    ref, got = last_thermo(tmp_path / "cpu" / "log.lammps"), last_thermo(tmp_path / "kk" / "log.lammps")
+    assert ref[1] > 0 and ref[2] > 0
+    assert got == pytest.approx(ref, rel=1e-10)
+
+
+def test_newton_on_is_refused_by_name(tmp_path: Path):
+    deck = scene("pair_style luding", f"pair_coeff * * {TABLE2}", (10,)).replace("newton off", "newton on")
+    write_spheres(tmp_path / "spheres.data")
+    (tmp_path / "in.test").write_text(deck)
+    proc = subprocess.run([LMP_KOKKOS, "-in", "in.test", "-log", "none", "-nocite",
+                           *[a if a != "off" else "on" for a in KK]], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=300, env=_child_env())
+    assert proc.returncode != 0 and "Pair luding/kk requires newton off" in proc.stdout + proc.stderr
