@@ -493,7 +493,7 @@ void FixGrow::grow_event()
    `every`, which would otherwise miss contacts that growth creates.
 ------------------------------------------------------------------------- */
 
-void FixGrow::check_neighbor_safety()
+double FixGrow::max_displacement_sq()
 {
   double **x = atom->x;
   double dmaxsq = 0.0;
@@ -502,6 +502,12 @@ void FixGrow::check_neighbor_safety()
                  dz = x[i][2] - xbuild[i][2];
     dmaxsq = std::max(dmaxsq, dx * dx + dy * dy + dz * dz);
   }
+  return dmaxsq;
+}
+
+void FixGrow::check_neighbor_safety()
+{
+  const double dmaxsq = max_displacement_sq();
   double gdmaxsq;
   MPI_Allreduce(&dmaxsq, &gdmaxsq, 1, MPI_DOUBLE, MPI_MAX, world);
   const double da = amaxref * scale() - amax_build;
@@ -513,7 +519,7 @@ void FixGrow::check_neighbor_safety()
    every pair that may touch (its cutoff must cover the largest radius sum)
 ------------------------------------------------------------------------- */
 
-void FixGrow::record_build()
+void FixGrow::copy_build_positions()
 {
   if (atom->nmax > nmax_build) {
     nmax_build = atom->nmax;
@@ -523,6 +529,11 @@ void FixGrow::record_build()
   double **x = atom->x;
   for (int i = 0; i < atom->nlocal; i++)
     for (int d = 0; d < 3; d++) xbuild[i][d] = x[i][d];
+}
+
+void FixGrow::record_build()
+{
+  copy_build_positions();
   have_build = true;
   amax_build = amaxref * scale();
 

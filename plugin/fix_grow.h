@@ -39,7 +39,7 @@ class FixGrow : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
 
- private:
+ protected:
   double rate;       // g_r: da/dt = rate * a
   double target;     // numax (rate > 0) or numin (rate < 0); 0 = none
   int growing;       // 1 while radii change, 0 once the target is reached
@@ -73,11 +73,14 @@ class FixGrow : public Fix {
   void set_densities();
   void rebase();
   void fold();
-  void apply();
   void grow_event();
   void check_neighbor_safety();
   void record_build();
-  void notify_guards();
+  // the per-atom work, on the host here and on the device in fix grow/kk
+  virtual void apply();                     // radii and masses of the group from aref, rho and the scale
+  virtual double max_displacement_sq();     // the largest squared displacement since the last build
+  virtual void copy_build_positions();      // remember the positions of this build
+  virtual void notify_guards();
   bool reached(double nu, double slack) const;
 };
 

@@ -14,6 +14,7 @@
 #include "pair_luding_omp.h"
 #endif
 #ifdef LUDING_KOKKOS
+#include "fix_grow_kokkos.h"
 #include "fix_neigh_history_luding_kokkos.h"
 #include "pair_luding_kokkos.h"
 #endif
@@ -35,6 +36,10 @@ Pair *luding_omp_creator(LAMMPS *lmp)
 template <class DeviceType> Pair *luding_kokkos_creator(LAMMPS *lmp)
 {
   return new PairLudingKokkos<DeviceType>(lmp);
+}
+template <class DeviceType> Fix *grow_kokkos_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixGrowKokkos<DeviceType>(lmp, argc, argv);
 }
 template <class DeviceType> Fix *history_kokkos_creator(LAMMPS *lmp, int argc, char **argv)
 {
@@ -107,6 +112,16 @@ extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void *l
   (*register_plugin)(&plugin, lmp);
 
 #ifdef LUDING_KOKKOS
+  plugin.name = "grow/kk";
+  plugin.info = "Exponential growth of particle radii at fixed density, KOKKOS";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &grow_kokkos_creator<LMPDeviceType>;
+  (*register_plugin)(&plugin, lmp);
+  plugin.name = "grow/kk/device";
+  (*register_plugin)(&plugin, lmp);
+  plugin.name = "grow/kk/host";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &grow_kokkos_creator<LMPHostType>;
+  (*register_plugin)(&plugin, lmp);
+
   plugin.name = "NEIGH_HISTORY/LUDING/KK/DEVICE";
   plugin.info = "Contact histories of pair luding/kk (made by the pair style)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &history_kokkos_creator<LMPDeviceType>;

@@ -170,3 +170,54 @@ def test_newton_on_is_refused_by_name(tmp_path: Path):
                            *[a if a != "off" else "on" for a in KK]], cwd=tmp_path, capture_output=True,
                           text=True, timeout=300, env=_child_env())
     assert proc.returncode != 0 and "Pair luding/kk requires newton off" in proc.stdout + proc.stderr
+
+
+def growth(steps: int) -> str:
+    """The compression scene's growth stage in small: the spheres of write_spheres shrunk to 85 %
+    of their radius (apart), grown at g_r = 50 by fix grow (grow/kk with the suffix) towards
+    nu = 0.6 with fix dt/contact (dt = t_c/25) and Table 2's background damping,
+    the springs first; the radii, masses, contacts and time step of a Table-2 run prefix."""
+    return f"""
+        units lj
+        atom_style sphere 1
+        atom_modify map array
+        boundary p p p
+        newton off
+        comm_modify vel yes
+        read_data spheres.data
+        variable d atom 1.7*radius
+        set group all diameter v_d
+        set group all density 2000
+        velocity all set 0 0 0
+        pair_style luding spring_update before
+        pair_coeff * * {TABLE2}
+        neighbor 2e-4 bin
+        neigh_modify delay 0 every 1 check yes
+        fix nve all nve/sphere
+        fix grow all grow 50 numax 0.6
+        fix dt all dt/contact 25
+        fix damp all viscous 2e-5
+        variable a2 atom radius*radius
+        fix dampr all viscous/sphere 1e-5 scale v_a2
+        timestep 2e-6
+        thermo_style custom step dt f_grow[1] pe press
+        thermo_modify format float %.15g
+        thermo 500
+        run {steps}
+        info fixes out log
+        write_dump all custom state.dump id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz radius mass &
+            modify sort id format float %.17g
+    """
+
+
+def test_a_growth_run_equals_the_cpu_styles(tmp_path: Path):
+    """fix grow/kk and luding/kk against fix grow and luding over a growth prefix in which the
+    spheres come into contact: positions, velocities, forces, radii and masses to round-off."""
+    deck = growth(4000)
+    ref = run(cpu(), deck, tmp_path / "cpu")
+    got = run(kokkos(), deck, tmp_path / "kk", args=KK)
+    log = (tmp_path / "kk" / "log.lammps").read_text()
+    assert "grow/kk" in log and "luding/kk" in log
+    assert_same(got, ref)
+    # it grew (radii, masses) and the contacts formed (forces)
+    assert ref[:, 16].min() > 0.85 * 0.97e-3 / 2 * 1.15 and np.abs(ref[:, 10:13]).max() > 0
