@@ -22,7 +22,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 from bench_contact import LUDING_FULL, RUN, lmp, prepare, report  # noqa: E402  (beside this script)
-from luding_analysis import machine  # noqa: E402
+from luding_analysis.io import machine  # noqa: E402
 
 PAIR = f"pair_style luding\npair_coeff * * {LUDING_FULL}"
 # name -> (replicas along x, MPI ranks, OpenMP threads)

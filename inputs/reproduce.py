@@ -4,7 +4,7 @@ reduce each run into results/<run>/, check a committed result, write a Slurm job
 
     inputs/reproduce.py --list [TARGET ...]          runs and their state
     inputs/reproduce.py TARGET ... [--jobs J]         run (skip current, resume killed), then reduce
-    inputs/reproduce.py --check RUN [--steps S]       rerun a short prefix of RUN, compare with results/RUN
+    inputs/reproduce.py --check RUN [--check-numax NU] rerun a prefix of RUN (to NU), compare with results/RUN
     inputs/reproduce.py --slurm FILE TARGET ...       write an sbatch --array script (one run per task)
     inputs/reproduce.py --task I --tasks FILE         run task I of a task list (what the array script calls)
     inputs/reproduce.py --reduce RUN ...              reduce runs/RUN into results/RUN again
