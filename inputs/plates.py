@@ -132,7 +132,8 @@ def table() -> list[Path]:
     pulls["p_c = 500, pull rate 0.1"] = [p for r, p in have.items() if r.startswith("pull_pc500_rate0.1")]
     figs = plates_figure({k: v for k, v in die.items() if v}, {k: v for k, v in pulls.items() if v}, RESULTS,
                          "plates", "Left: void ratio against the piston's stress in a die, laterally periodic "
-                         "between side walls, and between smooth (frictionless) side walls (3 seeds each). Right: tensile stress on the pulled plate "
+                         "(5 seeds: the model ladder's full model), between side walls, and between smooth "
+                         "(frictionless) side walls (3 seeds each). Right: tensile stress on the pulled plate "
                          "against strain after consolidation at p_c (3 seeds each). inputs/in.plates via "
                          "inputs/plates.py.")
     return [RESULTS / "table.md"] + figs

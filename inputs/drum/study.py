@@ -153,8 +153,10 @@ def table() -> list[Path]:
              "(grains and walls), `coulomb repulsive`, 2 MPI ranks. The angle: a line fitted to the bed's surface "
              "(the 95th percentile of the heights in bins of width 1 across the middle 12 of the drum) in each "
              "frame (every 1000 steps), averaged over the second half of the turn; ± over frames for one run, "
-             "over the pour seeds for the means (rough: the model ladder's, `results/ladder/drum.md`). Cost: the rotation's loop time over particles and steps, runs one after another on the otherwise idle VM (not side by "
-             "side: the VM drifts 10–30 %). Made by `python inputs/drum/study.py`.", "",
+             "over the pour seeds for the means (rough: the model ladder's, `results/ladder/drum.md`). Cost: the rotation's loop time over particles and steps, each run's own (run.json names its machine): the first three "
+             "seeds' runs one after another on an otherwise idle 2-core AMD EPYC VM; seeds 4567 and 5678 and every rough run "
+             "on the 2-core Intel Xeon VM beside other work, so their ns and the cost ratios of those seeds compare nothing "
+             "(what the ladder's rungs cost: results/ladder/cost.md). Made by `python inputs/drum/study.py`.", "",
              markdown(summary, ["method", "seeds", "angle (°)", "± (seeds)", "ns per particle-step (median)"]), "",
              "## Paired by pour seed: the peers against this plugin (both types plain)", "",
              markdown(paired, ["peer", "seed", "peer − this plugin (°)", "±", "cost ratio peer / this plugin"])

@@ -334,13 +334,36 @@ def _norm_cost(cost_csv: Path) -> dict[str, float]:
     return {n: c / cost[FULL] for n, c in cost.items()} if FULL in cost else cost
 
 
+def _blob(d: Path) -> str:
+    return str(_runs_info(d).get("deck", {}).get("blob", "?"))[:8]
+
+
+def note_deck_versions(rungs: list[Rung], blobs: Mapping[tuple[str, str], set[str]]) -> list[Rung]:
+    """Say where a rung's runs and its full model's were made by different versions of the deck
+    (blobs[(case, rung)]: the deck blobs of its runs): paired by seed, but not by code."""
+    for r in rungs:
+        mine, full = blobs.get((r.case, r.rung), set()), blobs.get((r.case, FULL), set())
+        if mine and full and mine != full:
+            r.note = "; ".join(x for x in (r.note, f"deck blobs {', '.join(sorted(mine))} against the full "
+                                           f"model's {', '.join(sorted(full))}") if x)
+    return rungs
+
+
 def compression_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float]) -> list[Rung]:
     """The compression ladder: each rung's e(p) against its case's full model (ladder_rungs)."""
     curves: dict[tuple[float, str, str], dict[int, Curve]] = {}
+    blobs: dict[tuple[str, str], set[str]] = {}
     for k, d in runs:
         rung = rung_of(k)
-        curves.setdefault((k["mu"], "repulsive" if rung == PEER else k["coulomb"], rung), {})[k["seed"]] = curve(d)
-    return ladder_rungs(curves, cost)
+        coulomb = "repulsive" if rung == PEER else k["coulomb"]
+        curves.setdefault((k["mu"], coulomb, rung), {})[k["seed"]] = curve(d)
+        blobs.setdefault((case_of(k["mu"], coulomb), rung), set()).add(_blob(d))
+    rungs = ladder_rungs(curves, cost)
+    # the peer stands against both readings' full models: its runs' blobs are the repulsive case's
+    for r in rungs:
+        if r.rung == PEER:
+            blobs[(r.case, PEER)] = blobs.get((case_of(r.mu, "repulsive"), PEER), set())
+    return note_deck_versions(rungs, blobs)
 
 
 def tension_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float]) -> list[Rung]:
@@ -349,9 +372,12 @@ def tension_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float]) 
     from luding_analysis.studies.tension import read_tension
 
     strength: dict[tuple[str, float, str], dict[str, dict[int, float]]] = {}
+    blobs: dict[tuple[str, str], set[str]] = {}
     for k, d in runs:
         case = (k["stargets"], k["mu"], k["coulomb"])
         strength.setdefault(case, {}).setdefault(rung_of(k), {})[k["seed"]] = read_tension(d).strength
+        blobs.setdefault((f"σ_t after p_c = {k['stargets']}, {case_of(k['mu'], k['coulomb'])}", rung_of(k)),
+                         set()).add(_blob(d))
     out = []
     for (pc, mu, coulomb), by_rung in sorted(strength.items()):
         if FULL not in by_rung:
@@ -362,7 +388,7 @@ def tension_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float]) 
                 r = compare_scalar(case, mu, coulomb, rung, by_rung[rung], by_rung[FULL], "σ_t")
                 r.scene, r.cost_ratio = "tension", cost.get(rung, math.nan)
                 out.append(r)
-    return out
+    return note_deck_versions(out, blobs)
 
 
 #: the die ladder's scene: in.plates' knobs that its runs share (the rest the deck's defaults), and
