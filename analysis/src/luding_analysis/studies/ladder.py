@@ -586,8 +586,9 @@ def tension_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost
              "(study `ladder_tension`)", "",
              f"Made by `inputs/reproduce.py --figures` (luding_analysis.studies.ladder) at commit {analysis_commit()} "
              f"from the {len(have)} runs of `inputs/reproduce.py ladder_tension` (deck `inputs/in.compress "
-             f"-var drive stress -var stargets 500 -var tension 0.2`, {_deck_line(have)}; `-var gas start`: every "
-             f"rung of a seed starts from that seed's gas, the compression ladder's; seeds "
+             f"-var drive stress -var stargets 500 -var tension 0.2`, {_deck_line(have)}; every rung of a seed "
+             f"makes the same gas, the disordering stage's law being the same for every rung (a gas restart cannot "
+             f"serve: the servo's change_box is refused after a restart with per-atom history); seeds "
              f"{', '.join(map(str, seeds))}). 1728 spheres, μ = 1, μ_r = 0.1, `coulomb repulsive`, consolidated by "
              "the stress servo (largest strain rate 0.2) at p_c = 500, unloaded to p = 1 and pulled along z at the "
              "true strain rate 0.2 with the lateral sides at zero stress (the tension study's scene); the fast "
