@@ -311,7 +311,8 @@ def figures(extra: list[Spec] = ()) -> list[Path]:
     made += tension_report(as_data(st["tension"]), RUNNER.results / "tension")
     made += map_report({name: as_data(rs) for name, rs in st.items()}, RUNNER.results / "map", DEFAULTS, MAKE_RUN["dt"])
     made += ladder_report(as_data(st["ladder"] + st["ladder_tension"]), RUNNER.results / "ladder",
-                          plates=RUNNER.results / "plates", drum=RUNNER.results / "drum")
+                          plates=RUNNER.results / "plates", drum=RUNNER.results / "drum",
+                          hopper=RUNNER.results / "hopper")
     return made
 
 

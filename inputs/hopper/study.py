@@ -22,7 +22,7 @@ import numpy as np
 
 from luding_analysis.physics.stats import seed_mean
 from luding_analysis.presentation.figures import save
-from luding_analysis.studies.hopper import (Discharge, fit_beverloo, fit_beverloo_C, read_discharge, time_to_precision,
+from luding_analysis.studies.hopper import (STEADY_AFTER, Discharge, fit_beverloo, fit_beverloo_C, read_discharge, time_to_precision,
                                     wall_time_to_precision)
 from luding_analysis.io.meshes import annulus, write_stl
 from luding_analysis.jobs import scene_study
@@ -36,7 +36,7 @@ RUNS = ROOT / "runs" / "hopper"
 RESULTS = ROOT / "results" / "hopper"
 RANKS = 2
 SEEDS = (4711, 4712, 4713)
-SKIP = 10.0                                       # time units from opening to the steady flow
+SKIP = STEADY_AFTER                               # time units from opening to the steady flow
 FLOW_TIME = {"4": 30, "5": 60, "6.5": 35, "8": 25, "9.5": 20}   # enough steady time for ~3 % each
 STICKY_TIME = 25
 # adhesion k_c -> orifices: Table 2's k_c = k2 up to the widest orifice the silo takes (D < 2R - 2),
@@ -49,6 +49,9 @@ FIT_MIN_D = 5.0
 K_HELD = 1.5                                      # the typical k for spheres (Nedderman et al.)
 STICKY_SEEDS = (4711,)
 PEER_SEEDS = (4711,)
+# the model ladder's rung (results/ladder/hopper.md): the discharge without plasticity (k1 = k2)
+# from each seed's filled silo, at two orifices
+LADDER_ORIFICES = ("6.5", "8")
 PEERS = {"gran": "LAMMPS granular hooke + linear_history, fix wall/gran/region",
          "lig": "LIGGGHTS 3.8.0 model luding, primitive and mesh walls"}
 LIGGGHTS_DECK = "inputs/hopper/in.hopper_liggghts"
@@ -66,6 +69,10 @@ def catalogue() -> dict[str, dict[str, str]]:
             for D in sizes:
                 runs[f"D{D}_kc{kc}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": kc,
                                                 "tflow": str(STICKY_TIME)}
+    for seed in SEEDS:
+        for D in LADDER_ORIFICES:
+            runs[f"elastic_D{D}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": "0",
+                                             "tflow": str(FLOW_TIME[D]), "k1r": "1"}
     for seed in PEER_SEEDS:
         for D, t in FLOW_TIME.items():
             if D == "4":
@@ -134,11 +141,14 @@ def method(knobs: dict[str, str]) -> str:
     """luding (this plugin), or the peer's key in PEERS."""
     if knobs.get("program") == "liggghts":
         return "lig"
+    if knobs.get("k1r", "0.2") != "0.2":
+        return "elastic"
     return "gran" if knobs.get("model") == "granular" else "luding"
 
 
-METHODS = {"luding": "pair_style luding, fix wall/luding", **PEERS}
-SHORT = {"luding": "luding", "gran": "LAMMPS granular", "lig": "LIGGGHTS"}
+METHODS = {"luding": "pair_style luding, fix wall/luding", **PEERS,
+           "elastic": "pair_style luding without plasticity (k1 = k2: the model ladder's rung)"}
+SHORT = {"luding": "luding", "gran": "LAMMPS granular", "lig": "LIGGGHTS", "elastic": "no plasticity"}
 
 
 def orifice_means(have: dict[str, tuple[dict[str, str], Discharge]], which: str) -> list[dict]:
@@ -246,7 +256,7 @@ def figure(have: dict[str, tuple[dict[str, str], Discharge]], means: dict[str, l
     left.set_ylabel("discharged mass M_out (ρ d³)")
     left.set_title(f"seed {SEEDS[0]}", fontsize=9)
     left.legend(fontsize=7)
-    marks = {"luding": "o", "gran": "s", "lig": "^"}
+    marks = {"luding": "o", "gran": "s", "lig": "^", "elastic": "v"}
     top = max(r["D"] for v in means.values() for r in v)
     for i, (m, rows) in enumerate(means.items()):
         if not rows:

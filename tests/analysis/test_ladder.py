@@ -283,3 +283,14 @@ def test_the_drum_names_its_rungs_and_compares_the_angle(tmp_path: Path):
     assert (r.rung, r.scene, r.observable, r.seeds) == ("rolling off", "drum", "angle", SEEDS)
     assert r.bias == pytest.approx(-0.2) and r.bias_sem == pytest.approx(0, abs=1e-12)
     assert r.verdicts() == ("needed", "needed") and r.cost_ratio == 0.8
+
+
+def test_the_silo_names_its_rungs():
+    flow = {"stage": "flow", "seed": "4711", "D": "6.5", "kc": "0", "tflow": "35"}
+    assert L.hopper_rung(flow) == L.FULL
+    assert L.hopper_rung({**flow, "k1r": "1"}) == "no plasticity"
+    assert L.hopper_rung({**flow, "model": "granular"}) == L.PEER
+    # the fill, LIGGGHTS and adhesive discharges are not the ladder's
+    assert L.hopper_rung({"stage": "fill", "seed": "4711"}) is None
+    assert L.hopper_rung({**flow, "program": "liggghts"}) is None
+    assert L.hopper_rung({**flow, "kc": "1000"}) is None

@@ -81,8 +81,8 @@ def test_the_study_reports_come_back(tmp_path: Path):
     tension_report(data["tension"], tmp_path / "tension")
     map_report(data, tmp_path / "map", R.DEFAULTS, R.MAKE_RUN["dt"])
     ladder_report(data["ladder"] + data["ladder_tension"], tmp_path / "ladder", RESULTS / "ladder" / "cost.csv",
-                  RESULTS / "plates", RESULTS / "drum")
+                  RESULTS / "plates", RESULTS / "drum", RESULTS / "hopper")
     tables = ["drivers/table.md", "tension/table.md", "map/table.md", "map/points.csv", "map/cheaper.md",
-              "ladder/table.md", "ladder/tension.md", "ladder/die.md", "ladder/drum.md", "ladder/verdicts.csv"]
+              "ladder/table.md", "ladder/tension.md", "ladder/die.md", "ladder/drum.md", "ladder/hopper.md", "ladder/verdicts.csv"]
     differ = [t for t in tables if not same_but_commit(tmp_path / t, RESULTS / t)]
     assert not differ, f"made again, these differ from the committed: {differ}"

@@ -25,6 +25,8 @@ ARCH_FRACTION = 0.02
 ARCH_WINDOW = 5.0
 #: Batches of the steady window whose rates give W's standard error.
 BATCHES = 5
+#: time units from the orifice's opening to the steady flow, where W is measured from
+STEADY_AFTER = 10.0
 
 
 @dataclass(frozen=True)

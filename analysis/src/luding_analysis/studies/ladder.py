@@ -260,6 +260,7 @@ SCENES = {s.name: s for s in (
     Scene("tension", 0.1, 0.2, 1728, "tension", "the tension after consolidation (study `ladder_tension`)"),
     Scene("die", 0.1, None, 1000, "die", "the laterally periodic die compaction (inputs/plates.py, `ladder_die_*`)"),
     Scene("drum", 0.1, None, 4000, "drum", "LAMMPS' rotating drum, both types rough (inputs/drum/study.py, `rough*`)"),
+    Scene("hopper", 0.0, None, 10764, "hopper", "the silo's discharge (inputs/hopper/study.py, `elastic_*`)"),
 )}
 
 
@@ -502,6 +503,53 @@ def drum_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float]) -> 
     return out
 
 
+def hopper_rung(params: Mapping[str, str]) -> str | None:
+    """The rung a cohesionless discharge of the silo is (None: not the ladder's): Luding's law as the
+    study runs it (sliding with plasticity; the scene has no rolling, torsion or adhesion), without
+    plasticity (k1 = k2: -var k1r 1), or LAMMPS granular."""
+    if params.get("stage") != "flow" or params.get("program") or str(params.get("kc", "0")) != "0":
+        return None
+    if params.get("model") == "granular":
+        return PEER
+    return "no plasticity" if float(params.get("k1r", 0.2)) == 1.0 else FULL
+
+
+def hopper_runs(hopper: Path) -> list[tuple[dict, Path]]:
+    """The silo's kept cohesionless discharges in `hopper` (results/hopper/) with their rung, at the
+    orifices where a rung of this plugin's law ran (the peer's runs there too)."""
+    from luding_analysis.io.provenance import read_provenance
+
+    out = []
+    for f in sorted(Path(hopper).glob("*/provenance.json")):
+        params = {k: str(v) for k, v in read_provenance(f).params.items()}
+        rung = hopper_rung(params)
+        if rung is not None and (f.parent / "log.lammps.gz").is_file():
+            out.append(({**params, "rung": rung, "seed": int(params["seed"])}, f.parent))
+    laddered = {k["D"] for k, _ in out if k["rung"] not in (FULL, PEER)}
+    return [(k, d) for k, d in out if k["D"] in laddered]
+
+
+def hopper_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float]) -> list[Rung]:
+    """The silo's ladder: each rung's flow rate W at an orifice against the full model's, paired by
+    filled silo (seed); a rung with one seed is compared on its batch errors instead."""
+    from luding_analysis.studies.hopper import STEADY_AFTER, read_discharge
+
+    rate: dict[tuple[str, str], dict[int, float]] = {}
+    for k, d in runs:
+        q = read_discharge(d / "log.lammps.gz", STEADY_AFTER)
+        rate.setdefault((k["D"], k["rung"]), {})[k["seed"]] = q.rate if q.flowing else 0.0
+    out = []
+    for D in sorted({D for D, _ in rate}, key=float):
+        full = rate.get((D, FULL), {})
+        for rung in RUNGS:
+            if rung != FULL and (D, rung) in rate:
+                r = compare_scalar(f"W at D = {D} d, μ = 0.5, coulomb repulsive", 0.5, "repulsive", rung,
+                                   rate[(D, rung)], full, "W")
+                r.scene, r.cost_ratio = "hopper", cost.get(rung, math.nan)
+                out.append(r)
+    return out
+
+
 # ------------------------------------------------------------------ the report (reproduce.py --figures)
 
 def _runs_info(d: Path) -> dict:
@@ -682,14 +730,46 @@ def drum_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost: M
     return lines
 
 
+def hopper_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost: Mapping[str, float]) -> list[str]:
+    from luding_analysis.io.provenance import analysis_commit
+    from luding_analysis.studies.hopper import STEADY_AFTER, read_discharge
+
+    seeds = sorted({k["seed"] for k, _ in have})
+    by: dict[tuple[str, str], list[float]] = {}
+    for k, d in have:
+        q = read_discharge(d / "log.lammps.gz", STEADY_AFTER)
+        by.setdefault((k["D"], k["rung"]), []).append(q.rate if q.flowing else 0.0)
+    lines = ["# The model ladder: what the silo's discharge needs of the contact model (`elastic_*`)", "",
+             f"Made by `inputs/reproduce.py --figures` (luding_analysis.studies.ladder) at commit {analysis_commit()} "
+             f"from the {len(have)} runs of `inputs/hopper/study.py` in results/hopper/ (deck `inputs/hopper/in.hopper`; "
+             f"each run's command and commit in its provenance.json; filled silos {', '.join(map(str, seeds))}). The "
+             "hopper study's flat-bottomed silo (10 764 spheres d = 0.9–1.1, μ = 0.5, cohesionless, no rolling or "
+             "torsion resistance: its model is sliding friction with Luding's plastic normal law, k₁ = 0.2 k̂₂), "
+             "2 MPI ranks; every rung of a seed discharges its filled silo (the full model's fill). Rung: no "
+             "plasticity (k₁ = k̂₂, `-var k1r 1`, three seeds); the peer, LAMMPS granular hooke + linear_history with "
+             "fix wall/gran/region (the hopper study's, one seed: its paired difference has no seed scatter, its "
+             "verdicts stay unresolved; its batch errors: hopper/table.md). The observable is the flow rate W (the "
+             f"slope of the discharged mass from {STEADY_AFTER:g} time units after opening), one number per run: "
+             "each rung's paired relative difference ± σ, the bound |Δ/x| + 2σ. " + VERDICT_RULE, "",
+             "| orifice | rung | runs | W (mean ± standard error) |", "|---|---|---:|---:|"]
+    for (D, n), w in sorted(by.items(), key=lambda x: (float(x[0][0]), list(RUNGS).index(x[0][1]))):
+        m, e = seed_mean(w)
+        lines.append(f"| {D} | {n} | {len(w)} | {m:.4g} ± {e:.2g} |")
+    lines += [""] + ladder_table(rungs)
+    lines += ["", "### Cost", "", _cost_note(cost) + "; the silo adds its walls and gravity."]
+    return lines
+
+
 def ladder_report(runs: Sequence[tuple[dict, Path]], out: Path, cost_csv: Path | None = None,
-                  plates: Path | None = None, drum: Path | None = None) -> list[Path]:
+                  plates: Path | None = None, drum: Path | None = None, hopper: Path | None = None) -> list[Path]:
     """out/: per scene a table and a figure (table.md and ladder.png: the compression; tension.md and
-    tension.png; die.md and die.png; drum.md and drum.png) and verdicts.csv over all, from the studies
+    tension.png; die.md and die.png; drum.md and drum.png; hopper.md and hopper.png) and verdicts.csv
+    over all, from the studies
     `ladder` and `ladder_tension` (each run's knobs and its reduced folder; unreduced runs are left
     out), the die ladder's runs among the in.plates runs in `plates` (results/plates/), the drum
-    ladder's among the drum runs in `drum` (results/drum/) and the bench's cost table (out/cost.csv
-    unless given). Nothing reduced: nothing written."""
+    ladder's among the drum runs in `drum` (results/drum/), the silo's among the discharges in `hopper`
+    (results/hopper/) and the bench's cost table (out/cost.csv unless given). Nothing reduced:
+    nothing written."""
     from luding_analysis.io.provenance import product_provenance, read_provenance
 
     have = [(k, Path(d)) for k, d in runs if (Path(d) / "run.json").is_file()]
@@ -697,7 +777,8 @@ def ladder_report(runs: Sequence[tuple[dict, Path]], out: Path, cost_csv: Path |
     tension = [(k, d) for k, d in have if k["tension"] and (d / "tension.csv").is_file()]
     die = die_runs(plates) if plates else []
     drums = drum_runs(drum) if drum else []
-    if not (compression or tension or die or drums):
+    silos = hopper_runs(hopper) if hopper else []
+    if not (compression or tension or die or drums or silos):
         return []
     out.mkdir(parents=True, exist_ok=True)
     cost = _norm_cost(Path(cost_csv) if cost_csv else out / "cost.csv")
@@ -720,7 +801,10 @@ def ladder_report(runs: Sequence[tuple[dict, Path]], out: Path, cost_csv: Path |
                "largest relative difference [%]"),
               ("drum", drums, drum_rungs, drum_table, "drum",
                "The model ladder of LAMMPS' rotating drum (4000 spheres, both types rough, no adhesion, 5 pour seeds): "
-               "each rung's |Δθ/θ| of the dynamic angle of repose to the full model", "|Δθ/θ| [%]"))
+               "each rung's |Δθ/θ| of the dynamic angle of repose to the full model", "|Δθ/θ| [%]"),
+              ("hopper", silos, hopper_rungs, hopper_table, "hopper",
+               "The model ladder of the silo's discharge (10 764 spheres, μ = 0.5, cohesionless; 3 filled silos): "
+               "each rung's |ΔW/W| to the full model per orifice", "|ΔW/W| [%]"))
     for scene, group, make_rungs, make_table, stem, caption, ylabel in scenes:
         if not group:
             continue
