@@ -210,6 +210,7 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::operator()(
       a_f = f, a_torque = torque;
   const int i = d_ilist[ii];
   const double radi = radius[i];
+  const double vi[3] = {v(i, 0), v(i, 1), v(i, 2)}, wi[3] = {omega(i, 0), omega(i, 1), omega(i, 2)};
   double fi[3] = {0.0, 0.0, 0.0}, ti[3] = {0.0, 0.0, 0.0};
 
   for (int jj = 0; jj < d_numneigh[i]; jj++) {
@@ -228,21 +229,21 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::operator()(
     d_firsttouch(i, jj) = 1;
     const int m = (MODES == MIXED) ? d_pair_modes(type[i] * ntp1 + type[j]) : MODES;
     switch (m) {    // resolved at compile time for one mode set
-      case 0: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, 0>(i, j, jj, del, rsq, fi, ti, ev); break;
-      case SLIDE: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE>(i, j, jj, del, rsq, fi, ti, ev); break;
-      case ROLL: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, ROLL>(i, j, jj, del, rsq, fi, ti, ev); break;
+      case 0: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, 0>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
+      case SLIDE: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
+      case ROLL: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, ROLL>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
       case SLIDE | ROLL:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL>(i, j, jj, del, rsq, fi, ti, ev);
+        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
         break;
-      case TWIST: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, TWIST>(i, j, jj, del, rsq, fi, ti, ev); break;
+      case TWIST: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
       case SLIDE | TWIST:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | TWIST>(i, j, jj, del, rsq, fi, ti, ev);
+        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
         break;
       case ROLL | TWIST:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, ROLL | TWIST>(i, j, jj, del, rsq, fi, ti, ev);
+        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, ROLL | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
         break;
       default:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL | TWIST>(i, j, jj, del, rsq, fi, ti, ev);
+        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
     }
   }
   for (int d = 0; d < 3; d++) {
@@ -265,8 +266,8 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::operator()(
 template <class DeviceType>
 template <int NEIGHFLAG, int EVFLAG, int ADVANCE, int M>
 KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::one_contact(int i, int j, int jj, const double *del,
-                                                                      double rsq, double *fi, double *ti,
-                                                                      EV_FLOAT &ev) const
+                                                                      double rsq, const double *vi, const double *wi,
+                                                                      double *fi, double *ti, EV_FLOAT &ev) const
 {
   Kokkos::View<F_FLOAT *[3], typename DAT::t_f_array::array_layout, typename KKDevice<DeviceType>::value,
                Kokkos::MemoryTraits<AtomicF<NEIGHFLAG>::value>>
@@ -277,21 +278,33 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::one_contact(int i, int
   // sliding spring (antisymmetric under i <-> j); delta_max and the rolling and torsion springs
   // are the same seen from either side, so they are stored times +1 or -1 by which of the two
   // has the smaller tag: the negation then flips that sign with the side, and they read back
-  double history[NH];
-  const double sym = (tag[i] < tag[j]) ? 1.0 : -1.0;
-  auto sign = [sym](int k) { return (k >= slide_slot(M) && k < slide_slot(M) + 3 && (M & SLIDE)) ? 1.0 : sym; };
-  for (int k = 0; k < NH; k++) history[k] = sign(k) * d_firsthistory(i, nh * jj + k);
+  // where the row is contiguous (LayoutRight: the host) the kernel works on it in place, the
+  // symmetric slots flipped to and from the stored sign when the smaller tag is j's
+  constexpr bool IN_PLACE = std::is_same_v<typename decltype(d_firsthistory)::array_layout, Kokkos::LayoutRight>;
+  double copy[NH];
+  const bool flip = tag[i] > tag[j];
+  auto symmetric = [](int k) { return !((M & SLIDE) && k >= slide_slot(M) && k < slide_slot(M) + 3); };
+  double *history = (IN_PLACE && ADVANCE) ? &d_firsthistory(i, nh * jj) : copy;
+  if (history == copy)
+    for (int k = 0; k < NH; k++) copy[k] = d_firsthistory(i, nh * jj + k);
+  if (flip)
+    for (int k = 0; k < NH; k++)
+      if (symmetric(k)) history[k] = -history[k];
   const double radi = radius[i], radj = radius[j];
   const Touch touch_ij = sphere_touch(del, rsq, radi, radj);
-  const double vi[3] = {v(i, 0), v(i, 1), v(i, 2)}, vj[3] = {v(j, 0), v(j, 1), v(j, 2)};
-  const double wi[3] = {omega(i, 0), omega(i, 1), omega(i, 2)}, wj[3] = {omega(j, 0), omega(j, 1), omega(j, 2)};
+  const double vj[3] = {v(j, 0), v(j, 1), v(j, 2)}, wj[3] = {omega(j, 0), omega(j, 1), omega(j, 2)};
   const Motion motion{vi, vj, wi, wj};
   double fc[3], tci[3], tcj[3];
   Report report;
   contact<M, EVFLAG ? ENERGY : FORCES>(d_coeffs(type[i] * ntp1 + type[j]), touch_ij, motion, history, scheme, fc,
                                         tci, tcj, report);
-  if (ADVANCE)
-    for (int k = 0; k < NH; k++) d_firsthistory(i, nh * jj + k) = sign(k) * history[k];
+  if (ADVANCE) {
+    if (flip)
+      for (int k = 0; k < NH; k++)
+        if (symmetric(k)) history[k] = -history[k];
+    if (history == copy)
+      for (int k = 0; k < NH; k++) d_firsthistory(i, nh * jj + k) = copy[k];
+  }
   for (int d = 0; d < 3; d++) {
     fi[d] += fc[d];
     ti[d] += tci[d];
