@@ -273,13 +273,12 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::one_contact(int i, int
                Kokkos::MemoryTraits<AtomicF<NEIGHFLAG>::value>>
       a_f = f, a_torque = torque;
   constexpr int NH = history_size(M);
-  // the history row may be strided (LayoutLeft on GPUs): the kernel works on a copy.  Fix
-  // NEIGH_HISTORY/KK hands a contact's record from i's list to j's negated, right only for the
-  // sliding spring (antisymmetric under i <-> j); delta_max and the rolling and torsion springs
-  // are the same seen from either side, so they are stored times +1 or -1 by which of the two
-  // has the smaller tag: the negation then flips that sign with the side, and they read back
-  // where the row is contiguous (LayoutRight: the host) the kernel works on it in place, the
-  // symmetric slots flipped to and from the stored sign when the smaller tag is j's
+  // Fix NEIGH_HISTORY/KK hands a contact's record from i's list to j's negated, right only for
+  // the sliding spring (antisymmetric under i <-> j); delta_max and the rolling and torsion springs
+  // are the same seen from either side, so they are stored negated when j has the smaller tag: the
+  // handover's negation then flips them with the side, and they read back.  A contiguous row
+  // (LayoutRight: the host) is worked on in place; a strided one (LayoutLeft on GPUs), or one the
+  // set-up must not advance, through a copy
   constexpr bool IN_PLACE = std::is_same_v<typename decltype(d_firsthistory)::array_layout, Kokkos::LayoutRight>;
   double copy[NH];
   const bool flip = tag[i] > tag[j];
