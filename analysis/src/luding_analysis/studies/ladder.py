@@ -28,7 +28,7 @@ import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Mapping, NamedTuple, Sequence
 
 import numpy as np
 
@@ -367,29 +367,55 @@ def compression_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, floa
     return note_deck_versions(rungs, blobs)
 
 
-def tension_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float]) -> list[Rung]:
-    """The tension ladder: each rung's tensile strength σ_t against the full model's, per p_c, μ and
-    reading."""
+class Case(NamedTuple):
+    """A case of a scene observed by one number per run: its label in the tables, μ, reading, and
+    what else names it (the silo's orifice)."""
+
+    label: str
+    mu: float
+    coulomb: str
+    tag: str = ""
+
+
+#: one number per run: case -> rung -> seed -> value
+ScalarValues = dict[Case, dict[str, dict[int, float]]]
+
+
+def scalar_rungs(values: ScalarValues, scene: str, observable: str, cost: Mapping[str, float]) -> list[Rung]:
+    """Each rung of each case against the case's full model (compare_scalar), in the cases' order."""
+    out = []
+    for case, by_rung in values.items():
+        for rung in RUNGS:
+            if rung != FULL and rung in by_rung and FULL in by_rung:
+                r = compare_scalar(case.label, case.mu, case.coulomb, rung, by_rung[rung], by_rung[FULL], observable)
+                r.scene, r.cost_ratio = scene, cost.get(rung, math.nan)
+                out.append(r)
+    return out
+
+
+def _tension_case(k: Mapping) -> Case:
+    return Case(f"σ_t after p_c = {k['stargets']}, {case_of(k['mu'], k['coulomb'])}", k["mu"], k["coulomb"])
+
+
+def tension_values(runs: Sequence[tuple[dict, Path]]) -> ScalarValues:
+    """The tensile strength σ_t of each run, per p_c, μ and reading."""
     from luding_analysis.studies.tension import read_tension
 
-    strength: dict[tuple[str, float, str], dict[str, dict[int, float]]] = {}
+    values: ScalarValues = {}
+    for k, d in sorted(runs, key=lambda kd: (kd[0]["stargets"], kd[0]["mu"], kd[0]["coulomb"])):
+        values.setdefault(_tension_case(k), {}).setdefault(rung_of(k), {})[k["seed"]] = read_tension(d).strength
+    return values
+
+
+def tension_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float],
+                  values: ScalarValues | None = None) -> list[Rung]:
+    """The tension ladder: each rung's tensile strength σ_t against the full model's, per p_c, μ and
+    reading (values: tension_values of the runs, when already read)."""
     blobs: dict[tuple[str, str], set[str]] = {}
     for k, d in runs:
-        case = (k["stargets"], k["mu"], k["coulomb"])
-        strength.setdefault(case, {}).setdefault(rung_of(k), {})[k["seed"]] = read_tension(d).strength
-        blobs.setdefault((f"σ_t after p_c = {k['stargets']}, {case_of(k['mu'], k['coulomb'])}", rung_of(k)),
-                         set()).add(_blob(d))
-    out = []
-    for (pc, mu, coulomb), by_rung in sorted(strength.items()):
-        if FULL not in by_rung:
-            continue
-        case = f"σ_t after p_c = {pc}, {case_of(mu, coulomb)}"
-        for rung in RUNGS:
-            if rung != FULL and rung in by_rung:
-                r = compare_scalar(case, mu, coulomb, rung, by_rung[rung], by_rung[FULL], "σ_t")
-                r.scene, r.cost_ratio = "tension", cost.get(rung, math.nan)
-                out.append(r)
-    return note_deck_versions(out, blobs)
+        blobs.setdefault((_tension_case(k).label, rung_of(k)), set()).add(_blob(d))
+    rungs = scalar_rungs(values if values is not None else tension_values(runs), "tension", "σ_t", cost)
+    return note_deck_versions(rungs, blobs)
 
 
 #: the die ladder's scene: in.plates' knobs that its runs share (the rest the deck's defaults), and
@@ -483,24 +509,25 @@ def drum_runs(drum: Path) -> list[tuple[dict, Path]]:
     return out
 
 
-def drum_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float]) -> list[Rung]:
-    """The drum ladder: each rung's dynamic angle of repose (the frames' mean over the second half
-    of the turn, studies.drum.steady_mean) against the full model's, paired by pour seed."""
+DRUM_CASE = Case("dynamic angle, μ = 0.5, coulomb repulsive", 0.5, "repulsive")
+
+
+def drum_values(runs: Sequence[tuple[dict, Path]]) -> ScalarValues:
+    """The dynamic angle of repose of each run (the frames' mean over the second half of the turn,
+    studies.drum.steady_mean)."""
     from luding_analysis.studies.drum import read_angles, steady_mean
 
-    angle: dict[str, dict[int, float]] = {}
+    values: ScalarValues = {DRUM_CASE: {}}
     for k, d in runs:
-        angle.setdefault(k["rung"], {})[k["seed"]] = steady_mean(read_angles(d)[1])[0]
-    out = []
-    if FULL not in angle:
-        return out
-    for rung in RUNGS:
-        if rung != FULL and rung in angle:
-            r = compare_scalar("dynamic angle, μ = 0.5, coulomb repulsive", 0.5, "repulsive", rung, angle[rung],
-                               angle[FULL], "angle")
-            r.scene, r.cost_ratio = "drum", cost.get(rung, math.nan)
-            out.append(r)
-    return out
+        values[DRUM_CASE].setdefault(k["rung"], {})[k["seed"]] = steady_mean(read_angles(d)[1])[0]
+    return values
+
+
+def drum_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float],
+               values: ScalarValues | None = None) -> list[Rung]:
+    """The drum ladder: each rung's dynamic angle of repose against the full model's, paired by pour
+    seed (values: drum_values of the runs, when already read)."""
+    return scalar_rungs(values if values is not None else drum_values(runs), "drum", "angle", cost)
 
 
 def hopper_rung(params: Mapping[str, str]) -> str | None:
@@ -529,25 +556,23 @@ def hopper_runs(hopper: Path) -> list[tuple[dict, Path]]:
     return [(k, d) for k, d in out if k["D"] in laddered]
 
 
-def hopper_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float]) -> list[Rung]:
-    """The silo's ladder: each rung's flow rate W at an orifice against the full model's, paired by
-    filled silo (seed); a rung with one seed is compared on its batch errors instead."""
+def hopper_values(runs: Sequence[tuple[dict, Path]]) -> ScalarValues:
+    """The flow rate W of each discharge (0 where it arched), per orifice."""
     from luding_analysis.studies.hopper import STEADY_AFTER, read_discharge
 
-    rate: dict[tuple[str, str], dict[int, float]] = {}
-    for k, d in runs:
+    values: ScalarValues = {}
+    for k, d in sorted(runs, key=lambda kd: float(kd[0]["D"])):
         q = read_discharge(d / "log.lammps.gz", STEADY_AFTER)
-        rate.setdefault((k["D"], k["rung"]), {})[k["seed"]] = q.rate if q.flowing else 0.0
-    out = []
-    for D in sorted({D for D, _ in rate}, key=float):
-        full = rate.get((D, FULL), {})
-        for rung in RUNGS:
-            if rung != FULL and (D, rung) in rate:
-                r = compare_scalar(f"W at D = {D} d, μ = 0.5, coulomb repulsive", 0.5, "repulsive", rung,
-                                   rate[(D, rung)], full, "W")
-                r.scene, r.cost_ratio = "hopper", cost.get(rung, math.nan)
-                out.append(r)
-    return out
+        case = Case(f"W at D = {k['D']} d, μ = 0.5, coulomb repulsive", 0.5, "repulsive", k["D"])
+        values.setdefault(case, {}).setdefault(k["rung"], {})[k["seed"]] = q.rate if q.flowing else 0.0
+    return values
+
+
+def hopper_rungs(runs: Sequence[tuple[dict, Path]], cost: Mapping[str, float],
+                 values: ScalarValues | None = None) -> list[Rung]:
+    """The silo's ladder: each rung's flow rate W at an orifice against the full model's, paired by
+    filled silo (seed); a rung of one seed stays unresolved (values: hopper_values, when read)."""
+    return scalar_rungs(values if values is not None else hopper_values(runs), "hopper", "W", cost)
 
 
 # ------------------------------------------------------------------ the report (reproduce.py --figures)
@@ -588,6 +613,18 @@ def _cost_note(cost: Mapping[str, float]) -> str:
             "μ = 10⁻¹²)" if cost else "Cost per particle-step: not measured (no cost.csv)")
 
 
+def _mean_rows(values: ScalarValues, value_format: str = "{m:.4g} ± {e:.2g}", tag: bool = False) -> list[str]:
+    """Table rows: per case and rung the runs' mean ± standard error (the case's tag first, if asked)."""
+    rows = []
+    for case, by_rung in values.items():
+        for n in RUNGS:
+            if n in by_rung:
+                m, e = seed_mean(list(by_rung[n].values()))
+                cells = ([case.tag] if tag else []) + [n, str(len(by_rung[n])), value_format.format(m=m, e=e)]
+                rows.append("| " + " | ".join(cells) + " |")
+    return rows
+
+
 def compression_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost: Mapping[str, float]) -> list[str]:
     from luding_analysis.io.provenance import analysis_commit
 
@@ -603,8 +640,8 @@ def compression_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], 
              "LAMMPS granular (hooke, linear_history, sds rolling and twisting; no adhesion, no plasticity) at its "
              "fixed Δt = 8·10⁻⁶. Rolling or torsion *off* keeps its block with μ = 10⁻¹² (the gas's blocks); "
              "sliding only is rolling and torsion off with k_c = 0 and k₁ = k̂₂ = 100, no plasticity k₁ = k̂₂ = 100, "
-             "no adhesion k_c = 0, no rotational background damping γ_br = 0. The tension and the die: "
-             "`tension.md`, `die.md`.",
+             "no adhesion k_c = 0, no rotational background damping γ_br = 0. The other scenes: "
+             "`tension.md`, `die.md`, `drum.md`, `hopper.md`.",
              "",
              f"Each rung against the full model of its case, seed by seed, on 100 pressures log-spaced over "
              f"p = {P_RANGE[0]:g}–{P_RANGE[1]:g} where every run of the comparison is quasi-static (E_k/E_p < "
@@ -621,15 +658,12 @@ def compression_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], 
     return lines
 
 
-def tension_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost: Mapping[str, float]) -> list[str]:
+def tension_table(have: Sequence[tuple[dict, Path]], values: ScalarValues, rungs: Sequence[Rung],
+                  cost: Mapping[str, float]) -> list[str]:
     from luding_analysis.io.provenance import analysis_commit
-    from luding_analysis.studies.tension import read_tension
 
     seeds = sorted({k["seed"] for k, _ in have})
     walls, cpus = _walls_table(have)
-    by: dict[str, list[float]] = {}
-    for k, d in have:
-        by.setdefault(rung_of(k), []).append(read_tension(d).strength)
     lines = ["# The model ladder: which pieces of the contact model the tension after consolidation needs "
              "(study `ladder_tension`)", "",
              f"Made by `inputs/reproduce.py --figures` (luding_analysis.studies.ladder) at commit {analysis_commit()} "
@@ -646,10 +680,7 @@ def tension_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost
              + VERDICT_RULE + " Sliding only and the peer (LAMMPS granular, no adhesion) are not run: without "
              "adhesion there is no tensile strength, as the no-adhesion rung shows.", "",
              "| rung | seeds | σ_t (mean ± standard error) |", "|---|---:|---:|"]
-    for n in RUNGS:
-        if n in by:
-            m, e = seed_mean(by[n])
-            lines.append(f"| {n} | {len(by[n])} | {m:.4g} ± {e:.2g} |")
+    lines += _mean_rows(values)
     lines += [""] + ladder_table(rungs)
     lines += ["", "### Cost", "", _cost_note(cost) + "; the tension's runs use the same pair style and damping. "
               f"The runs' own steps and wall times (run.json; {', '.join(cpus)}, one MPI rank per run, two runs at "
@@ -696,14 +727,11 @@ def die_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost: Ma
     return lines
 
 
-def drum_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost: Mapping[str, float]) -> list[str]:
+def drum_table(have: Sequence[tuple[dict, Path]], values: ScalarValues, rungs: Sequence[Rung],
+               cost: Mapping[str, float]) -> list[str]:
     from luding_analysis.io.provenance import analysis_commit
-    from luding_analysis.studies.drum import read_angles, steady_mean
 
     seeds = sorted({k["seed"] for k, _ in have})
-    by: dict[str, list[float]] = {}
-    for k, d in have:
-        by.setdefault(k["rung"], []).append(steady_mean(read_angles(d)[1])[0])
     lines = ["# The model ladder: which pieces of the contact model LAMMPS' rotating drum needs (`rough*`)", "",
              f"Made by `inputs/reproduce.py --figures` (luding_analysis.studies.ladder) at commit {analysis_commit()} "
              f"from the {len(have)} runs of `inputs/drum/study.py rough plain gran` in results/drum/ (deck "
@@ -720,25 +748,19 @@ def drum_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost: M
              "the frames' mean over the second half of the turn), one number per run: each rung's paired "
              "relative difference ± σ and the bound |Δ/x| + 2σ. " + VERDICT_RULE, "",
              "| rung | seeds | angle (°, mean ± standard error) |", "|---|---:|---:|"]
-    for n in RUNGS:
-        if n in by:
-            m, e = seed_mean(by[n])
-            lines.append(f"| {n} | {len(by[n])} | {m:.2f} ± {e:.2f} |")
+    lines += _mean_rows(values, "{m:.2f} ± {e:.2f}")
     lines += [""] + ladder_table(rungs)
     lines += ["", "### Cost", "", _cost_note(cost) + "; the drum's own loop times per particle-step: "
               "results/drum/table.md (runs one after another, not side by side)."]
     return lines
 
 
-def hopper_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost: Mapping[str, float]) -> list[str]:
+def hopper_table(have: Sequence[tuple[dict, Path]], values: ScalarValues, rungs: Sequence[Rung],
+                 cost: Mapping[str, float]) -> list[str]:
     from luding_analysis.io.provenance import analysis_commit
-    from luding_analysis.studies.hopper import STEADY_AFTER, read_discharge
+    from luding_analysis.studies.hopper import STEADY_AFTER
 
     seeds = sorted({k["seed"] for k, _ in have})
-    by: dict[tuple[str, str], list[float]] = {}
-    for k, d in have:
-        q = read_discharge(d / "log.lammps.gz", STEADY_AFTER)
-        by.setdefault((k["D"], k["rung"]), []).append(q.rate if q.flowing else 0.0)
     lines = ["# The model ladder: what the silo's discharge needs of the contact model (`elastic_*`)", "",
              f"Made by `inputs/reproduce.py --figures` (luding_analysis.studies.ladder) at commit {analysis_commit()} "
              f"from the {len(have)} runs of `inputs/hopper/study.py` in results/hopper/ (deck `inputs/hopper/in.hopper`; "
@@ -752,9 +774,7 @@ def hopper_table(have: Sequence[tuple[dict, Path]], rungs: Sequence[Rung], cost:
              f"slope of the discharged mass from {STEADY_AFTER:g} time units after opening), one number per run: "
              "each rung's paired relative difference ± σ, the bound |Δ/x| + 2σ. " + VERDICT_RULE, "",
              "| orifice | rung | runs | W (mean ± standard error) |", "|---|---|---:|---:|"]
-    for (D, n), w in sorted(by.items(), key=lambda x: (float(x[0][0]), list(RUNGS).index(x[0][1]))):
-        m, e = seed_mean(w)
-        lines.append(f"| {D} | {n} | {len(w)} | {m:.4g} ± {e:.2g} |")
+    lines += _mean_rows(values, tag=True)
     lines += [""] + ladder_table(rungs)
     lines += ["", "### Cost", "", _cost_note(cost) + "; the silo adds its walls and gravity."]
     return lines
@@ -789,29 +809,36 @@ def ladder_report(runs: Sequence[tuple[dict, Path]], out: Path, cost_csv: Path |
 
     written: list[Path] = []
     everything: list[Rung] = []
-    scenes = (("compression", compression, compression_rungs, compression_table, "ladder",
+    scenes = (("compression", compression, compression_rungs, compression_table, None, "ladder",
                "The model ladder of the isotropic compression (1728 spheres, g_r = 0.2, μ_r = 0.1, 5 paired seeds): "
                "each rung's largest |Δe/e| to the full model over p = 50–2000", "largest |Δe/e| over p = 50–2000 [%]"),
-              ("tension", tension, tension_rungs, tension_table, "tension",
+              ("tension", tension, tension_rungs, tension_table, tension_values, "tension",
                "The model ladder of the tension after consolidation (1728 spheres, μ = 1, μ_r = 0.1, p_c = 500, "
                "5 paired seeds): each rung's |Δσ_t/σ_t| to the full model", "|Δσ_t/σ_t| [%]"),
-              ("die", die, die_rungs, die_table, "die",
+              ("die", die, die_rungs, die_table, None, "die",
                "The model ladder of the laterally periodic die compaction (1000 spheres, μ = 1, μ_r = 0.1, 5 paired "
                "seeds): each rung's largest |Δe/e| over σ_top = 50–1000 on loading and its |ΔK₀/K₀| at the hold",
                "largest relative difference [%]"),
-              ("drum", drums, drum_rungs, drum_table, "drum",
+              ("drum", drums, drum_rungs, drum_table, drum_values, "drum",
                "The model ladder of LAMMPS' rotating drum (4000 spheres, both types rough, no adhesion, 5 pour seeds): "
                "each rung's |Δθ/θ| of the dynamic angle of repose to the full model", "|Δθ/θ| [%]"),
-              ("hopper", silos, hopper_rungs, hopper_table, "hopper",
+              ("hopper", silos, hopper_rungs, hopper_table, hopper_values, "hopper",
                "The model ladder of the silo's discharge (10 764 spheres, μ = 0.5, cohesionless; 3 filled silos): "
                "each rung's |ΔW/W| to the full model per orifice", "|ΔW/W| [%]"))
-    for scene, group, make_rungs, make_table, stem, caption, ylabel in scenes:
+    # a scene of one number per run reads its runs once (read: its values) for the rungs and the table
+    for scene, group, make_rungs, make_table, read, stem, caption, ylabel in scenes:
         if not group:
             continue
-        rungs = make_rungs(group, cost)
+        if read is None:
+            rungs = make_rungs(group, cost)
+            lines = make_table(group, rungs, cost)
+        else:
+            values = read(group)
+            rungs = make_rungs(group, cost, values)
+            lines = make_table(group, values, rungs, cost)
         everything += rungs
         table = out / f"{SCENES[scene].stem}.md"
-        table.write_text("\n".join(make_table(group, rungs, cost)) + "\n")
+        table.write_text("\n".join(lines) + "\n")
         written.append(table)
         if rungs:
             written += ladder_figure(rungs, out, stem, caption + " (bar: −2σ to the bound, +2σ), against its cost "
