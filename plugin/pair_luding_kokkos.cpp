@@ -23,7 +23,8 @@ using namespace Luding;
 
 template <class DeviceType>
 PairLudingKokkos<DeviceType>::PairLudingKokkos(LAMMPS *lmp) :
-    PairLuding(lmp), d_overlap("luding/kk:overlap"), fix_historyKK(nullptr)
+    PairLuding(lmp), d_overlap("luding/kk:overlap"), h_overlap(Kokkos::create_mirror_view(d_overlap)),
+    fix_historyKK(nullptr)
 {
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
@@ -169,7 +170,7 @@ template <class DeviceType> void PairLudingKokkos<DeviceType>::compute(int eflag
     k_vatom.template modify<DeviceType>();
     k_vatom.template sync<LMPHostType>();
   }
-  auto h_overlap = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), d_overlap);
+  Kokkos::deep_copy(h_overlap, d_overlap);
   report_overlap(static_cast<bigint>(h_overlap(0)), h_overlap(1));
   copymode = 0;
 }

@@ -68,6 +68,7 @@ template <class DeviceType> class PairLudingKokkos : public PairLuding {
   Kokkos::View<int *, DeviceType> d_pair_modes;
   // contacts deeper than the smaller radius this step: count and the deepest delta/a_min
   Kokkos::View<double[2], DeviceType> d_overlap;
+  typename Kokkos::View<double[2], DeviceType>::HostMirror h_overlap;    // made once: read every step
 
   Luding::Scheme scheme;
   int ntp1, nh, nlocal, newton_pair, neighflag;
