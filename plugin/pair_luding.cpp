@@ -459,19 +459,12 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
   fforce = 0.0;
   if (rsq >= radsum * radsum || layout_modes < 0) return 0.0;
 
-  // find this contact's history in the pair's neighbor list: under i, or (the caller's list
-  // may hold the pair the other way round) under j, seen from i
-  double history[history_size(SLIDE | ROLL | TWIST)] = {0.0};
-  auto find = [&](int a, int b) -> const double * {
-    if (a >= atom->nlocal) return nullptr;    // only owned atoms have lists
-    const int *jlist = list->firstneigh[a];
-    for (int jj = 0; jj < list->numneigh[a]; jj++)
-      if ((jlist[jj] & NEIGHMASK) == b) return &fix_history->firstvalue[a][size_history * jj];
-    return nullptr;
-  };
-  if (const double *stored = find(i, j)) memcpy(history, stored, size_history * sizeof(double));
-  else if (const double *swapped = find(j, i))
-    transfer_history(const_cast<double *>(swapped), history, jtype, itype);
+  // this contact's history: under i, or (the caller's list may hold the pair the other way
+  // round) under j, seen from i
+  constexpr int NH_MAX = history_size(SLIDE | ROLL | TWIST);
+  double history[NH_MAX] = {0.0}, swapped[NH_MAX];
+  if (!stored_history(i, j, history) && stored_history(j, i, swapped))
+    transfer_history(swapped, history, jtype, itype);
 
   double **x = atom->x;
   const double del[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
@@ -489,6 +482,24 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
                            double((r.sliding & TWIST) != 0)};
   memcpy(svector, values, sizeof(values));
   return r.energy;
+}
+
+/* ----------------------------------------------------------------------
+   the history a holds for contact (a,b) in the pair's neighbor list, into
+   record; false where a is a ghost (only owned atoms have lists) or b is not
+   in a's list
+------------------------------------------------------------------------- */
+
+bool PairLuding::stored_history(int a, int b, double *record)
+{
+  if (a >= atom->nlocal) return false;
+  const int *jlist = list->firstneigh[a];
+  for (int jj = 0; jj < list->numneigh[a]; jj++)
+    if ((jlist[jj] & NEIGHMASK) == b) {
+      memcpy(record, &fix_history->firstvalue[a][size_history * jj], size_history * sizeof(double));
+      return true;
+    }
+  return false;
 }
 
 /* ----------------------------------------------------------------------

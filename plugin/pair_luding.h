@@ -91,6 +91,8 @@ class PairLuding : public Pair {
 
   // the style of its history fix (pair_style luding/kk: the Kokkos one)
   virtual std::string history_fix_style() const { return "NEIGH_HISTORY"; }
+  // single(): the history a holds for contact (a,b), as a sees it; false if none
+  virtual bool stored_history(int a, int b, double *record);
 
   void allocate();
   void mix(int, int);

@@ -21,6 +21,17 @@
 using namespace LAMMPS_NS;
 using namespace Luding;
 
+namespace {
+// Fix NEIGH_HISTORY/KK hands a contact's record from i's list to j's negated, right only for the
+// sliding spring (antisymmetric under i <-> j); delta_max and the rolling and torsion springs are
+// the same seen from either side, so they are stored negated when j has the smaller tag: the
+// handover's negation then flips them with the side, and they read back
+KOKKOS_INLINE_FUNCTION constexpr bool signed_by_tags(int modes, int slot)
+{
+  return !((modes & SLIDE) && slot >= slide_slot(modes) && slot < slide_slot(modes) + 3);
+}
+}    // namespace
+
 template <class DeviceType>
 PairLudingKokkos<DeviceType>::PairLudingKokkos(LAMMPS *lmp) :
     PairLuding(lmp), d_overlap("luding/kk:overlap"), h_overlap(Kokkos::create_mirror_view(d_overlap)),
@@ -31,8 +42,6 @@ PairLudingKokkos<DeviceType>::PairLudingKokkos(LAMMPS *lmp) :
   execution_space = ExecutionSpaceFromDevice<DeviceType>::space;
   datamask_read = X_MASK | V_MASK | OMEGA_MASK | F_MASK | TORQUE_MASK | TYPE_MASK | TAG_MASK | RADIUS_MASK | RMASS_MASK;
   datamask_modify = F_MASK | TORQUE_MASK;
-  // single() reads the host neighbor list and history, which a kk run does not keep
-  single_enable = 0;
 }
 
 template <class DeviceType> PairLudingKokkos<DeviceType>::~PairLudingKokkos()
@@ -172,7 +181,40 @@ template <class DeviceType> void PairLudingKokkos<DeviceType>::compute(int eflag
   }
   Kokkos::deep_copy(h_overlap, d_overlap);
   report_overlap(static_cast<bigint>(h_overlap(0)), h_overlap(1));
+  evaluations++;
   copymode = 0;
+}
+
+/* ----------------------------------------------------------------------
+   single()'s history of contact (a,b) as a sees it: from host copies of the
+   list and the history (made at most once per force evaluation: compute
+   pair/local calls single() for every pair), its symmetric slots signed back
+------------------------------------------------------------------------- */
+
+template <class DeviceType> bool PairLudingKokkos<DeviceType>::stored_history(int a, int b, double *record)
+{
+  if (a >= atom->nlocal) return false;
+  if (host_copy_of != evaluations) {
+    auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
+    h_neighbors = Kokkos::create_mirror_view(k_list->d_neighbors);
+    h_numneigh = Kokkos::create_mirror_view(k_list->d_numneigh);
+    Kokkos::deep_copy(h_neighbors, k_list->d_neighbors);
+    Kokkos::deep_copy(h_numneigh, k_list->d_numneigh);
+    fix_historyKK->k_firstvalue.sync_host();
+    host_copy_of = evaluations;
+  }
+  const auto h_history = fix_historyKK->k_firstvalue.h_view;
+  for (int jj = 0; jj < h_numneigh(a); jj++) {
+    if ((h_neighbors(a, jj) & NEIGHMASK) != b) continue;
+    const int modes = pair_modes[atom->type[a] * (atom->ntypes + 1) + atom->type[b]];
+    const bool flip = atom->tag[a] > atom->tag[b];
+    for (int k = 0; k < size_history; k++) {
+      const double value = h_history(a, size_history * jj + k);
+      record[k] = (flip && signed_by_tags(modes, k)) ? -value : value;
+    }
+    return true;
+  }
+  return false;
 }
 
 // the kernel of the pairs' one mode set for the whole loop, or (a mixture) each pair's
@@ -274,22 +316,18 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::one_contact(int i, int
                Kokkos::MemoryTraits<AtomicF<NEIGHFLAG>::value>>
       a_f = f, a_torque = torque;
   constexpr int NH = history_size(M);
-  // Fix NEIGH_HISTORY/KK hands a contact's record from i's list to j's negated, right only for
-  // the sliding spring (antisymmetric under i <-> j); delta_max and the rolling and torsion springs
-  // are the same seen from either side, so they are stored negated when j has the smaller tag: the
-  // handover's negation then flips them with the side, and they read back.  A contiguous row
+  // the record's symmetric slots are signed by the tags (signed_by_tags).  A contiguous row
   // (LayoutRight: the host) is worked on in place; a strided one (LayoutLeft on GPUs), or one the
   // set-up must not advance, through a copy
   constexpr bool IN_PLACE = std::is_same_v<typename decltype(d_firsthistory)::array_layout, Kokkos::LayoutRight>;
   double copy[NH];
   const bool flip = tag[i] > tag[j];
-  auto symmetric = [](int k) { return !((M & SLIDE) && k >= slide_slot(M) && k < slide_slot(M) + 3); };
   double *history = (IN_PLACE && ADVANCE) ? &d_firsthistory(i, nh * jj) : copy;
   if (history == copy)
     for (int k = 0; k < NH; k++) copy[k] = d_firsthistory(i, nh * jj + k);
   if (flip)
     for (int k = 0; k < NH; k++)
-      if (symmetric(k)) history[k] = -history[k];
+      if (signed_by_tags(M, k)) history[k] = -history[k];
   const double radi = radius[i], radj = radius[j];
   const Touch touch_ij = sphere_touch(del, rsq, radi, radj);
   const double vj[3] = {v(j, 0), v(j, 1), v(j, 2)}, wj[3] = {omega(j, 0), omega(j, 1), omega(j, 2)};
@@ -301,7 +339,7 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::one_contact(int i, int
   if (ADVANCE) {
     if (flip)
       for (int k = 0; k < NH; k++)
-        if (symmetric(k)) history[k] = -history[k];
+        if (signed_by_tags(M, k)) history[k] = -history[k];
     if (history == copy)
       for (int k = 0; k < NH; k++) d_firsthistory(i, nh * jj + k) = copy[k];
   }

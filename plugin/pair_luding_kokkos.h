@@ -42,6 +42,7 @@ template <class DeviceType> class PairLudingKokkos : public PairLuding {
 
  protected:
   std::string history_fix_style() const override;
+  bool stored_history(int a, int b, double *record) override;
 
   typename AT::t_x_array_randomread x;
   typename AT::t_v_array_randomread v;
@@ -75,6 +76,12 @@ template <class DeviceType> class PairLudingKokkos : public PairLuding {
   int eflag_atom_kk, vflag_atom_kk, vflag_global_kk, eflag_global_kk;
 
   FixNeighHistoryKokkos<DeviceType> *fix_historyKK;
+
+  // single()'s host copy of the neighbor list, taken once per force evaluation it reads
+  // (the history's DualView is synced to the host instead)
+  typename AT::t_neighbors_2d::HostMirror h_neighbors;
+  typename AT::t_int_1d::HostMirror h_numneigh;
+  bigint evaluations = 0, host_copy_of = -1;
 
   template <int NEIGHFLAG, int EVFLAG, int ADVANCE, int MODES> void launch(int inum, EV_FLOAT &ev);
   template <int NEIGHFLAG, int EVFLAG, int ADVANCE> void launch_modes(int inum, EV_FLOAT &ev);

@@ -147,6 +147,36 @@ def test_two_ranks_and_a_restart_give_the_same_state(tmp_path: Path):
     assert_same(run(kokkos(), second, tmp_path / "split", args=KK), ref)
 
 
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_compute_pair_local_reads_the_same_contacts(tmp_path: Path, ranks: int):
+    """single() under kk (compute pair/local, as the compression deck's sliding count uses it)
+    against the CPU style's after 300 steps: every pair's delta, delta_max, f_n, |f_t|, |f_r|,
+    |f_o| and slip flags (its own list: pairs under either atom, so the history is read from
+    either side and its tag-signed slots must read back)."""
+    pairs = ("compute pa all property/local patom1 patom2 cutoff radius\n"
+             "compute pl all pair/local p1 p2 p3 p4 p5 p6 p7 p8 p9 cutoff radius\n"
+             "run 0\n"
+             "write_dump all local pairs.dump c_pa[1] c_pa[2] c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5] &\n"
+             "    c_pl[6] c_pl[7] c_pl[8] c_pl[9] modify format float %.17g")
+    deck = scene("pair_style luding", f"pair_coeff * * {TABLE2}", (300,)) + pairs
+
+    def contacts(binary: list[str], where: Path, args: list[str] = ()) -> np.ndarray:
+        run(binary, deck, where, np_=ranks, args=args)
+        rows = np.loadtxt(where / "pairs.dump", skiprows=9, ndmin=2)
+        rows = rows[rows[:, 2] > 0]    # in touch (pair/local lists pairs within the radii's sum)
+        return rows[np.lexsort(rows[:, ::-1].T[-2:])] if len(rows) else rows
+
+    ref, got = contacts(cpu(), tmp_path / "cpu"), contacts(kokkos(), tmp_path / "kk", KK)
+    assert len(ref) > 50 and ref.shape == got.shape
+    assert np.array_equal(ref[:, :2], got[:, :2])
+    for col in range(2, ref.shape[1]):
+        scale = max(np.abs(ref[:, col]).max(), 1e-300)
+        assert np.abs(got[:, col] - ref[:, col]).max() <= 1e-8 * scale, col
+    # the history mattered: delta_max above delta somewhere, rolling and torsion loaded, some sliding
+    assert (ref[:, 3] > ref[:, 2] * (1 + 1e-6)).any() and ref[:, 6].max() > 0 and ref[:, 7].max() > 0
+    assert ref[:, 8].sum() > 0
+
+
 def test_the_energy_and_pressure_equal_the_cpu_styles(tmp_path: Path):
     deck = scene("pair_style luding", f"pair_coeff * * {TABLE2}", (100,))
     run(cpu(), deck, tmp_path / "cpu")
