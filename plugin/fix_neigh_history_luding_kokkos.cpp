@@ -5,10 +5,49 @@
 #include "fix_neigh_history_luding_kokkos.h"
 
 #include "atom.h"
+#include "neigh_list_kokkos.h"
+#include "pair.h"
 
 #include <cstring>
 
 using namespace LAMMPS_NS;
+
+// the partner arrays as wide as the most contacts an owned atom has (those in touch in its own
+// list and those where it is the j of an owned atom's), grown here, through grow_arrays() (which
+// refreshes the device views), before the base class copies the contacts into them
+template <class DeviceType> void FixNeighHistoryLudingKokkos<DeviceType>::pre_exchange()
+{
+  auto *list = static_cast<NeighListKokkos<DeviceType> *>(this->pair->list);
+  const int owned = this->nlocal_neigh;
+  if (static_cast<int>(d_partners.extent(0)) < owned)
+    d_partners = Kokkos::View<int *, DeviceType>("neigh_history/luding:partners", this->atom->nmax);
+  Kokkos::deep_copy(d_partners, 0);
+  this->k_firstflag.template sync<DeviceType>();
+  const auto touch = this->k_firstflag.template view<DeviceType>();
+  const auto ilist = list->d_ilist;
+  const auto numneigh = list->d_numneigh;
+  const auto neighbors = list->d_neighbors;
+  const auto partners = d_partners;
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<DeviceType>(0, list->inum), KOKKOS_LAMBDA(const int ii) {
+        const int i = ilist(ii);
+        for (int jj = 0; jj < numneigh(i); jj++) {
+          if (!touch(i, jj)) continue;
+          Kokkos::atomic_inc(&partners(i));
+          const int j = neighbors(i, jj) & NEIGHMASK;
+          if (j < owned) Kokkos::atomic_inc(&partners(j));
+        }
+      });
+  int most = 0;
+  Kokkos::parallel_reduce(
+      Kokkos::RangePolicy<DeviceType>(0, owned),
+      KOKKOS_LAMBDA(const int i, int &m) { m = (partners(i) > m) ? partners(i) : m; }, Kokkos::Max<int>(most));
+  if (most > this->maxpartner) {
+    this->maxpartner = most;
+    this->grow_arrays(this->atom->nmax);
+  }
+  FixNeighHistoryKokkos<DeviceType>::pre_exchange();
+}
 
 // the record of atom i as FixNeighHistory writes it, from host rows that hold the device's values
 // (copy_arrays of an atom onto itself syncs the host first: the Kokkos arrays are the fix's own)

@@ -4,7 +4,11 @@
    base class's unpack_restart() points the partner rows at page memory,
    which the Kokkos arrays never see (LAMMPS 4 Feb 2025), so a restarted
    kk run lost every contact's springs; and the records written from the
-   host rows once they hold the device's values.  Created by the pair style.
+   host rows once they hold the device's values; and its partner arrays
+   sized before its pre_exchange() fills them: the base class grows them
+   there but goes on writing to the old ones (its device views are not
+   refreshed), so an atom with more contacts than any before (9 and up)
+   scrambled the records of its neighbours.  Created by the pair style.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_NEIGH_HISTORY_LUDING_KOKKOS_H
@@ -20,8 +24,12 @@ template <class DeviceType> class FixNeighHistoryLudingKokkos : public FixNeighH
       FixNeighHistoryKokkos<DeviceType>(lmp, narg, arg)
   {
   }
+  void pre_exchange() override;
   int pack_restart(int, double *) override;
   void unpack_restart(int, int) override;
+
+ private:
+  Kokkos::View<int *, DeviceType> d_partners;    // per owned atom: its contacts, either list's
 };
 
 }    // namespace LAMMPS_NS

@@ -53,6 +53,32 @@ def write_spheres(path: Path) -> Path:
     return path
 
 
+def write_disordered_spheres(path: Path) -> Path:
+    """The spheres of write_spheres at 80 % of their diameter, placed at random (no two closer
+    than 1.04 of the largest shrunk diameter), volume fraction 0.28: grown, they pack as a random
+    packing does, some with 10 contacts."""
+    rng = np.random.default_rng(4711)
+    n = 216
+    d = 0.8e-3 * (0.97 + 0.06 * rng.random(n))
+    xyz: list[np.ndarray] = []
+    while len(xyz) < n:
+        p = rng.random(3) * L
+        sep = np.array(xyz) - p if xyz else np.zeros((0, 3))
+        sep -= L * np.round(sep / L)
+        if not len(xyz) or (sep * sep).sum(axis=1).min() >= (0.8e-3 * 1.04) ** 2:
+            xyz.append(p)
+    v = 1e-3 * rng.standard_normal((n, 3))
+    w = 4 * (rng.random((n, 3)) - 0.5)
+    lines = ["disordered spheres for tests/test_kokkos.py", "", f"{n} atoms", "2 atom types", "",
+             f"0 {L!r} xlo xhi", f"0 {L!r} ylo yhi", f"0 {L!r} zlo zhi", "", "Atoms # sphere", ""]
+    lines += [f"{k + 1} {1 + k % 2} {float(d[k])!r} 2000 " + " ".join(repr(float(c)) for c in xyz[k])
+              for k in range(n)]
+    lines += ["", "Velocities", ""]
+    lines += [f"{k + 1} " + " ".join(repr(float(c)) for c in (*v[k], *w[k])) for k in range(n)]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
 def scene(pair_style: str, coeffs: str, runs: tuple[int, ...], *, start: str = "read_data spheres.data",
           restart: str = "") -> str:
     """The spheres of write_spheres (or a restart file: start), periodic, damped as the compression
@@ -82,9 +108,10 @@ def scene(pair_style: str, coeffs: str, runs: tuple[int, ...], *, start: str = "
     """
 
 
-def run(binary: list[str], deck: str, tmp: Path, np_: int = 1, args: list[str] = ()) -> np.ndarray:
+def run(binary: list[str], deck: str, tmp: Path, np_: int = 1, args: list[str] = (),
+        spheres=write_spheres) -> np.ndarray:
     tmp.mkdir(parents=True, exist_ok=True)
-    write_spheres(tmp / "spheres.data")
+    spheres(tmp / "spheres.data")
     (tmp / "in.test").write_text(deck)
     cmd = binary + ["-in", "in.test", "-log", "log.lammps", "-screen", "none", "-nocite", *args]
     if np_ > 1:
@@ -202,11 +229,12 @@ def test_newton_on_is_refused_by_name(tmp_path: Path):
     assert proc.returncode != 0 and "Pair luding/kk requires newton off" in proc.stdout + proc.stderr
 
 
-def growth(steps: int) -> str:
+def growth(steps: int, numax: float = 0.6, shrink: bool = True) -> str:
     """The compression scene's growth stage in small: the spheres of write_spheres shrunk to 85 %
-    of their radius (apart), grown at g_r = 50 by fix grow (grow/kk with the suffix) towards
-    nu = 0.6 with fix dt/contact (dt = t_c/25) and Table 2's background damping,
-    the springs first; the radii, masses, contacts and time step of a Table-2 run prefix."""
+    of their radius (apart; shrink), grown at g_r = 50 by fix grow (grow/kk with the suffix)
+    towards numax with fix dt/contact (dt = t_c/25) and Table 2's background damping,
+    the springs first; the radii, masses, contacts and time step of a Table-2 run prefix.
+    The thermo output's last column is the most contacts a sphere has."""
     return f"""
         units lj
         atom_style sphere 1
@@ -215,8 +243,8 @@ def growth(steps: int) -> str:
         newton off
         comm_modify vel yes
         read_data spheres.data
-        variable d atom 1.7*radius
-        set group all diameter v_d
+        {"variable d atom 1.7*radius" if shrink else ""}
+        {"set group all diameter v_d" if shrink else ""}
         set group all density 2000
         velocity all set 0 0 0
         pair_style luding spring_update before
@@ -224,13 +252,15 @@ def growth(steps: int) -> str:
         neighbor 2e-4 bin
         neigh_modify delay 0 every 1 check yes
         fix nve all nve/sphere
-        fix grow all grow 50 numax 0.6
+        fix grow all grow 50 numax {numax}
         fix dt all dt/contact 25
         fix damp all viscous 2e-5
         variable a2 atom radius*radius
         fix dampr all viscous/sphere 1e-5 scale v_a2
         timestep 2e-6
-        thermo_style custom step dt f_grow[1] pe press
+        compute contacts all contact/atom
+        compute most all reduce max c_contacts
+        thermo_style custom step dt f_grow[1] pe press c_most
         thermo_modify format float %.15g
         thermo 500
         run {steps}
@@ -251,3 +281,16 @@ def test_a_growth_run_equals_the_cpu_styles(tmp_path: Path):
     assert_same(got, ref)
     # it grew (radii, masses) and the contacts formed (forces)
     assert ref[:, 16].min() > 0.85 * 0.97e-3 / 2 * 1.15 and np.abs(ref[:, 10:13]).max() > 0
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_a_random_packing_equals_the_cpu_styles(tmp_path: Path, ranks: int):
+    """Disordered spheres grown to nu = 0.75, where some have 10 contacts: more partners than
+    fix NEIGH_HISTORY/KK starts with (8); its subclass sizes them before the contacts are copied
+    (the base class, grown mid-copy, scrambled neighbouring records: O(1) off here)."""
+    deck = growth(3000, numax=0.75, shrink=False)
+    ref = run(cpu(), deck, tmp_path / "cpu", np_=ranks, spheres=write_disordered_spheres)
+    got = run(kokkos(), deck, tmp_path / "kk", np_=ranks, args=KK, spheres=write_disordered_spheres)
+    assert_same(got, ref)
+    lines = (tmp_path / "cpu" / "log.lammps").read_text().split("Loop time")[0].splitlines()
+    assert float(lines[-1].split()[-1]) >= 10
