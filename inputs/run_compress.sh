@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Runs inputs/in.compress into an output folder, with provenance.
 #
-#   inputs/run_compress.sh [OUT] [--quick] [--np N] [-var NAME VALUE ...]
+#   inputs/run_compress.sh [OUT] [--quick] [--np N] [--kk T] [-var NAME VALUE ...]
 #
 #   OUT       output folder (default runs/compress); gets log.lammps,
 #             provenance.json, dump.<label>.lammpstrj, restart.numax
 #   --quick   the short deck: N = 6 (216 spheres), g_r = 2 (under a minute)
 #   --np N    run on N MPI ranks (mpirun -np N)
+#   --kk T    run pair_style luding/kk and fix grow/kk (the KOKKOS build, $LMP_KOKKOS) with T
+#             OpenMP threads per rank, or on a GPU per rank (T = gpu): -sf kk, newton off
 #   --resume  continue the run in OUT from its newest restart file
 #             (restart.unload.<step>, restart.numax, restart.load.<step>): the
 #             log is cut at that step and appended to; give the same -var knobs
@@ -33,17 +35,21 @@ done
 
 out=""
 np=1
+kk=""
 resume=0
 vars=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) vars+=(-var N 6 -var gr 2); shift ;;
     --np) np=$2; shift 2 ;;
+    --kk)
+      [ $# -ge 2 ] && [[ "$2" =~ ^([1-9][0-9]*|gpu)$ ]] || { echo "run_compress.sh: --kk needs a thread count or gpu" >&2; exit 2; }
+      kk=$2; shift 2 ;;
     --resume) resume=1; shift ;;
     -var)
       [ $# -ge 3 ] || { echo "run_compress.sh: -var needs NAME VALUE" >&2; exit 2; }
       vars+=(-var "$2" "$3"); shift 3 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     -*) echo "run_compress.sh: unknown option $1" >&2; exit 2 ;;
     *) [ -z "$out" ] || { echo "run_compress.sh: one output folder only" >&2; exit 2; }
        out=$1; shift ;;
@@ -73,11 +79,17 @@ if [ "$resume" = 1 ]; then
   vars+=(-var resume "$file" -var rstage "$stage")
   logargs=(-log none)
 fi
-launch=(lmp)
+lmp=(lmp)
+if [ -n "$kk" ]; then
+  [ -x "${LMP_KOKKOS:-}" ] || { echo "run_compress.sh: --kk needs the KOKKOS build (KOKKOS_SOURCE=... make setup: \$LMP_KOKKOS)" >&2; exit 2; }
+  if [ "$kk" = gpu ]; then device=(g 1); else device=(t "$kk"); fi
+  lmp=("$LMP_KOKKOS" -k on "${device[@]}" -sf kk -pk kokkos newton off neigh half)
+fi
+launch=("${lmp[@]}")
 # LUDING_MPIRUN: the MPI launcher (default mpirun; srun on a Slurm cluster)
 launcher=${LUDING_MPIRUN:-mpirun}
 if [ "$np" -gt 1 ]; then
-  if [ "$(basename "$launcher")" = srun ]; then launch=("$launcher" -n "$np" lmp); else launch=("$launcher" -np "$np" lmp); fi
+  if [ "$(basename "$launcher")" = srun ]; then launch=("$launcher" -n "$np" "${lmp[@]}"); else launch=("$launcher" -np "$np" "${lmp[@]}"); fi
 fi
 cd "$ROOT"
 echo "[run_compress] ${launch[*]} -in inputs/in.compress ... -> $out"
