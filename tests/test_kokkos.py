@@ -337,8 +337,9 @@ def test_the_compression_deck_runs_with_kk(tmp_path: Path):
 
     def thermo(path: Path) -> dict[int, np.ndarray]:
         """The rows of the runs' steps; a step printed more than once (a run's end and the next
-        run's set-up) is left out: at a set-up compute contact/atom under KOKKOS missed the one
-        contact of step 5000 that the pair and the CPU run saw (C and Ncontact only; not found why)."""
+        run's set-up) is left out: at the growth stage's set-up compute contact/atom under KOKKOS
+        missed the one contact of step 5000 that the pair and the CPU run saw (C and Ncontact
+        only; not with atom sorting off, atom_modify sort 0 0.0: the KOKKOS sort at the set-up)."""
         rows: dict[int, list[np.ndarray]] = {}
         for line in path.read_text().splitlines():
             words = line.split()
