@@ -396,9 +396,12 @@ void FixWallLuding::place_bound(Bound &b, double offset, bool advance, double &p
   velocity[axis] = b.velocity;
 }
 
-FixWallLuding::Placed FixWallLuding::place_walls(bool advance)
+FlatWalls FixWallLuding::place_walls(bool advance)
 {
-  Placed w{0.0, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+  FlatWalls w{wallstyle == ZCYLINDER, axis, lo.given, hi.given, 0.0, 0.0, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0},
+              cylinder_radius, 0.0};
+  // shear x or y turns the cylinder about z with surface speed vshear
+  if (wallstyle == ZCYLINDER && shear && motion_axis != 2) w.v_turn = vshear;
   double offset = 0.0, v[3] = {0.0, 0.0, 0.0};
   if (wiggle) {
     // the wall moves by A (1 - cos(omega t)) and starts at rest, as fix wall/gran's
@@ -422,77 +425,30 @@ FixWallLuding::Placed FixWallLuding::place_walls(bool advance)
    the walls particle i touches: at most nslot
 ------------------------------------------------------------------------- */
 
-int FixWallLuding::find_contacts(int i, const Placed &w, WallContact *found)
+int FixWallLuding::find_contacts(int i, const FlatWalls &w, WallHit *found)
 {
   const double *x = atom->x[i];
   const double radius = atom->radius[i];
+  if (wallstyle != REGION) return flat_hits(w, x, radius, found);
+  if (!region->match(x[0], x[1], x[2])) return 0;
+  const int nc = region->surface(x[0], x[1], x[2], radius);
+  if (nc > nslot) error->one(FLERR, "fix wall/luding: a particle touches {} surfaces of region {} "
+                             "(at most {} expected)", nc, region_id, nslot);
   int nfound = 0;
-  auto add = [&](int id, const double *n, double distance, const double *v) {
-    WallContact &c = found[nfound++];
-    c.id = id;
-    c.distance = distance;
+  for (int ic = 0; ic < nc; ic++) {
+    const Region::Contact &rc = region->contact[ic];
+    if (rc.r <= 0.0) continue;
+    WallHit &hit = found[nfound++];
+    hit.id = rc.iwall;
+    hit.distance = rc.r;
+    const double n[3] = {rc.delx / rc.r, rc.dely / rc.r, rc.delz / rc.r};
     for (int d = 0; d < 3; d++) {
-      c.n[d] = n[d];
-      c.v[d] = v[d];
+      hit.n[d] = n[d];
+      hit.v[d] = 0.0;
     }
-  };
-
-  if (wallstyle == XPLANE || wallstyle == YPLANE || wallstyle == ZPLANE) {
-    double n[3] = {0.0, 0.0, 0.0};
-    // a centre beyond the wall still feels it (a deep overlap, reported)
-    if (lo.given && x[axis] - w.lo < radius) {
-      n[axis] = 1.0;
-      add(0, n, x[axis] - w.lo, w.v_lo);
-    }
-    if (hi.given && w.hi - x[axis] < radius) {
-      n[axis] = -1.0;
-      add(1, n, w.hi - x[axis], w.v_hi);
-    }
-  } else if (wallstyle == ZCYLINDER) {
-    const double rho = std::sqrt(x[0] * x[0] + x[1] * x[1]);
-    if (rho > 0.0 && cylinder_radius - rho < radius) {
-      const double n[3] = {-x[0] / rho, -x[1] / rho, 0.0};
-      double v[3] = {w.v_lo[0], w.v_lo[1], w.v_lo[2]};
-      if (shear && motion_axis != 2) {
-        // shear x or y turns the cylinder about z with surface speed vshear
-        v[0] = -vshear * x[1] / rho;
-        v[1] = vshear * x[0] / rho;
-        v[2] = 0.0;
-      }
-      add(0, n, cylinder_radius - rho, v);
-    }
-  } else {
-    if (!region->match(x[0], x[1], x[2])) return 0;
-    const int nc = region->surface(x[0], x[1], x[2], radius);
-    if (nc > nslot) error->one(FLERR, "fix wall/luding: a particle touches {} surfaces of region {} "
-                               "(at most {} expected)", nc, region_id, nslot);
-    for (int ic = 0; ic < nc; ic++) {
-      const Region::Contact &rc = region->contact[ic];
-      if (rc.r <= 0.0) continue;
-      const double n[3] = {rc.delx / rc.r, rc.dely / rc.r, rc.delz / rc.r};
-      double v[3] = {0.0, 0.0, 0.0};
-      if (region_moving) region->velocity_contact(v, atom->x[i], ic);
-      add(rc.iwall, n, rc.r, v);
-    }
+    if (region_moving) region->velocity_contact(hit.v, atom->x[i], ic);
   }
   return nfound;
-}
-
-/* ----------------------------------------------------------------------
-   the history of particle i's contact with wall id: its slot, or a free one
-------------------------------------------------------------------------- */
-
-double *FixWallLuding::slot_of(int i, int id)
-{
-  double *free_slot = nullptr;
-  for (int k = 0; k < nslot; k++) {
-    double *slot = &slots[i][k * SLOT];
-    if (static_cast<int>(slot[0]) == id + 1) return slot;
-    if (slot[0] == 0.0 && !free_slot) free_slot = slot;
-  }
-  if (!free_slot) error->one(FLERR, "fix wall/luding: no free contact slot for atom {}", atom->tag[i]);
-  free_slot[0] = id + 1;
-  return free_slot;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -503,7 +459,7 @@ void FixWallLuding::post_force(int /*vflag*/)
   const bool advance = !update->setupflag;
   scheme.dt = update->dt;
   if (region) update_region_velocity(advance);
-  const Placed walls = place_walls(advance);
+  const FlatWalls walls = place_walls(advance);
   if (use_candidates && needs_new_candidates(walls)) build_candidates(walls);
   if (uniform_modes == MIXED) eval<MIXED>(walls, advance);
   else with_modes(uniform_modes, [&](auto m) { eval<decltype(m)::value>(walls, advance); });
@@ -518,14 +474,14 @@ void FixWallLuding::post_force(int /*vflag*/)
    a wall.  A region whose shape changes is asked for every particle.
 ------------------------------------------------------------------------- */
 
-std::array<double, 4> FixWallLuding::wall_position(const Placed &w) const
+std::array<double, 4> FixWallLuding::wall_position(const FlatWalls &w) const
 {
   if (wallstyle == REGION) return {region->dx, region->dy, region->dz, region->theta};
   if (wallstyle == ZCYLINDER) return {0.0, 0.0, 0.0, 0.0};    // a wiggle along z or a shear leaves it
   return {w.lo, w.hi, 0.0, 0.0};
 }
 
-bool FixWallLuding::needs_new_candidates(const Placed &w) const
+bool FixWallLuding::needs_new_candidates(const FlatWalls &w) const
 {
   if (!candidates_valid || neighbor->ago == 0) return true;
   if (wallstyle == REGION && region->varshape) return true;
@@ -543,7 +499,7 @@ bool FixWallLuding::needs_new_candidates(const Placed &w) const
   return moved > 0.5 * neighbor->skin;
 }
 
-void FixWallLuding::build_candidates(const Placed &w)
+void FixWallLuding::build_candidates(const FlatWalls &w)
 {
   double **x = atom->x;
   const double *radius = atom->radius;
@@ -609,68 +565,37 @@ void FixWallLuding::update_region_velocity(bool advance)
   region_has_velocity = true;
 }
 
-template <int MODES> void FixWallLuding::eval(const Placed &walls, bool advance)
+template <int MODES> void FixWallLuding::eval(const FlatWalls &walls, bool advance)
 {
   double **f = atom->f, **torque = atom->torque, **v = atom->v, **omega = atom->omega;
   const double *radius = atom->radius;
   const int *mask = atom->mask, *type = atom->type;
-  const double still[3] = {0.0, 0.0, 0.0};    // the wall does not spin
 
-  for (double &w : wall_local) w = 0.0;
-  wall_summed = false;
-  bigint deep = 0;
-  double deepest = 0.0;
-  std::vector<WallContact> found(nslot);
-
+  WallTally tally{{0.0, 0.0, 0.0}, 0, 0, 0.0, false};
+  std::vector<WallHit> found(nslot);
   const int n = use_candidates ? static_cast<int>(candidates.size()) : atom->nlocal;
   for (int k = 0; k < n; k++) {
     const int i = use_candidates ? candidates[k] : k;
     if (!(mask[i] & groupbit)) continue;
     const int nfound = find_contacts(i, walls, found.data());
-
-    // a contact that ends keeps no memory
-    for (int k = 0; k < nslot; k++) {
-      double *slot = &slots[i][k * SLOT];
-      if (slot[0] == 0.0) continue;
-      bool touching = false;
-      for (int c = 0; c < nfound; c++) touching |= (static_cast<int>(slot[0]) == found[c].id + 1);
-      if (!touching && advance)
-        for (int s = 0; s < SLOT; s++) slot[s] = 0.0;
-    }
-
-    for (int c = 0; c < nfound; c++) {
-      const WallContact &wc = found[c];
-      double scratch[SLOT];
-      double *slot = slot_of(i, wc.id);
-      if (!advance) {
-        for (int s = 0; s < SLOT; s++) scratch[s] = slot[s];
-        slot = scratch;
-      }
-      const Touch touch = wall_touch(wc.n, wc.distance, radius[i]);
-      const Motion motion{v[i], wc.v, omega[i], still};
-      double fc[3], ti[3], tj[3];
-      Report report;
-      const Coeffs &coeff = coeffs[type[i]];
-      if constexpr (MODES == MIXED) {
-        with_modes(type_modes[type[i]], [&](auto m) {
-          contact<decltype(m)::value, FORCES>(coeff, touch, motion, slot + 1, scheme, fc, ti, tj, report);
-        });
-      } else {
-        contact<MODES, FORCES>(coeff, touch, motion, slot + 1, scheme, fc, ti, tj, report);
-      }
-      for (int d = 0; d < 3; d++) {
-        f[i][d] += fc[d];
-        torque[i][d] += ti[d];
-        wall_local[d] -= fc[d];
-      }
-      wall_local[3] += 1.0;
-      if (touch.delta > radius[i]) {
-        deep++;
-        deepest = MAX(deepest, touch.delta / radius[i]);
-      }
-    }
+    if constexpr (MODES == MIXED)
+      wall_contacts_of(type_modes[type[i]], coeffs[type[i]], found.data(), nfound, slots[i], nslot, v[i], omega[i],
+                       radius[i], scheme, advance, f[i], torque[i], tally);
+    else
+      wall_contacts<MODES>(coeffs[type[i]], found.data(), nfound, slots[i], nslot, v[i], omega[i], radius[i], scheme,
+                           advance, f[i], torque[i], tally);
+    if (tally.full) error->one(FLERR, "fix wall/luding: no free contact slot for atom {}", atom->tag[i]);
   }
-  overlaps.add(deep, deepest);
+  tally_walls(tally);
+}
+
+// this step's wall force and contact count (compute_vector), and its deep overlaps
+void FixWallLuding::tally_walls(const WallTally &tally)
+{
+  for (int d = 0; d < 3; d++) wall_local[d] = tally.force[d];
+  wall_local[3] = tally.contacts;
+  wall_summed = false;
+  overlaps.add(tally.deep, tally.deepest);
 }
 
 void FixWallLuding::post_run()

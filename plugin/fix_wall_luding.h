@@ -10,6 +10,7 @@
 #include "fix.h"
 #include "luding_contact.h"
 #include "luding_guard.h"
+#include "luding_wall.h"
 
 #include <array>
 #include <string>
@@ -45,7 +46,7 @@ class FixWallLuding : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
 
- private:
+ protected:    // fix wall/luding/kk runs the planes and the cylinder on the device
   enum Style { XPLANE, YPLANE, ZPLANE, ZCYLINDER, REGION };
   Style wallstyle;
   int axis;    // normal of a plane, axis of the cylinder
@@ -96,7 +97,7 @@ class FixWallLuding : public Fix {
   bool guard_stops;
 
   // per atom: nslot contact slots of SLOT doubles: wall id + 1 (0: free), then the history
-  static constexpr int SLOT = 1 + Luding::history_size(Luding::SLIDE | Luding::ROLL | Luding::TWIST);
+  static constexpr int SLOT = Luding::WALL_SLOT;
   int nslot;
   double **slots;
 
@@ -106,17 +107,8 @@ class FixWallLuding : public Fix {
   Luding::DeepOverlaps overlaps;    // wall contacts deeper than the particle radius, this run
   std::string last_guard_message;
 
-  struct WallContact {
-    int id;               // which wall (plane lo 0, hi 1; cylinder 0; region surface id)
-    double n[3];          // unit normal from the wall into the particle
-    double distance;      // centre to wall
-    double v[3];          // wall velocity at the contact point
-  };
   // the planes (or the cylinder) this step: position and velocity of each bound
-  struct Placed {
-    double lo, hi, v_lo[3], v_hi[3];
-  };
-  Placed place_walls(bool advance);
+  Luding::FlatWalls place_walls(bool advance);
 
   // the group's particles that may touch a wall before the next build (see build_candidates)
   bool use_candidates;               // keyword candidates yes|no
@@ -124,13 +116,13 @@ class FixWallLuding : public Fix {
   bool candidates_valid;
   std::array<double, 4> built_at;    // the walls' position at the build (wall_position)
   double turn_reach;                 // a turning region: this rank's particles' farthest reach from its rotation point
-  std::array<double, 4> wall_position(const Placed &w) const;
-  bool needs_new_candidates(const Placed &w) const;
-  void build_candidates(const Placed &w);
+  std::array<double, 4> wall_position(const Luding::FlatWalls &w) const;
+  bool needs_new_candidates(const Luding::FlatWalls &w) const;
+  void build_candidates(const Luding::FlatWalls &w);
   void place_bound(Bound &b, double offset, bool advance, double &position, double *velocity);
-  int find_contacts(int i, const Placed &w, WallContact *found);
-  double *slot_of(int i, int id);
-  template <int MODES> void eval(const Placed &walls, bool advance);
+  int find_contacts(int i, const Luding::FlatWalls &w, Luding::WallHit *found);
+  template <int MODES> void eval(const Luding::FlatWalls &walls, bool advance);
+  void tally_walls(const Luding::WallTally &tally);
   void update_region_velocity(bool advance);
   void warn_if_nobody_inside();
   int parse_scheme_keyword(int iarg, int narg, char **arg);
