@@ -16,6 +16,7 @@
 #ifdef LUDING_KOKKOS
 #include "fix_grow_kokkos.h"
 #include "fix_neigh_history_luding_kokkos.h"
+#include "fix_wall_luding_kokkos.h"
 #include "pair_luding_kokkos.h"
 #endif
 
@@ -40,6 +41,10 @@ template <class DeviceType> Pair *luding_kokkos_creator(LAMMPS *lmp)
 template <class DeviceType> Fix *grow_kokkos_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixGrowKokkos<DeviceType>(lmp, argc, argv);
+}
+template <class DeviceType> Fix *wall_luding_kokkos_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixWallLudingKokkos<DeviceType>(lmp, argc, argv);
 }
 template <class DeviceType> Fix *history_kokkos_creator(LAMMPS *lmp, int argc, char **argv)
 {
@@ -120,6 +125,16 @@ extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void *l
   (*register_plugin)(&plugin, lmp);
   plugin.name = "grow/kk/host";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &grow_kokkos_creator<LMPHostType>;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "wall/luding/kk";
+  plugin.info = "Luding contact law between particles and walls, KOKKOS (regions on the host)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &wall_luding_kokkos_creator<LMPDeviceType>;
+  (*register_plugin)(&plugin, lmp);
+  plugin.name = "wall/luding/kk/device";
+  (*register_plugin)(&plugin, lmp);
+  plugin.name = "wall/luding/kk/host";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &wall_luding_kokkos_creator<LMPHostType>;
   (*register_plugin)(&plugin, lmp);
 
   plugin.name = "NEIGH_HISTORY/LUDING/KK/DEVICE";

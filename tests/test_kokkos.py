@@ -297,28 +297,68 @@ def test_a_random_packing_equals_the_cpu_styles(tmp_path: Path, ranks: int):
     assert float(lines[-1].split()[-1]) >= 10
 
 
-def test_walls_on_the_host_equal_the_cpu_styles(tmp_path: Path):
-    """fix wall/luding (no kk variant: it runs on the host, LAMMPS moving the data) beside
-    luding/kk: a floor and a lid moving down onto the spheres, with the pair's coefficients; the
-    state and the force on the lid equal the CPU run's."""
-    walls = ("variable zlid equal {L}+2e-5-0.05*time\n"
-             "        fix floor all wall/luding pair zplane 0 NULL\n"
-             "        fix lid all wall/luding pair zplane NULL v_zlid").format(L=repr(L))
-    deck = (scene("pair_style luding", f"pair_coeff * * {TABLE2}", (300,))
-            .replace("boundary p p p", "boundary p p f")
-            .replace("fix nve all nve/sphere", "fix nve all nve/sphere\n        " + walls)
-            .replace("thermo_style custom step pe press", "thermo_style custom step pe press f_floor[3] f_lid[3]"))
+WALLS = {
+    # a floor and a lid moving down onto the spheres (planes: on the device)
+    "planes": ("p p f", "", "variable zlid equal {L}+2e-5-0.05*time\n"
+               "fix floor all wall/luding pair zplane 0 NULL\n"
+               "fix lid all wall/luding pair zplane NULL v_zlid"),
+    # a z cylinder touching the corner columns (on the device)
+    "cylinder": ("f f p", "change_box all x final {m} {h} y final {m} {h} remap units box",
+                 "fix floor all wall/luding pair zcylinder 0.0039\nfix lid all wall/luding pair zcylinder 0.00395"),
+    # the same cylinder as a region (LAMMPS' regions are host objects: fix wall/luding's host code)
+    "region": ("f f p", "change_box all x final {m} {h} y final {m} {h} remap units box",
+               "region can cylinder z 0 0 0.0039 INF INF side in\nregion can2 cylinder z 0 0 0.00395 INF INF side in\n"
+               "fix floor all wall/luding pair region can\nfix lid all wall/luding pair region can2"),
+}
+
+
+def walled(kind: str, coeffs: str, runs: tuple[int, ...], **kw) -> str:
+    """The spheres of scene() with the walls of WALLS[kind] (two fixes, floor and lid, each with
+    the pair's coefficients per type), their forces in the thermo output, and the fix styles in
+    the log (info fixes)."""
+    boundary, move, fixes = WALLS[kind]
+    words = dict(L=repr(L), m=repr(-L / 2), h=repr(L / 2))
+    return (scene("pair_style luding", coeffs, runs, **kw)
+            .replace("boundary p p p", f"boundary {boundary}")
+            .replace("fix nve all nve/sphere", f"{move.format(**words)}\nfix nve all nve/sphere\n"
+                     f"{fixes.format(**words)}\ninfo fixes out log")
+            .replace("thermo_style custom step pe press", "thermo_style custom step pe press f_floor[1] f_floor[3] "
+                     "f_floor[4] f_lid[1] f_lid[3] f_lid[4]"))
+
+
+def last_thermo(path: Path) -> np.ndarray:
+    lines = path.read_text().split("Loop time")[-2].splitlines()
+    return np.array([float(v) for v in lines[-1].split()])
+
+
+@pytest.mark.parametrize("kind,coeffs", [("planes", f"pair_coeff * * {TABLE2}"), ("cylinder", f"pair_coeff * * {TABLE2}"),
+                                         ("region", f"pair_coeff * * {TABLE2}"),
+                                         ("planes", f"pair_coeff 1 1 {PLAIN}\npair_coeff 2 2 {TABLE2}\n"
+                                                    f"pair_coeff 1 2 {PLAIN}")])
+def test_walls_equal_the_cpu_styles(tmp_path: Path, kind: str, coeffs: str):
+    """fix wall/luding/kk beside luding/kk against the CPU styles: the state, the walls' forces
+    and contact counts; planes and the cylinder on the device, a region on the host, one set of
+    modes for all types or (a mixture) each type's."""
+    deck = walled(kind, coeffs, (300,))
     ref = run(cpu(), deck, tmp_path / "cpu")
     got = run(kokkos(), deck, tmp_path / "kk", args=KK)
+    assert "wall/luding/kk" in (tmp_path / "kk" / "log.lammps").read_text()
     assert_same(got, ref)
-
-    def last_thermo(path: Path) -> np.ndarray:
-        lines = path.read_text().split("Loop time")[0].splitlines()
-        return np.array([float(v) for v in lines[-1].split()])
-
     ref_t, got_t = last_thermo(tmp_path / "cpu" / "log.lammps"), last_thermo(tmp_path / "kk" / "log.lammps")
-    assert ref_t[3] < 0 < ref_t[4]    # the spheres push the floor down and the lid up
-    assert got_t == pytest.approx(ref_t, rel=1e-9)
+    assert ref_t[5] > 0 and ref_t[8] > 0    # both walls touch spheres
+    assert got_t == pytest.approx(ref_t, rel=1e-9, abs=1e-15)
+
+
+def test_walls_on_two_ranks_and_through_a_restart(tmp_path: Path):
+    """The walls' contact histories handed between ranks and kept in a restart file: 2 ranks
+    against one, and a run split by a restart against two runs in one deck."""
+    deck = walled("planes", f"pair_coeff * * {TABLE2}", (200, 200))
+    ref = run(cpu(), deck, tmp_path / "cpu")
+    assert_same(run(kokkos(), deck, tmp_path / "kk2", np_=2, args=KK), ref)
+    run(kokkos(), walled("planes", f"pair_coeff * * {TABLE2}", (200,), restart="half.restart"), tmp_path / "split",
+        args=KK)
+    second = walled("planes", "", (200,), start="read_restart half.restart").replace("pair_style luding\n", "")
+    assert_same(run(kokkos(), second, tmp_path / "split", args=KK), ref)
 
 
 def test_the_compression_deck_runs_with_kk(tmp_path: Path):

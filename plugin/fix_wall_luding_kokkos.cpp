@@ -1,0 +1,215 @@
+/* ----------------------------------------------------------------------
+   fix wall/luding/kk: the planes and the cylinder of fix wall/luding on the
+   device; regions on the host
+------------------------------------------------------------------------- */
+
+#include "fix_wall_luding_kokkos.h"
+
+#include "atom_kokkos.h"
+#include "atom_masks.h"
+#include "error.h"
+#include "memory_kokkos.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace Luding;
+
+template <class DeviceType>
+FixWallLudingKokkos<DeviceType>::FixWallLudingKokkos(LAMMPS *lmp, int narg, char **arg) :
+    FixWallLuding(lmp, narg, arg)
+{
+  kokkosable = 1;
+  atomKK = (AtomKokkos *) atom;
+  execution_space = ExecutionSpaceFromDevice<DeviceType>::space;
+  datamask_read = X_MASK | V_MASK | OMEGA_MASK | F_MASK | TORQUE_MASK | RADIUS_MASK | TYPE_MASK | MASK_MASK;
+  datamask_modify = F_MASK | TORQUE_MASK;
+  // the base class made host-only rows (all free): the DualView's take their place
+  memory->destroy(slots);
+  slots = nullptr;
+  grow_arrays(atom->nmax);
+}
+
+template <class DeviceType> FixWallLudingKokkos<DeviceType>::~FixWallLudingKokkos()
+{
+  if (copymode) return;
+  memoryKK->destroy_kokkos(k_slots, slots);
+}
+
+/* ----------------------------------------------------------------------
+   what runs on the host reads the host's atoms and slots: the coefficients
+   and layouts (init), the guard (setup, reset_dt), a region's walls
+------------------------------------------------------------------------- */
+
+template <class DeviceType> void FixWallLudingKokkos<DeviceType>::init()
+{
+  atomKK->sync(Host, X_MASK | MASK_MASK | TYPE_MASK | RMASS_MASK);
+  k_slots.sync_host();
+  FixWallLuding::init();    // may free every slot (the blocks changed)
+  k_slots.modify_host();
+
+  const int n = atom->ntypes + 1;
+  d_coeffs = Kokkos::View<Coeffs *, DeviceType>("wall/luding/kk:coeffs", n);
+  d_type_modes = Kokkos::View<int *, DeviceType>("wall/luding/kk:type_modes", n);
+  auto h_coeffs = Kokkos::create_mirror_view(d_coeffs);
+  auto h_modes = Kokkos::create_mirror_view(d_type_modes);
+  for (int t = 0; t < n; t++) {
+    h_coeffs(t) = coeffs[t];
+    h_modes(t) = type_modes[t];
+  }
+  Kokkos::deep_copy(d_coeffs, h_coeffs);
+  Kokkos::deep_copy(d_type_modes, h_modes);
+}
+
+template <class DeviceType> void FixWallLudingKokkos<DeviceType>::setup(int vflag)
+{
+  atomKK->sync(Host, X_MASK | MASK_MASK | TYPE_MASK | RMASS_MASK);
+  FixWallLuding::setup(vflag);
+}
+
+template <class DeviceType> void FixWallLudingKokkos<DeviceType>::reset_dt()
+{
+  atomKK->sync(Host, MASK_MASK | TYPE_MASK | RMASS_MASK);
+  FixWallLuding::reset_dt();
+}
+
+template <class DeviceType> void FixWallLudingKokkos<DeviceType>::host_post_force(int vflag)
+{
+  atomKK->sync(Host, datamask_read);
+  k_slots.sync_host();
+  FixWallLuding::post_force(vflag);
+  k_slots.modify_host();
+  atomKK->modified(Host, datamask_modify);
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> void FixWallLudingKokkos<DeviceType>::post_force(int vflag)
+{
+  if (wallstyle == REGION) return host_post_force(vflag);
+  // the set-up force evaluation must not advance the history
+  const bool advance = !update->setupflag;
+  scheme.dt = update->dt;
+  const FlatWalls walls = place_walls(advance);
+  atomKK->sync(execution_space, datamask_read);
+  k_slots.template sync<DeviceType>();
+  if (uniform_modes == MIXED) eval_device<MIXED>(walls, advance);
+  else with_modes(uniform_modes, [&](auto m) { eval_device<decltype(m)::value>(walls, advance); });
+  k_slots.template modify<DeviceType>();
+  atomKK->modified(execution_space, datamask_modify);
+}
+
+template <class DeviceType>
+template <int MODES>
+void FixWallLudingKokkos<DeviceType>::eval_device(const FlatWalls &walls, bool advance)
+{
+  auto x = atomKK->k_x.view<DeviceType>();
+  auto v = atomKK->k_v.view<DeviceType>();
+  auto omega = atomKK->k_omega.view<DeviceType>();
+  auto f = atomKK->k_f.view<DeviceType>();
+  auto torque = atomKK->k_torque.view<DeviceType>();
+  auto radius = atomKK->k_radius.view<DeviceType>();
+  auto type = atomKK->k_type.view<DeviceType>();
+  auto mask = atomKK->k_mask.view<DeviceType>();
+  auto rows = k_slots.template view<DeviceType>();
+  auto type_coeffs = d_coeffs;
+  auto modes_of = d_type_modes;
+  const Scheme s = scheme;
+  const int n = nslot, bit = groupbit;
+
+  double fx = 0.0, fy = 0.0, fz = 0.0, contacts = 0.0, deep = 0.0, deepest = 0.0, full = 0.0;
+  Kokkos::parallel_reduce(
+      Kokkos::RangePolicy<DeviceType>(0, atom->nlocal),
+      KOKKOS_LAMBDA(const int i, double &sfx, double &sfy, double &sfz, double &scontacts, double &sdeep,
+                    double &sdeepest, double &sfull) {
+        if (!(mask[i] & bit)) return;
+        const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)};
+        WallHit hits[2];
+        const int nhits = flat_hits(walls, xi, radius[i], hits);
+        double *slots_i = &rows(i, 0);
+        bool held = false;    // a slot still holds a contact: it may end now
+        for (int k = 0; k < n; k++) held |= slots_i[k * WALL_SLOT] != 0.0;
+        if (nhits == 0 && !held) return;
+        const double vi[3] = {v(i, 0), v(i, 1), v(i, 2)}, wi[3] = {omega(i, 0), omega(i, 1), omega(i, 2)};
+        double fi[3] = {0.0, 0.0, 0.0}, ti[3] = {0.0, 0.0, 0.0};
+        WallTally tally{{0.0, 0.0, 0.0}, 0, 0, 0.0, false};
+        if constexpr (MODES == MIXED)
+          wall_contacts_of(modes_of(type[i]), type_coeffs(type[i]), hits, nhits, slots_i, n, vi, wi, radius[i], s,
+                           advance, fi, ti, tally);
+        else
+          wall_contacts<MODES>(type_coeffs(type[i]), hits, nhits, slots_i, n, vi, wi, radius[i], s, advance, fi, ti,
+                               tally);
+        for (int d = 0; d < 3; d++) {
+          f(i, d) += fi[d];
+          torque(i, d) += ti[d];
+        }
+        sfx += tally.force[0];
+        sfy += tally.force[1];
+        sfz += tally.force[2];
+        scontacts += tally.contacts;
+        sdeep += tally.deep;
+        if (tally.deepest > sdeepest) sdeepest = tally.deepest;
+        if (tally.full) sfull += 1.0;
+      },
+      fx, fy, fz, contacts, deep, Kokkos::Max<double>(deepest), full);
+  if (full > 0.0) error->one(FLERR, "fix wall/luding/kk: no free contact slot for {} atoms", full);
+  tally_walls(WallTally{{fx, fy, fz}, static_cast<int>(contacts), static_cast<int>(deep), deepest, false});
+}
+
+/* ----------------------------------------------------------------------
+   per-atom callbacks (grow, sort, exchange, restart) on the host rows
+------------------------------------------------------------------------- */
+
+template <class DeviceType> void FixWallLudingKokkos<DeviceType>::grow_arrays(int nmax)
+{
+  k_slots.sync_host();
+  memoryKK->grow_kokkos(k_slots, slots, nmax, nslot * SLOT, "wall/luding/kk:slots");
+  k_slots.modify_host();
+}
+
+template <class DeviceType> void FixWallLudingKokkos<DeviceType>::copy_arrays(int i, int j, int delflag)
+{
+  k_slots.sync_host();
+  FixWallLuding::copy_arrays(i, j, delflag);
+  k_slots.modify_host();
+}
+
+template <class DeviceType> void FixWallLudingKokkos<DeviceType>::set_arrays(int i)
+{
+  k_slots.sync_host();
+  FixWallLuding::set_arrays(i);
+  k_slots.modify_host();
+}
+
+template <class DeviceType> int FixWallLudingKokkos<DeviceType>::pack_exchange(int i, double *buf)
+{
+  k_slots.sync_host();
+  return FixWallLuding::pack_exchange(i, buf);
+}
+
+template <class DeviceType> int FixWallLudingKokkos<DeviceType>::unpack_exchange(int nlocal, double *buf)
+{
+  k_slots.sync_host();
+  const int n = FixWallLuding::unpack_exchange(nlocal, buf);
+  k_slots.modify_host();
+  return n;
+}
+
+template <class DeviceType> int FixWallLudingKokkos<DeviceType>::pack_restart(int i, double *buf)
+{
+  k_slots.sync_host();
+  return FixWallLuding::pack_restart(i, buf);
+}
+
+template <class DeviceType> void FixWallLudingKokkos<DeviceType>::unpack_restart(int nlocal, int nth)
+{
+  k_slots.sync_host();
+  FixWallLuding::unpack_restart(nlocal, nth);
+  k_slots.modify_host();
+}
+
+namespace LAMMPS_NS {
+template class FixWallLudingKokkos<LMPDeviceType>;
+#ifdef LMP_KOKKOS_GPU
+template class FixWallLudingKokkos<LMPHostType>;
+#endif
+}    // namespace LAMMPS_NS

@@ -1,0 +1,49 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   fix wall/luding/kk: fix wall/luding with its planes and z cylinder on the
+   device, one thread per particle, through the same particle-wall functions
+   (luding_wall.h) and kernel; a region wall runs fix wall/luding's host
+   code (LAMMPS' regions are host objects).  Settings, coefficients, the
+   time-step guard and restarts are fix wall/luding's.  See
+   docs/fix_wall_luding.md.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_WALL_LUDING_KOKKOS_H
+#define LMP_FIX_WALL_LUDING_KOKKOS_H
+
+#include "fix_wall_luding.h"
+#include "kokkos_type.h"
+
+namespace LAMMPS_NS {
+
+template <class DeviceType> class FixWallLudingKokkos : public FixWallLuding {
+ public:
+  FixWallLudingKokkos(class LAMMPS *, int, char **);
+  ~FixWallLudingKokkos() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  void reset_dt() override;
+
+  // the contact slots live in a DualView; the host's per-atom callbacks work on its host rows
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+
+  // the device loop over the particles with the kernel of MODES (or, MIXED, each type's)
+  template <int MODES> void eval_device(const Luding::FlatWalls &walls, bool advance);
+
+ private:
+  // rows of nslot slots, contiguous on the device too (a particle's own record)
+  Kokkos::DualView<double **, Kokkos::LayoutRight, DeviceType> k_slots;
+  Kokkos::View<Luding::Coeffs *, DeviceType> d_coeffs;    // per type, copied at init
+  Kokkos::View<int *, DeviceType> d_type_modes;
+  void host_post_force(int vflag);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
