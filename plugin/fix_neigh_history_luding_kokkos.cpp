@@ -12,8 +12,8 @@
 
 using namespace LAMMPS_NS;
 
-// the partner arrays as wide as the most contacts an owned atom has (those in touch in its own
-// list and those where it is the j of an owned atom's), grown here, through grow_arrays() (which
+// the partner arrays as wide as the most contacts any owned atom has on any rank (those in touch
+// in its own list and those where it is the j of an owned atom's), grown here, through grow_arrays() (which
 // refreshes the device views), before the base class copies the contacts into them
 template <class DeviceType> void FixNeighHistoryLudingKokkos<DeviceType>::pre_exchange()
 {
@@ -42,8 +42,12 @@ template <class DeviceType> void FixNeighHistoryLudingKokkos<DeviceType>::pre_ex
   Kokkos::parallel_reduce(
       Kokkos::RangePolicy<DeviceType>(0, owned),
       KOKKOS_LAMBDA(const int i, int &m) { m = (partners(i) > m) ? partners(i) : m; }, Kokkos::Max<int>(most));
-  if (most > this->maxpartner) {
-    this->maxpartner = most;
+  // as wide on every rank: an atom that arrives brings its partners, and the base class's
+  // unpack_exchange writes them without a check
+  int widest = 0;
+  MPI_Allreduce(&most, &widest, 1, MPI_INT, MPI_MAX, this->world);
+  if (widest > this->maxpartner) {
+    this->maxpartner = widest;
     this->grow_arrays(this->atom->nmax);
   }
   FixNeighHistoryKokkos<DeviceType>::pre_exchange();

@@ -8,7 +8,9 @@
    sized before its pre_exchange() fills them: the base class grows them
    there but goes on writing to the old ones (its device views are not
    refreshed), so an atom with more contacts than any before (9 and up)
-   scrambled the records of its neighbours.  Created by the pair style.
+   scrambled the records of its neighbours; and as wide on every rank (an
+   atom that changed rank wrote its partners past the end of narrower
+   arrays).  Created by the pair style.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_NEIGH_HISTORY_LUDING_KOKKOS_H

@@ -23,6 +23,8 @@ FixWallLudingKokkos<DeviceType>::FixWallLudingKokkos(LAMMPS *lmp, int narg, char
   execution_space = ExecutionSpaceFromDevice<DeviceType>::space;
   datamask_read = X_MASK | V_MASK | OMEGA_MASK | F_MASK | TORQUE_MASK | RADIUS_MASK | TYPE_MASK | MASK_MASK;
   datamask_modify = F_MASK | TORQUE_MASK;
+  sort_device = exchange_comm_device = 1;
+  maxexchange = nslot * SLOT + 1;    // a device exchange sends each atom's offset too
   // the base class made host-only rows (all free): the DualView's take their place
   memory->destroy(slots);
   slots = nullptr;
@@ -205,6 +207,75 @@ template <class DeviceType> void FixWallLudingKokkos<DeviceType>::unpack_restart
   k_slots.sync_host();
   FixWallLuding::unpack_restart(nlocal, nth);
   k_slots.modify_host();
+}
+
+/* ----------------------------------------------------------------------
+   the slots of sorted and exchanged atoms on the device.  An exchange's
+   buffer holds, per atom sent, the offset of its record and then the record
+   (nslot * SLOT values); a sent atom's row is refilled from copylist's atom
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+void FixWallLudingKokkos<DeviceType>::sort_kokkos(Kokkos::BinSort<KeyViewType, BinOp> &Sorter)
+{
+  k_slots.sync_device();
+  Sorter.sort(LMPDeviceType(), k_slots.d_view);
+  k_slots.modify_device();
+}
+
+template <class DeviceType>
+int FixWallLudingKokkos<DeviceType>::pack_exchange_kokkos(const int &nsend, DAT::tdual_xfloat_2d &k_buf,
+                                                           DAT::tdual_int_1d k_sendlist, DAT::tdual_int_1d k_copylist,
+                                                           ExecutionSpace space)
+{
+  k_buf.sync<DeviceType>();
+  k_sendlist.sync<DeviceType>();
+  k_copylist.sync<DeviceType>();
+  k_slots.template sync<DeviceType>();
+  const typename ArrayTypes<DeviceType>::t_xfloat_1d_um buf(k_buf.view<DeviceType>().data(),
+                                                             k_buf.extent(0) * k_buf.extent(1));
+  const auto sendlist = k_sendlist.view<DeviceType>();
+  const auto copylist = k_copylist.view<DeviceType>();
+  const auto rows = k_slots.template view<DeviceType>();
+  const int width = nslot * SLOT, n = nsend;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, n), KOKKOS_LAMBDA(const int k) {
+    const int i = sendlist(k);
+    const int m = n + k * width;
+    buf(k) = m;
+    for (int s = 0; s < width; s++) buf(m + s) = rows(i, s);
+    const int j = copylist(k);
+    if (j > -1)
+      for (int s = 0; s < width; s++) rows(i, s) = rows(j, s);
+  });
+  k_buf.modify<DeviceType>();
+  if (space == Host) k_buf.sync<LMPHostType>();
+  else k_buf.sync<LMPDeviceType>();
+  k_slots.template modify<DeviceType>();
+  return n * (width + 1);
+}
+
+template <class DeviceType>
+void FixWallLudingKokkos<DeviceType>::unpack_exchange_kokkos(DAT::tdual_xfloat_2d &k_buf, DAT::tdual_int_1d &indices,
+                                                              int nrecv, int nrecv1, int nextrarecv1,
+                                                              ExecutionSpace /*space*/)
+{
+  k_buf.sync<DeviceType>();
+  indices.sync<DeviceType>();
+  k_slots.template sync<DeviceType>();
+  const typename ArrayTypes<DeviceType>::t_xfloat_1d_um buf(k_buf.view<DeviceType>().data(),
+                                                             k_buf.extent(0) * k_buf.extent(1));
+  const auto index_of = indices.view<DeviceType>();
+  const auto rows = k_slots.template view<DeviceType>();
+  const int width = nslot * SLOT;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nrecv), KOKKOS_LAMBDA(const int k) {
+    const int index = index_of(k);
+    if (index < 0) return;
+    // the records of the second neighbour's atoms follow those of the first
+    const int m = (k < nrecv1) ? static_cast<int>(buf(k))
+                               : nextrarecv1 + static_cast<int>(buf(nextrarecv1 + k - nrecv1));
+    for (int s = 0; s < width; s++) rows(index, s) = buf(m + s);
+  });
+  k_slots.template modify<DeviceType>();
 }
 
 namespace LAMMPS_NS {

@@ -393,3 +393,28 @@ def test_the_compression_deck_runs_with_kk(tmp_path: Path):
     for s in early:
         assert got[s] == pytest.approx(ref[s], rel=1e-6, abs=1e-12), s
     assert max(ref) == max(got) and ref[max(ref)][11] >= 0    # the same steps to nu = 0.3
+
+
+@pytest.mark.parametrize("what", ["walls", "growth"])
+def test_device_sort_and_exchange_equal_the_cpu_styles(tmp_path: Path, what: str):
+    """Atoms sorted and exchanged on the device (-pk kokkos sort device comm device, a GPU's
+    default) with their contact slots (wall/luding/kk) and densities and reference radii
+    (grow/kk): 2 ranks, every sphere drifting along x at 2.5 (a lattice spacing every 200 steps),
+    so that whole layers change rank; the state equals the CPU run's, and LAMMPS took the device
+    path (it warns when a fix makes it fall back to the host's)."""
+    drift = "velocity all set 2.5 NULL NULL sum yes"
+    if what == "walls":
+        deck = walled("planes", f"pair_coeff * * {TABLE2}", (400,)).replace(
+            "fix nve all nve/sphere", f"{drift}\nfix nve all nve/sphere")
+        spheres = write_spheres
+    else:
+        deck = growth(3000, numax=0.75, shrink=False).replace("velocity all set 0 0 0",
+                                                              f"velocity all set 0 0 0\n{drift}")
+        spheres = write_disordered_spheres
+    deck = deck.replace("read_data spheres.data", "processors 2 1 1\nread_data spheres.data").replace(
+        "atom_modify map array", "atom_modify map array sort 50 0.0")
+    ref = run(cpu(), deck, tmp_path / "cpu", np_=2, spheres=spheres)
+    got = run(kokkos(), deck, tmp_path / "kk", np_=2, args=KK + ["sort", "device", "comm", "device"], spheres=spheres)
+    log = (tmp_path / "kk" / "log.lammps").read_text()
+    assert "switching to classic" not in log and "not compatible" not in log
+    assert_same(got, ref)
