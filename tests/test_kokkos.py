@@ -377,9 +377,11 @@ def test_the_compression_deck_runs_with_kk(tmp_path: Path):
 
     def thermo(path: Path) -> dict[int, np.ndarray]:
         """The rows of the runs' steps; a step printed more than once (a run's end and the next
-        run's set-up) is left out: at the growth stage's set-up compute contact/atom under KOKKOS
-        missed the one contact of step 5000 that the pair and the CPU run saw (C and Ncontact
-        only; not with atom sorting off, atom_modify sort 0 0.0: the KOKKOS sort at the set-up)."""
+        run's set-up) is left out: there compute contact/atom counts from the occasional list
+        it built at the end of the run before, which LAMMPS 4 Feb 2025's KOKKOS neighbor build
+        does not mark stale (Neighbor::build does; NeighborKokkos::build_kokkos does not), so
+        after the set-up's sort its indices are old: at the growth stage's set-up it missed the
+        one contact of step 5000 (C and Ncontact only; none missed with atom sorting off)."""
         rows: dict[int, list[np.ndarray]] = {}
         for line in path.read_text().splitlines():
             words = line.split()
