@@ -12,9 +12,10 @@
 
 using namespace LAMMPS_NS;
 
-// the partner arrays as wide as the most contacts any owned atom has on any rank (those in touch
-// in its own list and those where it is the j of an owned atom's), grown here, through grow_arrays() (which
-// refreshes the device views), before the base class copies the contacts into them
+// the partner arrays as wide as the most contacts any owned atom has on any rank (those in
+// touch in its own list and those where it is the j of an owned atom's), grown here through
+// grow_arrays() (which refreshes the device views) before the base class copies the contacts
+// into them
 template <class DeviceType> void FixNeighHistoryLudingKokkos<DeviceType>::pre_exchange()
 {
   auto *list = static_cast<NeighListKokkos<DeviceType> *>(this->pair->list);
