@@ -181,7 +181,8 @@ int FixGrowKokkos<DeviceType>::pack_exchange_kokkos(const int &nsend, DAT::tdual
 
 template <class DeviceType>
 void FixGrowKokkos<DeviceType>::unpack_exchange_kokkos(DAT::tdual_xfloat_2d &k_buf, DAT::tdual_int_1d &indices,
-                                                        int nrecv, int nrecv1, int nextrarecv1, ExecutionSpace /*space*/)
+                                                        int nrecv, int nrecv1, int nextrarecv1,
+                                                        ExecutionSpace /*space*/)
 {
   k_buf.sync<DeviceType>();
   indices.sync<DeviceType>();
