@@ -7,7 +7,8 @@
 #include "atom_kokkos.h"
 #include "atom_masks.h"
 #include "math_const.h"
-#include "memory_kokkos.h"
+#include "kokkos_atom_rows.h"
+#include "memory.h"
 
 using namespace LAMMPS_NS;
 
@@ -29,22 +30,20 @@ FixGrowKokkos<DeviceType>::FixGrowKokkos(LAMMPS *lmp, int narg, char **arg) : Fi
   for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
 }
 
+// the DualView owns what rho and aref point to
 template <class DeviceType> FixGrowKokkos<DeviceType>::~FixGrowKokkos()
 {
-  memoryKK->destroy_kokkos(k_rho, rho);
-  memoryKK->destroy_kokkos(k_aref, aref);
+  rho = aref = nullptr;
 }
 
 template <class DeviceType> void FixGrowKokkos<DeviceType>::host_read()
 {
-  k_rho.sync_host();
-  k_aref.sync_host();
+  k_state.sync_host();
 }
 
 template <class DeviceType> void FixGrowKokkos<DeviceType>::host_wrote()
 {
-  k_rho.modify_host();
-  k_aref.modify_host();
+  k_state.modify_host();
 }
 
 // what runs on the host reads the host's radii and masses: densities, a new segment
@@ -78,8 +77,10 @@ template <class DeviceType> void FixGrowKokkos<DeviceType>::notify_guards()
 template <class DeviceType> void FixGrowKokkos<DeviceType>::grow_arrays(int nmax)
 {
   host_read();
-  memoryKK->grow_kokkos(k_rho, rho, nmax, "grow/kk:rho");
-  memoryKK->grow_kokkos(k_aref, aref, nmax, "grow/kk:aref");
+  if (k_state.extent(0) == 0) k_state = decltype(k_state)("grow/kk:state", nmax, 2);
+  else k_state.resize(nmax, 2);
+  rho = k_state.h_view.data();    // LayoutLeft: column 1 follows column 0
+  aref = rho + k_state.h_view.stride(1);
   host_wrote();
 }
 
@@ -126,20 +127,13 @@ template <class DeviceType> void FixGrowKokkos<DeviceType>::unpack_restart(int n
 }
 
 /* ----------------------------------------------------------------------
-   ... and on the device (a GPU's default).  An exchange's buffer holds, per
-   atom sent, the offset of its record and then the record (rho, aref); a
-   sent atom's place is refilled from copylist's atom
+   ... and on the device (a GPU's default)
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
 void FixGrowKokkos<DeviceType>::sort_kokkos(Kokkos::BinSort<KeyViewType, BinOp> &Sorter)
 {
-  k_rho.sync_device();
-  k_aref.sync_device();
-  Sorter.sort(LMPDeviceType(), k_rho.d_view);
-  Sorter.sort(LMPDeviceType(), k_aref.d_view);
-  k_rho.modify_device();
-  k_aref.modify_device();
+  Luding::sort_rows(k_state, Sorter);
 }
 
 template <class DeviceType>
@@ -147,36 +141,7 @@ int FixGrowKokkos<DeviceType>::pack_exchange_kokkos(const int &nsend, DAT::tdual
                                                      DAT::tdual_int_1d k_sendlist, DAT::tdual_int_1d k_copylist,
                                                      ExecutionSpace space)
 {
-  k_buf.sync<DeviceType>();
-  k_sendlist.sync<DeviceType>();
-  k_copylist.sync<DeviceType>();
-  k_rho.template sync<DeviceType>();
-  k_aref.template sync<DeviceType>();
-  const typename ArrayTypes<DeviceType>::t_xfloat_1d_um buf(k_buf.view<DeviceType>().data(),
-                                                             k_buf.extent(0) * k_buf.extent(1));
-  const auto sendlist = k_sendlist.view<DeviceType>();
-  const auto copylist = k_copylist.view<DeviceType>();
-  const auto rho_ = k_rho.template view<DeviceType>();
-  const auto aref_ = k_aref.template view<DeviceType>();
-  const int n = nsend;
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, n), KOKKOS_LAMBDA(const int k) {
-    const int i = sendlist(k);
-    const int m = n + 2 * k;
-    buf(k) = m;
-    buf(m) = rho_(i);
-    buf(m + 1) = aref_(i);
-    const int j = copylist(k);
-    if (j > -1) {
-      rho_(i) = rho_(j);
-      aref_(i) = aref_(j);
-    }
-  });
-  k_buf.modify<DeviceType>();
-  if (space == Host) k_buf.sync<LMPHostType>();
-  else k_buf.sync<LMPDeviceType>();
-  k_rho.template modify<DeviceType>();
-  k_aref.template modify<DeviceType>();
-  return 3 * n;
+  return Luding::pack_rows<DeviceType>(k_state, nsend, k_buf, k_sendlist, k_copylist, space);
 }
 
 template <class DeviceType>
@@ -184,47 +149,26 @@ void FixGrowKokkos<DeviceType>::unpack_exchange_kokkos(DAT::tdual_xfloat_2d &k_b
                                                         int nrecv, int nrecv1, int nextrarecv1,
                                                         ExecutionSpace /*space*/)
 {
-  k_buf.sync<DeviceType>();
-  indices.sync<DeviceType>();
-  k_rho.template sync<DeviceType>();
-  k_aref.template sync<DeviceType>();
-  const typename ArrayTypes<DeviceType>::t_xfloat_1d_um buf(k_buf.view<DeviceType>().data(),
-                                                             k_buf.extent(0) * k_buf.extent(1));
-  const auto index_of = indices.view<DeviceType>();
-  const auto rho_ = k_rho.template view<DeviceType>();
-  const auto aref_ = k_aref.template view<DeviceType>();
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nrecv), KOKKOS_LAMBDA(const int k) {
-    const int index = index_of(k);
-    if (index < 0) return;
-    // the records of the second neighbour's atoms follow those of the first
-    const int m = (k < nrecv1) ? static_cast<int>(buf(k))
-                               : nextrarecv1 + static_cast<int>(buf(nextrarecv1 + k - nrecv1));
-    rho_(index) = buf(m);
-    aref_(index) = buf(m + 1);
-  });
-  k_rho.template modify<DeviceType>();
-  k_aref.template modify<DeviceType>();
+  Luding::unpack_rows<DeviceType>(k_state, k_buf, indices, nrecv, nrecv1, nextrarecv1);
 }
 
 /* ---------------------------------------------------------------------- */
 
 template <class DeviceType> void FixGrowKokkos<DeviceType>::apply()
 {
-  k_rho.template sync<DeviceType>();
-  k_aref.template sync<DeviceType>();
+  k_state.template sync<DeviceType>();
   atomKK->sync(execution_space, MASK_MASK | RADIUS_MASK | RMASS_MASK);
   auto radius = atomKK->k_radius.view<DeviceType>();
   auto rmass = atomKK->k_rmass.view<DeviceType>();
   auto mask = atomKK->k_mask.view<DeviceType>();
-  const auto rho_ = k_rho.template view<DeviceType>();
-  const auto aref_ = k_aref.template view<DeviceType>();
+  const auto state = k_state.template view<DeviceType>();
   const double g = scale();
   const int bit = groupbit;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
-    if (!(mask[i] & bit) || rho_[i] < 0.0) return;
-    const double a = aref_[i] * g;
+    if (!(mask[i] & bit) || state(i, 0) < 0.0) return;
+    const double a = state(i, 1) * g;
     radius[i] = a;
-    rmass[i] = rho_[i] * MathConst::MY_4PI3 * a * a * a;
+    rmass[i] = state(i, 0) * MathConst::MY_4PI3 * a * a * a;
   });
   atomKK->modified(execution_space, RADIUS_MASK | RMASS_MASK);
 }

@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
    fix grow/kk: fix grow with the radii and masses updated on the device.
-   Each particle's density and reference radius live in DualViews: set on
+   Each particle's density and reference radius live in a DualView: set on
    the host (a new growth segment, atoms the fix has not seen, restarts),
    moved on the device where LAMMPS sorts and exchanges atoms there; the
    growth step, the neighbor-list safety check and the build's positions
@@ -44,7 +44,8 @@ template <class DeviceType> class FixGrowKokkos : public FixGrow, public KokkosB
   void notify_guards() override;
 
  private:
-  DAT::tdual_float_1d k_rho, k_aref;    // rho and aref of the base class are their host views
+  // per atom (rho, aref): the base class's rho and aref point into its host columns
+  Kokkos::DualView<double **, Kokkos::LayoutLeft, LMPDeviceType> k_state;
   Kokkos::View<double *[3], DeviceType> d_xbuild;
   // the host's rho and aref: current before host code reads them, marked changed after it writes
   void host_read();

@@ -8,6 +8,7 @@
 #include "atom_kokkos.h"
 #include "atom_masks.h"
 #include "error.h"
+#include "kokkos_atom_rows.h"
 #include "memory_kokkos.h"
 #include "update.h"
 
@@ -210,17 +211,13 @@ template <class DeviceType> void FixWallLudingKokkos<DeviceType>::unpack_restart
 }
 
 /* ----------------------------------------------------------------------
-   the slots of sorted and exchanged atoms on the device.  An exchange's
-   buffer holds, per atom sent, the offset of its record and then the record
-   (nslot * SLOT values); a sent atom's row is refilled from copylist's atom
+   ... and on the device (a GPU's default)
 ------------------------------------------------------------------------- */
 
 template <class DeviceType>
 void FixWallLudingKokkos<DeviceType>::sort_kokkos(Kokkos::BinSort<KeyViewType, BinOp> &Sorter)
 {
-  k_slots.sync_device();
-  Sorter.sort(LMPDeviceType(), k_slots.d_view);
-  k_slots.modify_device();
+  Luding::sort_rows(k_slots, Sorter);
 }
 
 template <class DeviceType>
@@ -228,30 +225,7 @@ int FixWallLudingKokkos<DeviceType>::pack_exchange_kokkos(const int &nsend, DAT:
                                                            DAT::tdual_int_1d k_sendlist, DAT::tdual_int_1d k_copylist,
                                                            ExecutionSpace space)
 {
-  k_buf.sync<DeviceType>();
-  k_sendlist.sync<DeviceType>();
-  k_copylist.sync<DeviceType>();
-  k_slots.template sync<DeviceType>();
-  const typename ArrayTypes<DeviceType>::t_xfloat_1d_um buf(k_buf.view<DeviceType>().data(),
-                                                             k_buf.extent(0) * k_buf.extent(1));
-  const auto sendlist = k_sendlist.view<DeviceType>();
-  const auto copylist = k_copylist.view<DeviceType>();
-  const auto rows = k_slots.template view<DeviceType>();
-  const int width = nslot * SLOT, n = nsend;
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, n), KOKKOS_LAMBDA(const int k) {
-    const int i = sendlist(k);
-    const int m = n + k * width;
-    buf(k) = m;
-    for (int s = 0; s < width; s++) buf(m + s) = rows(i, s);
-    const int j = copylist(k);
-    if (j > -1)
-      for (int s = 0; s < width; s++) rows(i, s) = rows(j, s);
-  });
-  k_buf.modify<DeviceType>();
-  if (space == Host) k_buf.sync<LMPHostType>();
-  else k_buf.sync<LMPDeviceType>();
-  k_slots.template modify<DeviceType>();
-  return n * (width + 1);
+  return Luding::pack_rows<DeviceType>(k_slots, nsend, k_buf, k_sendlist, k_copylist, space);
 }
 
 template <class DeviceType>
@@ -259,23 +233,7 @@ void FixWallLudingKokkos<DeviceType>::unpack_exchange_kokkos(DAT::tdual_xfloat_2
                                                               int nrecv, int nrecv1, int nextrarecv1,
                                                               ExecutionSpace /*space*/)
 {
-  k_buf.sync<DeviceType>();
-  indices.sync<DeviceType>();
-  k_slots.template sync<DeviceType>();
-  const typename ArrayTypes<DeviceType>::t_xfloat_1d_um buf(k_buf.view<DeviceType>().data(),
-                                                             k_buf.extent(0) * k_buf.extent(1));
-  const auto index_of = indices.view<DeviceType>();
-  const auto rows = k_slots.template view<DeviceType>();
-  const int width = nslot * SLOT;
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nrecv), KOKKOS_LAMBDA(const int k) {
-    const int index = index_of(k);
-    if (index < 0) return;
-    // the records of the second neighbour's atoms follow those of the first
-    const int m = (k < nrecv1) ? static_cast<int>(buf(k))
-                               : nextrarecv1 + static_cast<int>(buf(nextrarecv1 + k - nrecv1));
-    for (int s = 0; s < width; s++) rows(index, s) = buf(m + s);
-  });
-  k_slots.template modify<DeviceType>();
+  Luding::unpack_rows<DeviceType>(k_slots, k_buf, indices, nrecv, nrecv1, nextrarecv1);
 }
 
 namespace LAMMPS_NS {
