@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lammps_helpers import _child_env
+from lammps_helpers import _child_env, run_compress
 
 LMP_KOKKOS = os.environ.get("LMP_KOKKOS", "")
 if not (LMP_KOKKOS and Path(LMP_KOKKOS).is_file()):
@@ -124,6 +124,12 @@ def run(binary: list[str], deck: str, tmp: Path, np_: int = 1, args: list[str] =
     return np.loadtxt(tmp / "state.dump", skiprows=9)
 
 
+def last_thermo(path: Path) -> np.ndarray:
+    """The last thermo row of the last run in a log."""
+    lines = path.read_text().split("Loop time")[-2].splitlines()
+    return np.array([float(v) for v in lines[-1].split()])
+
+
 def assert_same(kk: np.ndarray, cpu: np.ndarray, rtol: float = 1e-9) -> None:
     """Positions, velocities and spins, forces and torques of every sphere equal to round-off
     (each column against its own scale)."""
@@ -209,11 +215,6 @@ def test_the_energy_and_pressure_equal_the_cpu_styles(tmp_path: Path):
     deck = scene("pair_style luding", f"pair_coeff * * {TABLE2}", (100,))
     run(cpu(), deck, tmp_path / "cpu")
     run(kokkos(), deck, tmp_path / "kk", args=KK)
-
-    def last_thermo(path: Path) -> np.ndarray:
-        lines = path.read_text().splitlines()
-        i = max(k for k, line in enumerate(lines) if line.split()[:1] == ["Step"])
-        return np.array([float(v) for v in lines[i + 2].split()])
 
     ref, got = last_thermo(tmp_path / "cpu" / "log.lammps"), last_thermo(tmp_path / "kk" / "log.lammps")
     assert ref[1] > 0 and ref[2] > 0
@@ -326,11 +327,6 @@ def walled(kind: str, coeffs: str, runs: tuple[int, ...], **kw) -> str:
                      "f_floor[4] f_lid[1] f_lid[3] f_lid[4]"))
 
 
-def last_thermo(path: Path) -> np.ndarray:
-    lines = path.read_text().split("Loop time")[-2].splitlines()
-    return np.array([float(v) for v in lines[-1].split()])
-
-
 @pytest.mark.parametrize("kind,coeffs", [("planes", f"pair_coeff * * {TABLE2}"), ("cylinder", f"pair_coeff * * {TABLE2}"),
                                          ("region", f"pair_coeff * * {TABLE2}"),
                                          ("planes", f"pair_coeff 1 1 {PLAIN}\npair_coeff 2 2 {TABLE2}\n"
@@ -366,7 +362,6 @@ def test_the_compression_deck_runs_with_kk(tmp_path: Path):
     compute pair/local, dumps and restarts) with luding/kk and grow/kk; its thermo output equals
     the CPU run's while the two trajectories are still one (the gas is chaotic: round-off
     differences grow, by 10^-7 at step 26 500)."""
-    from lammps_helpers import run_compress
     short = ["-var", "N", "6", "-var", "gr", "2", "-var", "tdis", "0.01", "-var", "stopnu", "0.3",
              "-var", "dtout", "0.001"]
     run_compress(tmp_path / "cpu", *short)
