@@ -36,26 +36,33 @@ add_test(NAME setup_refuses_bad_tarball
 
 # the rotating drum scene (inputs/drum): two types with their own blocks, fix pour, fix balance,
 # three rotating region walls, on 2 ranks; no atom lost, no contact deeper than a radius, every
-# type pair and the walls in contact (CTest's short variant: 2 x 500 particles)
+# type pair and the walls in contact (CTest's short variant: 2 x 500 particles, mostly still a
+# thin layer of falling and bouncing spheres).  The bands are the adhesion's signature: the sticky
+# type clusters and holds to the walls (measured 21-28 sticky contacts, 112-113 wall contacts on 1
+# and 2 ranks), where the same drum without adhesion (grains plain) has 2 and 32
 run_check(drum_mpi2 COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY} -log none
                             -in ${CMAKE_CURRENT_SOURCE_DIR}/../inputs/drum/in.drum -var N 500 -var trot 2000
           EXPECT "drum: contacts by type pair: 1-1 [0-9]+ \\(normal tangential\\), 1-2 [0-9]+ \\(normal tangential\\), 2-2 [0-9]+ \\(all four modes\\)"
-          CHECKS "atoms:1000:1000|contacts_11:1:1000|contacts_12:1:1000|contacts_22:1:1000|wall_contacts:10:1000|deep_overlaps:0:0|theta:0.3141:0.3142"
+          CHECKS "atoms:1000:1000|contacts_11:1:30|contacts_12:1:40|contacts_22:10:100|wall_contacts:60:300|deep_overlaps:0:0|theta:0.3141:0.3142"
           ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")
 
 # the hopper scene (inputs/hopper): a small silo filled and discharged through its orifice on
 # 2 ranks; the outflow is recycled through the periodic boundary, so no sphere may be lost, mass
-# must leave, and no contact (the rim's frozen spheres included) may be deeper than a radius
+# must leave, and no contact (the rim's frozen spheres included) may be deeper than a radius;
+# the mass discharged in 10 time units is friction's (measured 26.7 on 2 ranks, 30.3 on 1; with
+# mu = 0.01 instead of 0.5: 56.8)
 run_check(hopper_mpi2 COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY} -log none
                               -in ${CMAKE_CURRENT_SOURCE_DIR}/../inputs/hopper/in.hopper -var R 5 -var H 8
                               -var D 4 -var tfill 6 -var tflow 10
           EXPECT "hopper: filled, [0-9]+ spheres"
-          CHECKS "atoms:400:800|lost:0:0|discharged:5:1000|deep_overlaps:0:0"
+          CHECKS "atoms:400:800|lost:0:0|discharged:18:40|deep_overlaps:0:0"
           ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")
-# the drum in LAMMPS' own granular styles (its model granular knob: both types plain)
+# the drum in LAMMPS' own granular styles (its model granular knob: both types plain): no atom
+# lost and the plain drum's contacts (measured 5, 6 and 2; ours with grains plain 6, 12 and 2):
+# a law that clusters like the sticky type leaves the band
 run_check(drum_granular_mpi2 COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY} -log none
                                      -in ${CMAKE_CURRENT_SOURCE_DIR}/../inputs/drum/in.drum -var N 500 -var trot 2000
                                      -var model granular -var grains plain
           EXPECT "drum: contacts by type pair: 1-1 [0-9]+, 1-2 [0-9]+, 2-2 [0-9]+ \\(LAMMPS granular\\)"
-          CHECKS "atoms:1000:1000|theta:0.3141:0.3142"
+          CHECKS "atoms:1000:1000|contacts_11:1:20|contacts_12:1:30|contacts_22:0:9|theta:0.3141:0.3142"
           ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")

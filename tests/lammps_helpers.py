@@ -106,3 +106,20 @@ def load_script(path: Path, name: str) -> ModuleType:
     sys.modules[name] = module
     spec.loader.exec_module(module)
     return module
+
+
+#: contact counts (as compute contact/atom sums them: 2 per contact) that two runs of one scene on
+#: other ranks may differ by after a chaotic stretch: one contact, that sits within the runs'
+#: round-off of touching (a different summation order moves it; see tests/README.md)
+CONTACT_SLACK = 2
+
+
+def assert_contacts_agree(got, ref, slack: int = CONTACT_SLACK) -> None:
+    """Contact counts of two runs that differ only in their summation order (ranks, threads):
+    equal but for `slack` (scalars or arrays of one count per output line)."""
+    import numpy as np
+
+    got, ref = np.asarray(got, dtype=float), np.asarray(ref, dtype=float)
+    assert got.shape == ref.shape and np.all(ref > 0), (got, ref)
+    worst = np.abs(got - ref).max()
+    assert worst <= slack, f"contact counts differ by {worst:g} (allowed {slack}): {got} against {ref}"

@@ -279,6 +279,7 @@ def test_output_files_and_provenance(short_runs):
 
 
 def test_dumps_read_with_mdanalysis(short_runs):
-    mda = pytest.importorskip("MDAnalysis")
+    import MDAnalysis as mda   # pinned in cmake/python-requirements.txt: missing, the test fails
+
     u = mda.Universe(str(short_runs[1]["out"] / "dump.load_numax.lammpstrj"), format="LAMMPSDUMP")
     assert len(u.atoms) == 216

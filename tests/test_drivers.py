@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from grow_helpers import read_dump
-from lammps_helpers import ROOT, run_compress
+from lammps_helpers import ROOT, assert_contacts_agree, run_compress
 from luding_analysis.io.logs import read_log
 
 A0, SPACING, NUMAX = 5e-4, 0.025 / 12, 0.75
@@ -109,7 +109,8 @@ def test_box_start_is_the_gas_in_units_of_the_final_size(lmp):
 
 def test_box_on_two_ranks_is_the_serial_run(tmp_path, box_run):
     """From one dense state (the box run's restart at nu = 0.5), a few hundred steps on 1 and on
-    2 MPI ranks give the same pressure and contact count to 1e-8."""
+    2 MPI ranks give the same pressure to 1e-8 and the same contact count (but for one at the edge
+    of touching: CONTACT_SLACK)."""
     start = box_run / "restart.load_nu0.500"
     lines = {}
     for np_ in (1, 2):
@@ -123,7 +124,7 @@ def test_box_on_two_ranks_is_the_serial_run(tmp_path, box_run):
     a, b = lines[1], lines[2]
     assert np.array_equal(a["Step"], b["Step"])
     np.testing.assert_allclose(b["p"], a["p"], rtol=1e-8)
-    assert np.array_equal(a["Ncontact"], b["Ncontact"])
+    assert_contacts_agree(b["Ncontact"], a["Ncontact"], slack=1)   # Ncontact: one per contact
 
 
 @pytest.mark.parametrize("knobs, message", [

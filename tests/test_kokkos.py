@@ -130,16 +130,35 @@ def last_thermo(path: Path) -> np.ndarray:
     return np.array([float(v) for v in lines[-1].split()])
 
 
-def assert_same(kk: np.ndarray, cpu: np.ndarray, rtol: float = 1e-9) -> None:
-    """Positions, velocities and spins, forces and torques of every sphere equal to round-off
-    (each column against its own scale)."""
-    assert kk.shape == cpu.shape and np.array_equal(kk[:, 0], cpu[:, 0])
-    for col in range(1, kk.shape[1]):
-        diff = kk[:, col] - cpu[:, col]
+def column_differences(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Per column of two state dumps (id first), the largest difference of a from b over b's scale."""
+    assert a.shape == b.shape and np.array_equal(a[:, 0], b[:, 0])
+    out = []
+    for col in range(1, a.shape[1]):
+        diff = a[:, col] - b[:, col]
         if col <= 3:   # positions: the same sphere may be mapped to either side of the box
             diff -= L * np.round(diff / L)
-        scale = max(np.abs(cpu[:, col]).max(), 1e-300)
-        assert np.abs(diff).max() <= rtol * scale, col
+        out.append(np.abs(diff).max() / max(np.abs(b[:, col]).max(), 1e-300))
+    return np.array(out)
+
+
+#: how much further than the CPU style's own twin a kk run may lie (see assert_same)
+TWIN_FACTOR = 10
+
+
+def assert_same(kk: np.ndarray, cpu: np.ndarray, rtol: float = 1e-9, twin: np.ndarray | None = None) -> None:
+    """Positions, velocities and spins, forces and torques of every sphere equal to round-off
+    (each column against its own scale).  A trajectory through many changing contacts amplifies
+    round-off: there `twin` is the CPU style's own run on another number of ranks (another
+    summation order, as kk's threads and a GPU have), and kk may lie TWIN_FACTOR times as far
+    from the CPU run as that twin does (measured on the growth run: the twin 4.9e-10, kk 4.6e-10,
+    two kk runs 4.7e-10 apart: their atomic sums change order from run to run)."""
+    allowed = np.full(kk.shape[1] - 1, rtol)
+    if twin is not None:
+        allowed = np.maximum(allowed, TWIN_FACTOR * column_differences(twin, cpu))
+    far = column_differences(kk, cpu) > allowed
+    assert not far.any(), (f"columns {np.flatnonzero(far) + 1} differ by {column_differences(kk, cpu)[far]} "
+                           f"(allowed {allowed[far]})")
 
 
 def cpu() -> list[str]:
@@ -280,7 +299,7 @@ def test_a_growth_run_equals_the_cpu_styles(tmp_path: Path):
     got = run(kokkos(), deck, tmp_path / "kk", args=KK)
     log = (tmp_path / "kk" / "log.lammps").read_text()
     assert "grow/kk" in log and "luding/kk" in log
-    assert_same(got, ref)
+    assert_same(got, ref, twin=run(cpu(), deck, tmp_path / "twin", np_=2))
     # it grew (radii, masses) and the contacts formed (forces)
     assert ref[:, 16].min() > 0.85 * 0.97e-3 / 2 * 1.15 and np.abs(ref[:, 10:13]).max() > 0
 
@@ -293,7 +312,7 @@ def test_a_random_packing_equals_the_cpu_styles(tmp_path: Path, ranks: int):
     deck = growth(3000, numax=0.75, shrink=False)
     ref = run(cpu(), deck, tmp_path / "cpu", np_=ranks, spheres=write_disordered_spheres)
     got = run(kokkos(), deck, tmp_path / "kk", np_=ranks, args=KK, spheres=write_disordered_spheres)
-    assert_same(got, ref)
+    assert_same(got, ref, twin=run(cpu(), deck, tmp_path / "twin", np_=3 - ranks, spheres=write_disordered_spheres))
     lines = (tmp_path / "cpu" / "log.lammps").read_text().split("Loop time")[0].splitlines()
     assert float(lines[-1].split()[-1]) >= 10
 
@@ -361,7 +380,9 @@ def test_the_compression_deck_runs_with_kk(tmp_path: Path):
     """inputs/run_compress.sh --kk 2: the paper's deck itself (its growth, guard, sliding count by
     compute pair/local, dumps and restarts) with luding/kk and grow/kk; its thermo output equals
     the CPU run's while the two trajectories are still one (the gas is chaotic: round-off
-    differences grow, by 10^-7 at step 26 500)."""
+    differences grow, measured: none through step 15 000, at most 5e-10 through 17 500, 4e-9 at
+    20 000, 2.5e-8 at 25 000, 7e-5 at 35 000; compared through 17 500 to 1e-6, 2000 times the
+    largest difference seen there)."""
     short = ["-var", "N", "6", "-var", "gr", "2", "-var", "tdis", "0.01", "-var", "stopnu", "0.3",
              "-var", "dtout", "0.001"]
     run_compress(tmp_path / "cpu", *short)
@@ -385,7 +406,7 @@ def test_the_compression_deck_runs_with_kk(tmp_path: Path):
         return {step: r[0] for step, r in rows.items() if len(r) == 1}
 
     ref, got = thermo(tmp_path / "cpu" / "log.lammps"), thermo(tmp_path / "kk" / "log.lammps")
-    early = [s for s in sorted(ref) if s <= 20000]
+    early = [s for s in sorted(ref) if s <= 17500]
     assert len(early) > 20 and set(early) <= set(got)
     for s in early:
         assert got[s] == pytest.approx(ref[s], rel=1e-6, abs=1e-12), s
@@ -414,4 +435,6 @@ def test_device_sort_and_exchange_equal_the_cpu_styles(tmp_path: Path, what: str
     got = run(kokkos(), deck, tmp_path / "kk", np_=2, args=KK + ["sort", "device", "comm", "device"], spheres=spheres)
     log = (tmp_path / "kk" / "log.lammps").read_text()
     assert "switching to classic" not in log and "not compatible" not in log
-    assert_same(got, ref)
+    twin = run(cpu(), deck.replace("processors 2 1 1\n", ""), tmp_path / "twin", spheres=spheres) \
+        if what == "growth" else None
+    assert_same(got, ref, twin=twin)

@@ -406,11 +406,18 @@ def test_time_step_guard_names_the_remedies(tmp_path, order, coeff, dt, named, a
     ("after", "normal 20 100 100 0.05 {g}", 1.1e-5, 0.0940, 0.0953),
 ])
 def test_the_named_viscosity_is_the_stability_edge(tmp_path, order, block, dt, stable, unstable):
+    """Just inside the edge the run ends normally and says nothing of instability; just outside it
+    stops with the guard's error (not any other)."""
     for g, ok in ((stable, True), (unstable, False)):
         d = tmp_path / f"g{g}"
         d.mkdir()
         proc = run_lmp(GUARD_SPRING.format(order=order, coeff=block.format(g=g), dt=dt, x2=0.005), d, check=False)
-        assert ("unstable" not in proc.stdout) == ok, proc.stdout[-1500:]
+        if ok:
+            assert proc.returncode == 0 and "unstable" not in proc.stdout and "ERROR" not in proc.stdout, \
+                proc.stdout[-1500:]
+        else:
+            assert proc.returncode != 0, proc.stdout[-1500:]
+            assert re.search(r"ERROR: .*timestep .* makes the integration unstable", proc.stdout), proc.stdout[-1500:]
 
 
 def test_guard_is_quiet_on_table2(tmp_path):

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lammps_helpers import new_lammps, run_lmp
+from lammps_helpers import assert_contacts_agree, new_lammps, run_lmp
 from luding_reference import Contact, Mode, Model, wall_contact
 
 RHO = 2000.0
@@ -495,7 +495,8 @@ def consolidated_state(die):
 
 def test_two_ranks_give_the_serial_forces_and_contacts(tmp_path, die):
     """Serial against 2 MPI ranks: forces, torques and the wall force at step 0 to 1e-10; the
-    same contact counts at the walls and between particles after 300 steps of the piston."""
+    same contact counts at the walls and between particles after 300 steps of the piston (but for
+    one at the edge of touching: CONTACT_SLACK)."""
     global TIME0
     restart, h, TIME0 = consolidated_state(die)
     f1, _ = forces_after(tmp_path, "np1_0", restart, "run 0", h)
@@ -504,8 +505,9 @@ def test_two_ranks_give_the_serial_forces_and_contacts(tmp_path, die):
     np.testing.assert_allclose(f2[:, 1:], f1[:, 1:], rtol=0, atol=1e-10 * scale)
     _, t1 = forces_after(tmp_path, "np1_300", restart, "run 300", h)
     _, t2 = forces_after(tmp_path, "np2_300", restart, "run 300", h, ranks=2)
-    for column in ("n_top", "n_bottom", "contacts"):
-        assert t1[column] == t2[column], column
+    for column in ("n_top", "n_bottom"):   # wall contacts, one count per contact
+        assert_contacts_agree(t2[column], t1[column], slack=1)
+    assert_contacts_agree(t2["contacts"], t1["contacts"])
     assert t1["f_top"] == pytest.approx(t2["f_top"], rel=1e-8)
     assert t1["n_top"] > 0 and t1["n_bottom"] > 0
 

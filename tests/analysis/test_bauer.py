@@ -58,9 +58,10 @@ def test_two_windows_recover_both_branches_with_bootstrap() -> None:
         assert fit.stderr_boot is not None and len(fit.boot_params) >= 95
         for value, err, t in zip(fit.params, fit.stderr, true):
             assert abs(value - t) < 3 * err, (fit.window, value, t, err)
-        # e at fixed pressures is much better determined than the parameters
-        truth = fit.predict(fit.pressures)
-        assert np.all(np.abs(fit.e_fixed - truth) < 1e-12)
+        # e at fixed pressures (extrapolated outside the window): the planted law within the
+        # bootstrap's error of e
+        truth = law(np.array(fit.pressures), *true)
+        assert np.all(np.abs(fit.e_fixed - truth) < 3 * fit.e_fixed_err)
     exact = np.where(np.array(two.pressures) <= two.crossover, law(np.array(two.pressures), *LOW),
                      law(np.array(two.pressures), *HIGH))
     assert np.all(np.abs(two.e_fixed - exact) < 3 * two.e_fixed_err)

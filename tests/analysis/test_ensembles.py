@@ -54,10 +54,27 @@ def test_held_states_are_fitted_per_window_from_the_loading_targets(tmp_path):
             rows.append(f"{t},{p},{1 / (1 + e)},{e},6,0.001,0.1")
         (d / "stress_points.csv").write_text("\n".join(rows) + "\n")
     fits = E.held_states_fit([tmp_path / f"s{k}" for k in range(3)])
-    assert [w for w, *_ in fits] == [(20.0, 200.0), (500.0, 2000.0)]
-    assert [n for *_, n in fits] == [12, 9]
-    for _, params, err, _ in fits:
-        np.testing.assert_allclose(params, [e0, hs, ns], rtol=1e-4)
+    assert [w for w, _ in fits] == [(20.0, 200.0), (500.0, 2000.0)]
+    assert [f.n for _, f in fits] == [12, 9]
+    for _, f in fits:
+        np.testing.assert_allclose(f.params, [e0, hs, ns], rtol=1e-4)
+    rows, notes = E.held_states_rows("planted", fits)
+    assert not notes and rows[0].startswith("| planted | [20, 200] | 12 | 0.6 ± ")
+
+
+def test_held_states_an_ill_posed_fit_is_not_printed(tmp_path):
+    """A window whose pooled points do not pin the parameters (five noisy points on Bauer's law)
+    prints n.d. in every parameter's cell and the rule's reason below, not round-off digits."""
+    from luding_analysis.physics.bauer import bauer
+
+    p = np.array([500, 700, 1000, 1400, 2000.0])
+    e = bauer(p, 0.5, 2000, 0.8) + 5e-3 * np.random.default_rng(2).standard_normal(5)
+    rows = ["target,p,nu,e,C,Ek_Ep,held_time"] + [f"{t},{t},{1 / (1 + x)},{x},6,0.001,0.1" for t, x in zip(p, e)]
+    (tmp_path / "s").mkdir()
+    (tmp_path / "s" / "stress_points.csv").write_text("\n".join(rows) + "\n")
+    table, notes = E.held_states_rows("noisy", E.held_states_fit([tmp_path / "s"]))
+    assert table == ["| noisy | [500, 2000] | 5 | n.d. | n.d. | n.d. |"]
+    assert len(notes) == 1 and "errors above 0.5 of the value: e0 0.794" in notes[0]
 
 
 def test_unloading_slope_of_held_states(tmp_path):

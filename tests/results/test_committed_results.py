@@ -1,27 +1,27 @@
 """The committed record comes back from what it keeps (make check-results, not make test): every
-kept run derives, and the study tables, results/table.md, results/index.csv and each study
-folder's curves.csv.gz made again from the derived files equal the committed ones (but for the
-line naming the commit they were made at).  Needs `make results` first (check_results.sh runs it)."""
+kept run derives; results/index.csv and each study folder's curves.csv.gz made again equal the
+committed ones byte for byte (no arithmetic between the log and them); the study tables and
+results/table.md made again from the derived files say what the committed ones say: the same text,
+each number within a tenth of its stated error or a unit of its last digit (report_match: fits
+and bootstraps end in round-off that differs between CPUs).  Needs `make results` first
+(check_results.sh runs it)."""
 
 from __future__ import annotations
 
-import re
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from lammps_helpers import ROOT, load_script
+from luding_analysis.io.csvtable import read_csv, write_csv
 from luding_analysis.jobs.record import curves_match
+from luding_analysis.jobs.report_match import report_differences
 from luding_analysis.jobs.results import kept_runs
 
 R = load_script(ROOT / "inputs" / "reproduce.py", "reproduce")
 RESULTS = ROOT / "results"
-COMMIT = re.compile(r"at commit [0-9a-f]{7,40}")
-
-
-def same_but_commit(made: Path, committed: Path) -> bool:
-    return COMMIT.sub("at commit X", made.read_text()) == COMMIT.sub("at commit X", committed.read_text())
 
 
 def test_every_kept_run_has_its_derived_files():
@@ -65,24 +65,52 @@ def test_the_index_comes_back(tmp_path: Path):
 
 def test_the_table_of_all_results_comes_back(tmp_path: Path):
     made = R.table(tmp_path / "table.md")
-    assert made.read_text() == (RESULTS / "table.md").read_text()
+    assert report_differences(made, RESULTS / "table.md") == []
 
 
-def test_the_study_reports_come_back(tmp_path: Path):
-    """drivers/, tension/, map/ and ladder/ tables made again from the derived files, into a temp folder."""
+STUDY_TABLES = ["drivers/table.md", "tension/table.md", "map/table.md", "map/points.csv", "map/cheaper.md",
+                "ladder/table.md", "ladder/tension.md", "ladder/die.md", "ladder/drum.md", "ladder/hopper.md",
+                "ladder/verdicts.csv"]
+
+
+def study_reports(out: Path, data: dict[str, list[tuple[dict, Path]]]) -> None:
+    """drivers/, tension/, map/ and ladder/ tables made from the derived files of `data`'s runs."""
     from luding_analysis.studies.ensembles import drivers_report
     from luding_analysis.studies.ladder import ladder_report
     from luding_analysis.studies.sensitivity import map_report
     from luding_analysis.studies.tension import tension_report
 
-    st = R.studies()
-    data = {name: [(r.k, RESULTS / r.id) for r in rs] for name, rs in st.items()}
-    drivers_report(data["drivers"], tmp_path / "drivers")
-    tension_report(data["tension"], tmp_path / "tension")
-    map_report(data, tmp_path / "map", R.DEFAULTS, R.MAKE_RUN["dt"])
-    ladder_report(data["ladder"] + data["ladder_tension"], tmp_path / "ladder", RESULTS / "ladder" / "cost.csv",
+    drivers_report(data["drivers"], out / "drivers")
+    tension_report(data["tension"], out / "tension")
+    map_report(data, out / "map", R.DEFAULTS, R.MAKE_RUN["dt"])
+    ladder_report(data["ladder"] + data["ladder_tension"], out / "ladder", RESULTS / "ladder" / "cost.csv",
                   RESULTS / "plates", RESULTS / "drum", RESULTS / "hopper")
-    tables = ["drivers/table.md", "tension/table.md", "map/table.md", "map/points.csv", "map/cheaper.md",
-              "ladder/table.md", "ladder/tension.md", "ladder/die.md", "ladder/drum.md", "ladder/hopper.md", "ladder/verdicts.csv"]
-    differ = [t for t in tables if not same_but_commit(tmp_path / t, RESULTS / t)]
-    assert not differ, f"made again, these differ from the committed: {differ}"
+
+
+def committed_data() -> dict[str, list[tuple[dict, Path]]]:
+    return {name: [(r.k, RESULTS / r.id) for r in rs] for name, rs in R.studies().items()}
+
+
+def test_the_study_reports_come_back(tmp_path: Path):
+    """drivers/, tension/, map/ and ladder/ tables made again from the derived files, into a temp folder."""
+    study_reports(tmp_path, committed_data())
+    differ = {t: report_differences(tmp_path / t, RESULTS / t) for t in STUDY_TABLES}
+    differ = {t: d[:3] for t, d in differ.items() if d}
+    assert not differ, f"made again, these say something else than the committed: {differ}"
+
+
+def test_a_determined_number_that_moved_is_caught(tmp_path: Path):
+    """One seed's void ratio raised by 0.5 % (about its seed scatter; the mean of three moves by
+    half its standard error) in the drivers study: its table made again no longer matches."""
+    from luding_analysis.studies.ensembles import drivers_report
+
+    data = committed_data()["drivers"]
+    k, run = next((k, d) for k, d in data if k["drive"] == "grow" and k["mu"] == 0.01 and k["mur"] == 0.1
+                  and k["coulomb"] == "repulsive")
+    moved = tmp_path / "runs" / run.name
+    shutil.copytree(run, moved)
+    states = read_csv(run / "p_nu.csv")
+    states["e"] = np.asarray(states["e"]) * 1.005
+    write_csv([dict(zip(states, row)) for row in zip(*states.values())], moved / "p_nu.csv")
+    drivers_report([(k, moved if d == run else d) for k, d in data], tmp_path / "drivers")
+    assert report_differences(tmp_path / "drivers" / "table.md", RESULTS / "drivers" / "table.md")

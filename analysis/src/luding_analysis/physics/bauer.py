@@ -18,16 +18,15 @@ from scipy.optimize import OptimizeWarning, curve_fit
 
 from luding_analysis.errors import AnalysisError, FitWindowError
 from luding_analysis.physics.paper import FIXED_PRESSURES, PAPER_BAUER, PAPER_WINDOWS
-from luding_analysis.physics.stats import (ar1_autocorr_time, block_length, block_resample, information_criteria,
-                                           integrated_autocorr_time, seed_mean)
+from luding_analysis.physics.stats import (MAX_RELATIVE_ERROR, ar1_autocorr_time, block_length, block_resample,
+                                           information_criteria, integrated_autocorr_time, loose_values, seed_mean)
 
 #: Reference pressure of the power law e = e_ref (p/P_REF)^(-beta); near the middle of the data.
 P_REF = 100.0
 MIN_POINTS = 8
 #: A fit is determined by a run only with at least this many points in its window ...
 MIN_DETERMINED_POINTS = 20
-#: ... and no parameter whose (bootstrap) error exceeds this fraction of its value.
-MAX_RELATIVE_ERROR = 0.5
+#: ... and no parameter whose (bootstrap) error exceeds MAX_RELATIVE_ERROR of its value (stats.determined).
 
 BAUER_NAMES = ("e0", "hs", "ns")
 POWER_NAMES = ("e_ref", "beta")
@@ -193,8 +192,7 @@ class Fit:
         if self.p_range and self.p_range[1] < hi / 1.1:
             cover.append(f"below p = {self.p_range[1]:.3g}")
         where = f"quasi-static only {' and '.join(cover)}: " if cover else ""
-        loose = [f"{n} {v:.4g} (error {err:.2g})" for n, v, err in zip(self.names, self.params, self.stderr)
-                 if not abs(err) <= max_rel_err * abs(v)]
+        loose = loose_values(self.names, self.params, self.stderr, max_rel_err)
         if self.n < min_points:
             return f"{where}[{lo:g}, {hi:g}] holds {self.n} points (need {min_points})"
         if loose:

@@ -1,9 +1,10 @@
-"""Small statistics helpers: the mean over seeds with its standard error, autocorrelation, block
-bootstrap, information criteria."""
+"""Small statistics helpers: the mean over seeds with its standard error, the rule for a number its
+data do not determine, autocorrelation, block bootstrap, information criteria."""
 
 from __future__ import annotations
 
 import math
+from typing import Sequence
 
 import numpy as np
 
@@ -36,6 +37,24 @@ def seed_mean(values, axis: int | None = None, omit_nan: bool = False):
         return pairs[:, 0].reshape(v.shape[1:]), pairs[:, 1].reshape(v.shape[1:])
     mean = v.mean(axis=0)
     return mean, (v.std(axis=0, ddof=1) / np.sqrt(n) if n > 1 else np.full_like(mean, np.nan))
+
+
+#: A number is determined by its data only where its error is at most this fraction of its value
+#: (a fit's parameter, a mean over seeds): the one rule behind every table's and report's "n.d."
+MAX_RELATIVE_ERROR = 0.5
+
+
+def determined(value: float, error: float, max_rel_err: float = MAX_RELATIVE_ERROR) -> bool:
+    """Whether `value ± error` says something: both finite and the error at most max_rel_err of
+    the value."""
+    return math.isfinite(value) and math.isfinite(error) and abs(error) <= max_rel_err * abs(value)
+
+
+def loose_values(names: Sequence[str], values: Sequence[float], errors: Sequence[float],
+                 max_rel_err: float = MAX_RELATIVE_ERROR) -> list[str]:
+    """'name value (error e)' for every value that `determined` rejects: the reason a table gives."""
+    return [f"{n} {v:.4g} (error {e:.2g})" for n, v, e in zip(names, values, errors)
+            if not determined(float(v), float(e), max_rel_err)]
 
 
 def integrated_autocorr_time(x: np.ndarray) -> float:

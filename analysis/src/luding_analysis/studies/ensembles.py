@@ -11,9 +11,11 @@ from typing import Sequence
 
 import numpy as np
 
+from luding_analysis.errors import AnalysisError
+from luding_analysis.physics.bauer import Fit, FitError, fit
 from luding_analysis.physics.curves import e_at, loading_states
-from luding_analysis.physics.paper import EKEP_MAX
-from luding_analysis.physics.stats import seed_mean
+from luding_analysis.physics.paper import EKEP_MAX, PAPER_WINDOWS
+from luding_analysis.physics.stats import MAX_RELATIVE_ERROR, seed_mean
 from luding_analysis.io.csvtable import read_csv
 
 QUANTITIES = ("e", "C", "slide")   # void ratio, contacts per particle, fraction of contacts sliding
@@ -124,14 +126,10 @@ def held_states(runs: Sequence[Path]) -> tuple[np.ndarray, np.ndarray, np.ndarra
     return np.concatenate(p), np.concatenate(e), np.concatenate(up)
 
 
-def held_states_fit(runs: Sequence[Path]) -> list[tuple[tuple[float, float], np.ndarray, np.ndarray, int]]:
+def held_states_fit(runs: Sequence[Path]) -> list[tuple[tuple[float, float], Fit]]:
     """The paper's two-window Bauer fit of the pooled loading equilibrium points of stress-driven
-    runs: per window (window, (e0, hs, ns), their errors from the fit's covariance, points), or no
-    entry where a window holds fewer than four points."""
-    from luding_analysis.physics.bauer import FitError, fit
-    from luding_analysis.errors import AnalysisError
-    from luding_analysis.physics.paper import PAPER_WINDOWS
-
+    runs: per window (window, its fit; errors from the fit's covariance, the points being
+    independent equilibrium states), or no entry where a window holds fewer than four points."""
     p, e, up = held_states(runs)
     out = []
     for window in PAPER_WINDOWS:
@@ -139,11 +137,23 @@ def held_states_fit(runs: Sequence[Path]) -> list[tuple[tuple[float, float], np.
         if n < 4:
             continue
         try:
-            f = fit(p[up], e[up], window, min_points=n)
+            out.append((window, fit(p[up], e[up], window, min_points=n)))
         except (FitError, AnalysisError):
             continue
-        out.append((window, f.params, f.stderr_naive, n))
     return out
+
+
+def held_states_rows(title: str, fits: Sequence[tuple[tuple[float, float], Fit]]) -> tuple[list[str], list[str]]:
+    """Markdown rows of held_states_fit's fits, and the reasons for each that its points do not
+    determine (n.d., by the rule of every fit: Fit.undetermined, here with the window's own points)."""
+    rows, notes = [], []
+    for window, f in fits:
+        why = f.undetermined(min_points=f.n)
+        cells = ["n.d."] * 3 if why else [f"{v:.4g} ± {s:.2g}" for v, s in zip(f.params, f.stderr)]
+        rows.append(f"| {title} | [{window[0]:g}, {window[1]:g}] | {f.n} | " + " | ".join(cells) + " |")
+        if why:
+            notes.append(f"- {title}: {why}")
+    return rows, notes
 
 
 def unloading_slope(runs: Sequence[Path]) -> tuple[float, float, int]:
@@ -195,13 +205,15 @@ def drivers_report(runs: Sequence[tuple[dict, Path]], out: Path) -> list[Path]:
               "The held loading targets of each case's seeds pooled and fitted in the paper's windows (errors from "
               "the fit's covariance; the unloading targets give the unloading stiffness of the table below).", "",
               "| case | window | points | e0 | h_s | n_s |", "|---|---|---:|---:|---:|---:|"]
+    notes: list[str] = []
     for title, groups in cases.items():
-        stress = groups.get("stress", [])
-        if not stress:
-            continue
-        for window, params, err, n in held_states_fit(stress):
-            lines.append(f"| {title} | [{window[0]:g}, {window[1]:g}] | {n} | " + " | ".join(
-                f"{v:.4g} ± {s:.2g}" for v, s in zip(params, err)) + " |")
+        if groups.get("stress"):
+            rows, why = held_states_rows(title, held_states_fit(groups["stress"]))
+            lines += rows
+            notes += why
+    if notes:
+        lines += ["", "n.d.: not determined by these points (an error above "
+                  f"{MAX_RELATIVE_ERROR:g} of a parameter's value, the rule of every fit's n.d.):", ""] + notes
     lines += ["", "Unloading stiffness of the stress path, κ = −de/d ln p of the held unloading states (from the "
               "highest target down), mean ± standard error over the seeds:", "",
               "| case | seeds | κ |", "|---|---:|---:|"]

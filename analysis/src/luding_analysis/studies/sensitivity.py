@@ -16,12 +16,14 @@ import numpy as np
 
 from luding_analysis.physics.curves import e_at, first_stable, loading_states
 from luding_analysis.physics.paper import EKEP_MAX, FIXED_PRESSURES
-from luding_analysis.physics.stats import seed_mean
+from luding_analysis.physics.stats import MAX_RELATIVE_ERROR, determined, seed_mean
 
 PRESSURES = (100.0, 1000.0)
 # the quantities of one run, in the order of the table
 QUANTITIES = ("e(100)", "e(1000)", "nu_min", "C(100)", "C(1000)", "crystal(0.75)", "e0 low", "n_s low",
               "e0 high", "n_s high", "p_x")
+# the ones a fit gives: n.d. where a seed's fit or the seeds' mean does not determine them
+FIT_QUANTITIES = ("e0 low", "n_s low", "e0 high", "n_s high", "p_x")
 # e at the paper's fixed pressures: in the csv of the map's points, not in its tables
 E_FIXED = tuple(f"e({p:g})" for p in FIXED_PRESSURES)
 
@@ -48,17 +50,28 @@ def run_quantities(result: Path) -> dict[str, float]:
         if rows:
             densest = max(rows, key=lambda r: float(r["nu"]))
             out["crystal(0.75)"] = float(densest["crystal_fraction"])
-    for name in ("e0 low", "n_s low", "e0 high", "n_s high", "p_x"):
+    for name in FIT_QUANTITIES:
         out[name] = math.nan
-    fit = result / "fit" / "fit.json"
-    if fit.is_file():
-        search = json.loads(fit.read_text()).get("crossover_search") or {}
-        for branch in ("low", "high"):
-            params = (search.get(branch) or {}).get("params") or {}
-            out[f"e0 {branch}"] = params.get("e0", math.nan)
-            out[f"n_s {branch}"] = params.get("ns", math.nan)
-        out["p_x"] = search.get("crossover") or math.nan
+    search = _crossover_search(result)
+    for branch in ("low", "high"):
+        params = (search.get(branch) or {}).get("params") or {}
+        out[f"e0 {branch}"] = params.get("e0", math.nan)
+        out[f"n_s {branch}"] = params.get("ns", math.nan)
+    out["p_x"] = search.get("crossover") or math.nan
     return out
+
+
+def _crossover_search(result: Path) -> dict:
+    fit = result / "fit" / "fit.json"
+    return (json.loads(fit.read_text()).get("crossover_search") or {}) if fit.is_file() else {}
+
+
+def undetermined_branches(result: Path) -> set[str]:
+    """The map's Bauer quantities of a run whose crossover-search branch its data do not determine
+    (the fit's own n.d., Fit.undetermined, written into fit.json)."""
+    search = _crossover_search(result)
+    return {f"{q} {branch}" for branch in ("low", "high") for q in ("e0", "n_s")
+            if not (search.get(branch) or {}).get("determined", True)}
 
 
 @dataclass
@@ -71,12 +84,24 @@ class MapPoint:
     runs: Sequence[Path]
     mean: dict[str, float] = field(default_factory=dict)
     sem: dict[str, float] = field(default_factory=dict)
+    undetermined: dict[str, str] = field(default_factory=dict)   # quantity -> why it is n.d.
 
     def compute(self) -> "MapPoint":
         rows = [run_quantities(r) for r in self.runs]
         for q in rows[0]:   # over the seeds that have the quantity
             self.mean[q], self.sem[q] = seed_mean([row[q] for row in rows], omit_nan=True)
+        loose = [undetermined_branches(r) for r in self.runs]
+        for q in FIT_QUANTITIES:
+            seeds = sum(q in names for names in loose)
+            if seeds:
+                self.undetermined[q] = f"{seeds} of {len(self.runs)} seeds' fits do not determine it"
+            elif math.isfinite(self.sem[q]) and not determined(self.mean[q], self.sem[q]):
+                self.undetermined[q] = f"the seeds' mean {self.mean[q]:.4g} ± {self.sem[q]:.2g}"
         return self
+
+    def cell(self, quantity: str) -> str:
+        """The table's cell: mean ± standard error, or n.d."""
+        return "n.d." if quantity in self.undetermined else _fmt(self.mean[quantity], self.sem[quantity])
 
 
 def per_decade(points: Sequence[MapPoint], quantity: str = "e(100)") -> tuple[float, float]:
@@ -115,7 +140,12 @@ def map_tables(points: Sequence[MapPoint]) -> list[str]:
         for p in points:
             if p.family == family:
                 lines.append(f"| {p.case} | {p.value:g} | {len(p.runs)} | "
-                             + " | ".join(_fmt(p.mean[q], p.sem[q]) for q in QUANTITIES) + " |")
+                             + " | ".join(p.cell(q) for q in QUANTITIES) + " |")
+        notes = [f"- {p.case}, {family} = {p.value:g}: {q}: {why}" for p in points if p.family == family
+                 for q, why in p.undetermined.items()]
+        if notes:
+            lines += ["", f"n.d.: not determined (a seed's fit is n.d., or the seeds' mean has an error above "
+                      f"{MAX_RELATIVE_ERROR:g} of its value):", ""] + notes
         lines.append("")
     rows = []
     for family in dict.fromkeys(p.family for p in points):
@@ -175,14 +205,14 @@ def map_figure(points: Sequence[MapPoint], out: Path, stem: str, caption: str) -
 
 def map_csv(points: Sequence[MapPoint], path: Path) -> Path:
     """Every map point in one csv: parameter, case, value, seeds, then mean and standard error of
-    each quantity (e at the paper's fixed pressures too)."""
+    each quantity (e at the paper's fixed pressures too; n.d. as in the tables)."""
     names = list(E_FIXED) + [q for q in QUANTITIES if q not in E_FIXED]
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["parameter", "case", "value", "seeds"] + [f"{q} {stat}" for q in names for stat in ("mean", "sem")])
         for p in points:
             w.writerow([p.family, p.case, f"{p.value:g}", len(p.runs)]
-                       + [f"{x:.6g}" for q in names for x in (p.mean[q], p.sem[q])])
+                       + ["n.d." if q in p.undetermined else f"{x:.6g}" for q in names for x in (p.mean[q], p.sem[q])])
     return path
 
 
