@@ -74,7 +74,7 @@ def test_held_states_an_ill_posed_fit_is_not_printed(tmp_path):
     (tmp_path / "s" / "stress_points.csv").write_text("\n".join(rows) + "\n")
     table, notes = E.held_states_rows("noisy", E.held_states_fit([tmp_path / "s"]))
     assert table == ["| noisy | [500, 2000] | 5 | n.d. | n.d. | n.d. |"]
-    assert len(notes) == 1 and "errors above 0.5 of the value: e0 0.794" in notes[0]
+    assert len(notes) == 1 and notes[0].endswith("errors above 0.5 of the value: e0, hs, ns")
 
 
 def test_unloading_slope_of_held_states(tmp_path):

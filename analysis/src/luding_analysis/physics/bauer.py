@@ -183,8 +183,9 @@ class Fit:
         return float(self.params[i]), float(self.stderr[i])
 
     def undetermined(self, min_points: int = MIN_DETERMINED_POINTS,
-                     max_rel_err: float = MAX_RELATIVE_ERROR) -> str | None:
-        """Why this run does not determine the fit's parameters; None where it does."""
+                     max_rel_err: float = MAX_RELATIVE_ERROR, digits: bool = True) -> str | None:
+        """Why this run does not determine the fit's parameters; None where it does (without
+        `digits`, the loose parameters by name only)."""
         lo, hi = self.window
         cover = []
         if self.p_range and self.p_range[0] > 1.1 * lo:
@@ -192,7 +193,7 @@ class Fit:
         if self.p_range and self.p_range[1] < hi / 1.1:
             cover.append(f"below p = {self.p_range[1]:.3g}")
         where = f"quasi-static only {' and '.join(cover)}: " if cover else ""
-        loose = loose_values(self.names, self.params, self.stderr, max_rel_err)
+        loose = loose_values(self.names, self.params, self.stderr, max_rel_err, digits)
         if self.n < min_points:
             return f"{where}[{lo:g}, {hi:g}] holds {self.n} points (need {min_points})"
         if loose:

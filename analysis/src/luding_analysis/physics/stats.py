@@ -51,9 +51,11 @@ def determined(value: float, error: float, max_rel_err: float = MAX_RELATIVE_ERR
 
 
 def loose_values(names: Sequence[str], values: Sequence[float], errors: Sequence[float],
-                 max_rel_err: float = MAX_RELATIVE_ERROR) -> list[str]:
-    """'name value (error e)' for every value that `determined` rejects: the reason a table gives."""
-    return [f"{n} {v:.4g} (error {e:.2g})" for n, v, e in zip(names, values, errors)
+                 max_rel_err: float = MAX_RELATIVE_ERROR, digits: bool = True) -> list[str]:
+    """'name value (error e)' for every value that `determined` rejects: the reason a report gives;
+    the names alone without `digits` (a committed table: the digits of an undetermined value are
+    round-off, which differs between CPUs)."""
+    return [f"{n} {v:.4g} (error {e:.2g})" if digits else n for n, v, e in zip(names, values, errors)
             if not determined(float(v), float(e), max_rel_err)]
 
 

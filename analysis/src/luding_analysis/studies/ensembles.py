@@ -148,7 +148,7 @@ def held_states_rows(title: str, fits: Sequence[tuple[tuple[float, float], Fit]]
     determine (n.d., by the rule of every fit: Fit.undetermined, here with the window's own points)."""
     rows, notes = [], []
     for window, f in fits:
-        why = f.undetermined(min_points=f.n)
+        why = f.undetermined(min_points=f.n, digits=False)
         cells = ["n.d."] * 3 if why else [f"{v:.4g} ± {s:.2g}" for v, s in zip(f.params, f.stderr)]
         rows.append(f"| {title} | [{window[0]:g}, {window[1]:g}] | {f.n} | " + " | ".join(cells) + " |")
         if why:

@@ -96,7 +96,7 @@ class MapPoint:
             if seeds:
                 self.undetermined[q] = f"{seeds} of {len(self.runs)} seeds' fits do not determine it"
             elif math.isfinite(self.sem[q]) and not determined(self.mean[q], self.sem[q]):
-                self.undetermined[q] = f"the seeds' mean {self.mean[q]:.4g} ± {self.sem[q]:.2g}"
+                self.undetermined[q] = f"its standard error over the seeds is above {MAX_RELATIVE_ERROR:g} of the mean"
         return self
 
     def cell(self, quantity: str) -> str:
