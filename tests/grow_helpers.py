@@ -47,6 +47,30 @@ def gas_scene(*, n_side: int = 4, spacing: float = 0.01, radius: float = 1e-3,
     return "\n".join(lines) + "\n"
 
 
+#: the periodic box of lattice_spheres: 6 x 6 x 6 lattice sites 0.99 diameters apart
+LATTICE_BOX = 6 * 0.00099
+
+
+def lattice_spheres(path: Path) -> Path:
+    """216 spheres of Table 2 (a0 = 5e-4, radii 0.97-1.03 a0, two types) on a simple cubic lattice
+    1 % closer than touching, with random velocities and spins (one seed: the same start on any
+    number of ranks): contacts load, unload, slide, roll and twist at once."""
+    rng = np.random.default_rng(4711)
+    site = np.arange(6) * 0.00099 + 0.0005
+    xyz = np.array(np.meshgrid(site, site, site, indexing="ij")).reshape(3, -1).T.tolist()
+    n = len(xyz)
+    d = (1e-3 * (0.97 + 0.06 * rng.random(n))).tolist()
+    v = (1e-3 * rng.standard_normal((n, 3))).tolist()
+    w = (4 * (rng.random((n, 3)) - 0.5)).tolist()
+    lines = ["lattice spheres (tests/grow_helpers.py)", "", f"{n} atoms", "2 atom types", "",
+             f"0 {LATTICE_BOX!r} xlo xhi", f"0 {LATTICE_BOX!r} ylo yhi", f"0 {LATTICE_BOX!r} zlo zhi", "", "Atoms # sphere", ""]
+    lines += [f"{k + 1} {1 + k % 2} {d[k]!r} 2000 {xyz[k][0]!r} {xyz[k][1]!r} {xyz[k][2]!r}" for k in range(n)]
+    lines += ["", "Velocities", ""]
+    lines += [f"{k + 1} {v[k][0]!r} {v[k][1]!r} {v[k][2]!r} {w[k][0]!r} {w[k][1]!r} {w[k][2]!r}" for k in range(n)]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
 def read_dump(path: Path) -> list[dict]:
     """Frames of a LAMMPS text dump: step, box lengths and the columns by name (sorted by id)."""
     frames = []

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from grow_helpers import LATTICE_BOX, lattice_spheres
 from lammps_helpers import _child_env, run_compress
 
 LMP_KOKKOS = os.environ.get("LMP_KOKKOS", "")
@@ -31,31 +32,11 @@ TABLE2 = ("normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 rolling 20 5e-5 0.
 PLAIN = "normal 100 100 0 0.05 2e-4 tangential 20 5e-5 0.5 0.5"
 
 
-L = 6 * 0.00099   # the periodic box: 6 x 6 x 6 lattice sites 0.99 diameters apart
-
-
-def write_spheres(path: Path) -> Path:
-    """216 spheres of Table 2 (a0 = 5e-4, radii 0.97-1.03 a0, two types) on a simple cubic lattice
-    1 % closer than touching, with random velocities and spins (one seed: the same start on any
-    number of ranks): contacts load, unload, slide, roll and twist at once."""
-    rng = np.random.default_rng(4711)
-    site = np.arange(6) * 0.00099 + 0.0005
-    xyz = np.array(np.meshgrid(site, site, site, indexing="ij")).reshape(3, -1).T.tolist()
-    n = len(xyz)
-    d = (1e-3 * (0.97 + 0.06 * rng.random(n))).tolist()
-    v = (1e-3 * rng.standard_normal((n, 3))).tolist()
-    w = (4 * (rng.random((n, 3)) - 0.5)).tolist()
-    lines = ["spheres for tests/test_kokkos.py", "", f"{n} atoms", "2 atom types", "",
-             f"0 {L!r} xlo xhi", f"0 {L!r} ylo yhi", f"0 {L!r} zlo zhi", "", "Atoms # sphere", ""]
-    lines += [f"{k + 1} {1 + k % 2} {d[k]!r} 2000 {xyz[k][0]!r} {xyz[k][1]!r} {xyz[k][2]!r}" for k in range(n)]
-    lines += ["", "Velocities", ""]
-    lines += [f"{k + 1} {v[k][0]!r} {v[k][1]!r} {v[k][2]!r} {w[k][0]!r} {w[k][1]!r} {w[k][2]!r}" for k in range(n)]
-    path.write_text("\n".join(lines) + "\n")
-    return path
+L = LATTICE_BOX
 
 
 def write_disordered_spheres(path: Path) -> Path:
-    """The spheres of write_spheres at 80 % of their diameter, placed at random (no two closer
+    """The spheres of lattice_spheres at 80 % of their diameter, placed at random (no two closer
     than 1.04 of the largest shrunk diameter), volume fraction 0.28: grown, they pack as a random
     packing does, some with 10 contacts."""
     rng = np.random.default_rng(4711)
@@ -82,7 +63,7 @@ def write_disordered_spheres(path: Path) -> Path:
 
 def scene(pair_style: str, coeffs: str, runs: tuple[int, ...], *, start: str = "read_data spheres.data",
           restart: str = "") -> str:
-    """The spheres of write_spheres (or a restart file: start), periodic, damped as the compression
+    """The spheres of lattice_spheres (or a restart file: start), periodic, damped as the compression
     deck is, run for each of `runs` steps; ends with a dump of the state."""
     return f"""
         units lj
@@ -110,7 +91,7 @@ def scene(pair_style: str, coeffs: str, runs: tuple[int, ...], *, start: str = "
 
 
 def run(binary: list[str], deck: str, tmp: Path, np_: int = 1, args: list[str] = (),
-        spheres=write_spheres) -> np.ndarray:
+        spheres=lattice_spheres) -> np.ndarray:
     tmp.mkdir(parents=True, exist_ok=True)
     spheres(tmp / "spheres.data")
     (tmp / "in.test").write_text(deck)
@@ -242,7 +223,7 @@ def test_the_energy_and_pressure_equal_the_cpu_styles(tmp_path: Path):
 
 def test_newton_on_is_refused_by_name(tmp_path: Path):
     deck = scene("pair_style luding", f"pair_coeff * * {TABLE2}", (10,)).replace("newton off", "newton on")
-    write_spheres(tmp_path / "spheres.data")
+    lattice_spheres(tmp_path / "spheres.data")
     (tmp_path / "in.test").write_text(deck)
     proc = subprocess.run([LMP_KOKKOS, "-in", "in.test", "-log", "none", "-nocite",
                            *[a if a != "off" else "on" for a in KK]], cwd=tmp_path, capture_output=True,
@@ -251,7 +232,7 @@ def test_newton_on_is_refused_by_name(tmp_path: Path):
 
 
 def growth(steps: int, numax: float = 0.6, shrink: bool = True) -> str:
-    """The compression scene's growth stage in small: the spheres of write_spheres shrunk to 85 %
+    """The compression scene's growth stage in small: the spheres of lattice_spheres shrunk to 85 %
     of their radius (apart; shrink), grown at g_r = 50 by fix grow (grow/kk with the suffix)
     towards numax with fix dt/contact (dt = t_c/25) and Table 2's background damping,
     the springs first; the radii, masses, contacts and time step of a Table-2 run prefix.
@@ -424,7 +405,7 @@ def test_device_sort_and_exchange_equal_the_cpu_styles(tmp_path: Path, what: str
     if what == "walls":
         deck = walled("planes", f"pair_coeff * * {TABLE2}", (400,)).replace(
             "fix nve all nve/sphere", f"{drift}\nfix nve all nve/sphere")
-        spheres = write_spheres
+        spheres = lattice_spheres
     else:
         deck = growth(3000, numax=0.75, shrink=False).replace("velocity all set 0 0 0",
                                                               f"velocity all set 0 0 0\n{drift}")
