@@ -175,6 +175,11 @@ void PairLuding::init_style()
                "(atom_style sphere)");
   if (comm->ghost_velocity == 0)
     error->all(FLERR, "Pair luding requires ghost atoms to store velocities: use comm_modify vel yes");
+  // with newton on the history fix sums contact records back to their owners, which CommTiled
+  // cannot do (LAMMPS would stop at the run's set-up with "Reverse comm fix variable ...")
+  if (comm->style == Comm::TILED && force->newton_pair)
+    error->all(FLERR, "Pair luding with comm_style tiled requires newton off: LAMMPS' neighbor-history "
+               "fix cannot send contact histories back to their owners on a tiled domain");
 
   set_pair_modes();
   size_history = history_size(layout_modes);

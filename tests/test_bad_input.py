@@ -171,6 +171,11 @@ REFUSED_AT_RUN = [
      f"fix w all wall/luding {NORMAL} zplane NULL v_nowhere", r"fix wall/luding: variable nowhere does not exist"),
     ("fix dt/contact: another pair style", "pair_style granular\npair_coeff * * hooke 100 0 tangential linear_nohistory 0 0 damping mass_velocity",
      "fix dt all dt/contact 100", r"Fix dt/contact requires pair_style luding"),
+    # LAMMPS' own message for it ("Reverse comm fix variable not yet supported by CommTiled")
+    # names neither the pair style nor the remedy
+    ("pair_style: comm_style tiled with newton on", "newton on\ncomm_style tiled", PAIR,
+     r"Pair luding with comm_style tiled requires newton off: LAMMPS' neighbor-history fix cannot send "
+     r"contact histories back to their owners on a tiled domain"),
 ]
 
 

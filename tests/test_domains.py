@@ -122,3 +122,4 @@ def test_a_restart_read_on_a_tiled_layout_continues_the_run(tmp_path: Path):
     run(scene("walls", "bricks", (200,), restart="half.restart"), tmp_path / "split", 1)
     resumed = scene("walls", "tiled", (200,), start="read_restart half.restart")
     assert_same_state(run(resumed, tmp_path / "split", 4), ref, 6 * 0.00099)
+
