@@ -548,13 +548,12 @@ std::array<double *, NCOEFF> coeff_values(Coeffs &c)
 
 void PairLuding::write_restart(FILE *fp)
 {
-  // write_restart without noinit initializes and migrates the atoms first: on more than one rank
-  // LAMMPS' neighbor-history fix then stores scrambled contact histories (docs/pair_luding.md)
-  if (had_setup && initialized_since_setup && comm->nprocs > 1)
-    error->warning(FLERR, "Pair luding: write_restart on {} ranks without 'noinit' after a run: LAMMPS "
-                   "re-initializes and migrates the atoms first, which scrambles the contact histories "
-                   "it writes (and those the run continues with); write the file with 'write_restart FILE "
-                   "noinit' after a run", comm->nprocs);
+  // write_restart without noinit initializes and migrates the atoms first: LAMMPS' neighbor-history
+  // fix then stores scrambled contact histories, on any number of ranks (docs/upstream.md)
+  if (had_setup && initialized_since_setup && comm->me == 0)
+    error->warning(FLERR, "Pair luding: write_restart without 'noinit' after a run: LAMMPS re-initializes "
+                   "and migrates the atoms first, which scrambles the contact histories it writes (and "
+                   "those the run continues with); write the file with 'write_restart FILE noinit' after a run");
   const int head[3] = {RESTART_FORMAT,
                        (guard_stops ? 1 : 0) | (spring_first ? 2 : 0) | (coulomb_net ? 4 : 0), NCOEFF};
   fwrite(head, sizeof(int), 3, fp);

@@ -68,15 +68,18 @@ from luding_analysis.jobs.launch import child_env as _child_env  # noqa: E402,F4
 
 
 def run_lmp(script: str, tmp_path: Path, *, np: int = 1, extra: list[str] | None = None,
-            check: bool = True, timeout: float = 600) -> subprocess.CompletedProcess:
-    """Run an input script with the lmp executable (under mpirun when np > 1)."""
+            check: bool = True, timeout: float = 600, plugins: bool = True) -> subprocess.CompletedProcess:
+    """Run an input script with the lmp executable (under mpirun when np > 1); without `plugins`
+    as stock LAMMPS (LAMMPS_PLUGIN_PATH empty)."""
     deck = tmp_path / "in.test"
     deck.write_text(script)
     cmd = ["lmp", "-in", str(deck), "-log", str(tmp_path / "log.lammps"), "-nocite"] + (extra or [])
     if np > 1:
         cmd = ["mpirun", "-np", str(np)] + cmd
-    proc = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=timeout,
-                          env=_child_env())
+    env = _child_env()
+    if not plugins:
+        env["LAMMPS_PLUGIN_PATH"] = ""
+    proc = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=timeout, env=env)
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
     return proc

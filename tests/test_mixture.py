@@ -239,12 +239,15 @@ def test_pair_local_reports_each_pair_with_its_modes_on_any_rank_count(tmp_path)
     assert np.all(rows[1][(3, 4)][3:] > 0)                                             # 2-2: all three
 
 
+@pytest.mark.parametrize("ranks", [1, 2])
 @pytest.mark.parametrize("words, warned", [("", True), (" noinit", False)])
-def test_write_restart_on_two_ranks_without_noinit_is_warned_about(tmp_path, words, warned):
-    """LAMMPS' write_restart re-initializes and migrates atoms before writing; on more than one
-    rank the contact histories come out scrambled (the run continued after it leaves the one that
-    wrote no file): the pair style says so and names noinit, which keeps them (tested above)."""
+def test_write_restart_without_noinit_is_warned_about(tmp_path, words, warned, ranks):
+    """LAMMPS' write_restart re-initializes and migrates atoms before writing; the contact
+    histories come out scrambled, on one rank as on two (the run continued after it leaves the
+    one that wrote no file: tests/test_upstream.py): the pair style says so, once, and names
+    noinit, which keeps them (tested above)."""
     deck = (HEAD.format(newton="off") + scene(list(PAIRS), one_type=False) + f"run 50\n"
             f"write_restart {tmp_path}/r.restart{words}\n")
-    out = run_lmp(deck, tmp_path, np=2).stdout
-    assert ("WARNING: Pair luding: write_restart on 2 ranks without 'noinit' after a run" in out) == warned, out[-2000:]
+    out = run_lmp(deck, tmp_path, np=ranks).stdout
+    said = out.count("WARNING: Pair luding: write_restart without 'noinit' after a run")
+    assert said == (1 if warned else 0), out[-2000:]

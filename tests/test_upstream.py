@@ -1,0 +1,74 @@
+"""The LAMMPS defects the project works around, each shown by its reproducer in tests/upstream/ on
+stock LAMMPS 4 Feb 2025 (LAMMPS' own styles, the plugin not loaded): each test asserts that the
+defect still shows, so that it fails, and the workaround can go, once LAMMPS is fixed.
+docs/upstream.md says what each is, its cause as far as traced, and the fix it suggests."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lammps_helpers import ROOT, _child_env, run_lmp
+
+DECKS = ROOT / "tests" / "upstream"
+
+
+def stock(deck: str, where: Path, ranks: int, *args: str) -> None:
+    """The reproducer `deck` in `where` with stock LAMMPS (no plugin on the path)."""
+    where.mkdir(parents=True, exist_ok=True)
+    run_lmp((DECKS / deck).read_text(), where, np=ranks, extra=list(args), plugins=False)
+
+
+def relative_difference(a: Path, b: Path) -> float:
+    x, y = np.loadtxt(a, skiprows=9), np.loadtxt(b, skiprows=9)
+    assert x.shape == y.shape and np.array_equal(x[:, 0], y[:, 0])
+    return float(np.abs(x[:, 1:] - y[:, 1:]).max() / np.abs(y[:, 1:]).max())
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_write_restart_without_noinit_scrambles_contact_histories(tmp_path: Path, ranks: int):
+    """gran/hooke/history: 100 steps straight, and with a write_restart after 50. With noinit
+    the forces at the end are the straight run's; without it they are off by O(1) of the largest
+    force (measured 0.33 on 1 rank, 0.35 on 2)."""
+    runs = {"straight": "", "noinit": "write_restart half.restart noinit", "init": "write_restart half.restart"}
+    for name, command in runs.items():
+        stock("in.write_restart_history", tmp_path / name, ranks, "-var", "restart", command)
+    dump = {name: tmp_path / name / "forces.dump" for name in runs}
+    assert relative_difference(dump["noinit"], dump["straight"]) < 1e-12
+    assert relative_difference(dump["init"], dump["straight"]) > 0.05   # the defect
+
+
+def kokkos_binary() -> str:
+    """The KOKKOS LAMMPS (KOKKOS_SOURCE=... make setup); the test skips without it, unless
+    LUDING_REQUIRE_KOKKOS=1 (CI), where it fails."""
+    binary = os.environ.get("LMP_KOKKOS", "")
+    if not (binary and Path(binary).is_file()):
+        if os.environ.get("LUDING_REQUIRE_KOKKOS") == "1":
+            raise AssertionError("LUDING_REQUIRE_KOKKOS=1 but no KOKKOS build ($LMP_KOKKOS)")
+        pytest.skip("no KOKKOS build ($LMP_KOKKOS)")
+    return binary
+
+
+@pytest.mark.parametrize("lattice, broken", [("sc", False), ("fcc", True)])
+def test_neigh_history_kk_scrambles_more_than_eight_partners(tmp_path: Path, lattice: str, broken: bool):
+    """gran/hooke/history/kk against gran/hooke/history: equal to round-off while every sphere has
+    at most 8 contacts (sc, 6), O(1) apart once spheres have more (fcc, 12: measured 0.46)."""
+    binary = kokkos_binary()
+    deck = (DECKS / "in.neigh_history_kk_partners").read_text()
+    stock_cpu, stock_kk = tmp_path / "cpu", tmp_path / "kk"
+    for where in (stock_cpu, stock_kk):
+        where.mkdir()
+        (where / "in.test").write_text(deck)
+    env = {**_child_env(), "LAMMPS_PLUGIN_PATH": "", "OMP_PROC_BIND": "false"}
+    for where, cmd in ((stock_cpu, ["lmp"]), (stock_kk, [binary, "-k", "on", "t", "1", "-sf", "kk", "-pk", "kokkos",
+                                                          "newton", "off", "neigh", "half"])):
+        proc = subprocess.run(cmd + ["-in", "in.test", "-var", "lattice", lattice, "-log", "log.lammps", "-nocite"],
+                              cwd=where, capture_output=True, text=True, timeout=300, env=env)
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert "gran/hooke/history/kk" in (stock_kk / "log.lammps").read_text()
+    off = relative_difference(stock_kk / "state.dump", stock_cpu / "state.dump")
+    assert (off > 0.05) if broken else (off < 1e-10), off
