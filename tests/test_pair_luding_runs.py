@@ -133,21 +133,22 @@ run          20
 
 @pytest.mark.parametrize("settings", ["", " spring_update before coulomb net"])
 def test_restart_continues_the_trajectory(tmp_path, settings):
-    """run 500 + run 500 against run 500, write_restart, read_restart, run 500
-    (the restart keeps the pair style's settings)."""
-    a, b = tmp_path / "a", tmp_path / "b"
-    a.mkdir(), b.mkdir()
+    """run 500 + run 500 against run 500, write_restart, read_restart, run 500 (the restart keeps
+    the pair style's settings), and both against the two runs without a write_restart between
+    them (written with noinit: without it LAMMPS scrambles the histories, docs/upstream.md)."""
+    a, b, c = tmp_path / "a", tmp_path / "b", tmp_path / "c"
+    a.mkdir(), b.mkdir(), c.mkdir()
     # a pair style replaced before the run must not matter to the restart
     style = "pair_style   luding" + settings + "\n"
     base = PACKING.format(newton="on", pair="luding" + settings, coeff=FULL, every=100)
     base = base.replace(style, style + "pair_coeff   * * normal 20 100 0 0.05 0\npair_style   none\n" + style)
     assert base.count(style) == 2
-    run_lmp(base + """
-run 500
-write_restart state.restart
+    tail = """
 run 500
 write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g
-""", a)
+"""
+    run_lmp(base + "\nrun 500\nwrite_restart state.restart noinit" + tail, a)
+    run_lmp(base + "\nrun 500" + tail, c)
     (b / "state.restart").write_bytes((a / "state.restart").read_bytes())
     run_lmp("""
 read_restart state.restart
@@ -165,8 +166,9 @@ run 500
 write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g
 """, b)
     assert "pair_coeff" not in (b / "in.test").read_text()  # coefficients came from the restart
-    continued, restarted = forces(a / "final.dump"), forces(b / "final.dump")
+    continued, restarted, straight = (forces(d / "final.dump") for d in (a, b, c))
     assert np.abs(restarted - continued).max(axis=0)[:3].max() < 1e-12
+    assert np.abs(straight - continued).max(axis=0)[:3].max() < 1e-12
     ta, tb = thermo_rows(a / "log.lammps"), thermo_rows(b / "log.lammps")
     np.testing.assert_allclose(tb[-1][1:], ta[-1][1:], rtol=1e-10)
 
