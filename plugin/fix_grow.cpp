@@ -1,8 +1,8 @@
 /* ----------------------------------------------------------------------
    fix grow: every N steps each particle's radius is multiplied by
    exp(RATE dt N) (da/dt = g_r a) and its mass follows at its own, fixed
-   material density; growth stops exactly at a target volume fraction.
-   See docs/fix_grow.md.
+   material density; growth stops exactly at a target volume fraction of
+   the periodic box or of a container region.  See docs/fix_grow.md.
 ------------------------------------------------------------------------- */
 
 #include "fix_grow.h"
@@ -24,6 +24,7 @@
 #include "neighbor.h"
 #include "modify.h"
 #include "pair.h"
+#include "region.h"
 #include "update.h"
 
 #include <algorithm>
@@ -43,6 +44,8 @@ constexpr double CUTOFF_SLACK = 1e-10;
 constexpr double MASS_CHECK_FRACTION = 0.05;
 // a volume fraction this close to the target counts as reached when a run starts
 constexpr double TARGET_SLACK = 1e-12;
+// a container region's volume is counted on this many cell centres per axis of its bounding box
+constexpr int REGION_CELLS = 256;
 
 bool has_field(const std::vector<std::string> &fields, const char *name)
 {
@@ -63,7 +66,7 @@ FixGrow::FixGrow(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), rate(0.0), target(0.0), growing(1), rho(nullptr), aref(nullptr),
     xbuild(nullptr), nmax_build(0), have_build(false), dlog(0.0), nevents(0), lnscale(0.0),
     volref(0.0), sumref(0.0), amaxref(0.0), aother(0.0), mminref(0.0), count(0),
-    amax_build(0.0), mmin_check(0.0), extract_radius(0.0)
+    region_volume(0.0), amax_build(0.0), mmin_check(0.0), extract_radius(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_fix_grow);
   if (narg < 4) utils::missing_cmd_args(FLERR, "fix grow", error);
@@ -90,8 +93,10 @@ FixGrow::FixGrow(LAMMPS *lmp, int narg, char **arg) :
     } else if (key == "every") {
       nevery = Luding::integer(lmp, "Fix grow", key, arg[iarg + 1]);
       if (nevery < 1) error->all(FLERR, "Fix grow: every {} must be a positive integer", arg[iarg + 1]);
+    } else if (key == "region") {
+      region_id = arg[iarg + 1];
     } else {
-      error->all(FLERR, "Fix grow: unknown keyword {} (expected numax, numin or every)", key);
+      error->all(FLERR, "Fix grow: unknown keyword {} (expected numax, numin, region or every)", key);
     }
     iarg += 2;
   }
@@ -116,10 +121,15 @@ FixGrow::FixGrow(LAMMPS *lmp, int narg, char **arg) :
                "send the new radii and masses to the ghost atoms every step");
   if (domain->dimension != 3)
     error->all(FLERR, "Fix grow requires a 3d simulation (it grows spheres)");
-  if (target > 0.0 && !(domain->xperiodic && domain->yperiodic && domain->zperiodic))
-    error->all(FLERR, "Fix grow {} requires a periodic box in x, y and z: the volume fraction "
-               "divides by the box volume, which is the particles' container only when no "
-               "boundary is a wall or a shrink-wrapped face", have_numax ? "numax" : "numin");
+  if (!region_id.empty() && target <= 0.0)
+    error->all(FLERR, "Fix grow: region {} needs numax or numin: the region is the container whose "
+               "volume fraction they stop at", region_id);
+  if (target > 0.0 && region_id.empty() && !(domain->xperiodic && domain->yperiodic && domain->zperiodic))
+    error->all(FLERR, "Fix grow {} needs the particles' container: the volume fraction divides by the "
+               "box volume, which is the container only in a box periodic in x, y and z; in a box "
+               "with walls give 'region ID', a closed region the particles fill (for example the "
+               "block between the walls)", have_numax ? "numax" : "numin");
+  if (!region_id.empty()) region_volume = measure_region();
 
   vector_flag = 1;
   size_vector = 4;
@@ -160,6 +170,7 @@ int FixGrow::setmask()
 
 void FixGrow::init()
 {
+  if (!region_id.empty()) region_volume = measure_region();
   dlog = rate * update->dt * nevery;
   set_densities();
   rebase();
@@ -250,7 +261,7 @@ void *FixGrow::extract(const char *name, int &dim)
   }
   MPI_Allreduce(&local[0], &global[0], 1, MPI_DOUBLE, MPI_SUM, world);
   MPI_Allreduce(&local[1], &global[1], 1, MPI_DOUBLE, MPI_MAX, world);
-  const double nu = global[0] / box_volume();
+  const double nu = global[0] / container();
   const double factor = (nu > 0.0 && nu < target) ? std::cbrt(target / nu) : 1.0;
   extract_radius = global[1] * factor;
   return &extract_radius;
@@ -350,9 +361,44 @@ double FixGrow::memory_usage()
 
 /* ---------------------------------------------------------------------- */
 
-double FixGrow::box_volume() const
+/* ----------------------------------------------------------------------
+   the volume the volume fraction divides by: the periodic box's, or that of
+   the container region, which measure_region() counts once per run on the
+   cell centres of a REGION_CELLS^3 grid over its bounding box (exact for a
+   block, which fills its box; a z cylinder is counted 7.5e-5 small).
+   Collective.
+------------------------------------------------------------------------- */
+
+double FixGrow::container() const
 {
-  return domain->xprd * domain->yprd * domain->zprd;
+  return region_id.empty() ? domain->xprd * domain->yprd * domain->zprd : region_volume;
+}
+
+double FixGrow::measure_region()
+{
+  Region *region = domain->get_region_by_id(region_id);
+  if (!region) error->all(FLERR, "Fix grow: region {} does not exist", region_id);
+  if (region->dynamic || region->varshape)
+    error->all(FLERR, "Fix grow: region {} moves or changes its shape; the container of a volume "
+               "fraction must stay put (stop the growth with fix halt on a variable instead)", region_id);
+  if (!region->bboxflag)
+    error->all(FLERR, "Fix grow: region {} is not bounded (side out, or a plane): the container of a "
+               "volume fraction must be closed", region_id);
+  region->prematch();
+  const double lo[3] = {region->extent_xlo, region->extent_ylo, region->extent_zlo};
+  const double size[3] = {region->extent_xhi - lo[0], region->extent_yhi - lo[1],
+                          region->extent_zhi - lo[2]};
+  bigint local = 0, inside = 0;
+  for (int i = comm->me; i < REGION_CELLS; i += comm->nprocs)
+    for (int j = 0; j < REGION_CELLS; j++)
+      for (int k = 0; k < REGION_CELLS; k++)
+        local += region->match(lo[0] + (i + 0.5) * size[0] / REGION_CELLS,
+                               lo[1] + (j + 0.5) * size[1] / REGION_CELLS,
+                               lo[2] + (k + 0.5) * size[2] / REGION_CELLS);
+  MPI_Allreduce(&local, &inside, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (inside == 0) error->all(FLERR, "Fix grow: region {} has no volume", region_id);
+  const double cells = static_cast<double>(REGION_CELLS) * REGION_CELLS * REGION_CELLS;
+  return size[0] * size[1] * size[2] * static_cast<double>(inside) / cells;
 }
 
 double FixGrow::scale() const
@@ -362,7 +408,7 @@ double FixGrow::scale() const
 
 double FixGrow::volume_fraction() const
 {
-  return volref * std::exp(3.0 * lnscale) / box_volume();
+  return volref * std::exp(3.0 * lnscale) / container();
 }
 
 bool FixGrow::reached(double nu, double slack) const
@@ -468,8 +514,8 @@ void FixGrow::grow_event()
 {
   nevents++;
   double s = static_cast<double>(nevents) * dlog;
-  if (target > 0.0 && reached(volref * std::exp(3.0 * s) / box_volume(), 0.0)) {
-    s = std::log(target * box_volume() / volref) / 3.0;
+  if (target > 0.0 && reached(volref * std::exp(3.0 * s) / container(), 0.0)) {
+    s = std::log(target * container() / volref) / 3.0;
     growing = 0;
   }
   lnscale = s;
@@ -543,8 +589,17 @@ void FixGrow::record_build()
   const double needed = amax_build + std::max(amax_build, aother);
   if (needed > allowed * (1.0 + CUTOFF_SLACK))
     error->all(FLERR, "Fix grow: radius {:.6g} is beyond the pair cutoff ({:.6g} for a pair), "
-               "contacts would be missed; give numax so that the pair style sizes its cutoff for "
-               "the final radius", amax_build, allowed);
+               "contacts would be missed; {}", amax_build, allowed, cutoff_remedy());
+}
+
+// what sizes the cutoff for the final radius, in the box at hand
+std::string FixGrow::cutoff_remedy() const
+{
+  const bool periodic = domain->xperiodic && domain->yperiodic && domain->zperiodic;
+  if (target > 0.0) return "give the pair style a cutoff ('pair_coeff ... cutoff C') for the final radius";
+  if (periodic) return "give numax so that the pair style sizes its cutoff for the final radius";
+  return "give numax with 'region ID' (the particles' container) so that the pair style sizes its "
+         "cutoff for the final radius, or a cutoff ('pair_coeff ... cutoff C')";
 }
 
 /* ----------------------------------------------------------------------

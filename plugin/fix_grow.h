@@ -1,12 +1,14 @@
 /* -*- c++ -*- ----------------------------------------------------------
    fix grow: exponential growth of particle radii at fixed material density
-   (da/dt = g_r a) in a periodic box.  See docs/fix_grow.md.
+   (da/dt = g_r a) in a periodic box or a container region.  See docs/fix_grow.md.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_GROW_H
 #define LMP_FIX_GROW_H
 
 #include "fix.h"
+
+#include <string>
 
 namespace LAMMPS_NS {
 
@@ -63,11 +65,16 @@ class FixGrow : public Fix {
   double mminref;    // smallest mass in the group at the base
   bigint count;      // atoms in the group
 
+  std::string region_id;   // the container of the volume fraction ("": the periodic box)
+  double region_volume;    // the region's volume, measured when a run starts
+
   double amax_build;    // largest radius at the last neighbor-list build
   double mmin_check;    // smallest mass when the pair last checked the time step
   double extract_radius;
 
-  double box_volume() const;
+  double container() const;
+  double measure_region();
+  std::string cutoff_remedy() const;
   double volume_fraction() const;
   double scale() const;
   void set_densities();

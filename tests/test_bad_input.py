@@ -99,6 +99,19 @@ REFUSED = [
     ("fix grow: every negative", "", "fix g all grow 0.2 every -3", r"every -3 must be a positive integer"),
     ("fix grow: every not an integer", "", "fix g all grow 0.2 every 1.5", r"Fix grow: every expects an integer, got '1.5'"),
     ("fix grow: keyword without value", "", "fix g all grow 0.2 every", r"Illegal fix grow every command: missing argument"),
+    ("fix grow: numax in a walled box, no container", "", "fix g all grow 0.2 numax 0.5",
+     r"Fix grow numax needs the particles' container: the volume fraction divides by the box volume, which is "
+     r"the container only in a box periodic in x, y and z; in a box with walls give 'region ID', a closed region "
+     r"the particles fill \(for example the block between the walls\)"),
+    ("fix grow: region without a target", "", "fix g all grow 0.2 region can",
+     r"Fix grow: region can needs numax or numin: the region is the container whose volume fraction they stop at"),
+    ("fix grow: region missing", "", "fix g all grow 0.2 numax 0.5 region nowhere", r"Fix grow: region nowhere does not exist"),
+    ("fix grow: region not closed", "region out block -0.005 0.005 -0.005 0.005 -0.005 0.005 side out units box",
+     "fix g all grow 0.2 numax 0.5 region out",
+     r"Fix grow: region out is not bounded \(side out, or a plane\): the container of a volume fraction must be closed"),
+    ("fix grow: region moving", "variable zl equal 0.005+time\nregion lid block -0.01 0.01 -0.01 0.01 -0.01 v_zl units box",
+     "fix g all grow 0.2 numax 0.5 region lid",
+     r"Fix grow: region lid moves or changes its shape; the container of a volume fraction must stay put"),
     # fix dt/contact
     ("fix dt/contact: F missing", PAIR, "fix dt all dt/contact", r"Illegal fix dt/contact command: missing argument"),
     ("fix dt/contact: F non-numeric", PAIR, "fix dt all dt/contact many", r"Fix dt/contact: F expects a number, got 'many'"),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import subprocess
 import sys
 import textwrap
@@ -419,7 +420,98 @@ def test_static_radius_atom_style(lmp):
 def test_non_periodic_box_with_target(lmp):
     scene = gas_scene().replace("boundary p p p", "boundary p p f")
     lmp.commands_string(scene)
-    with pytest.raises(Exception, match="requires a periodic box in x, y and z: the volume"):
+    with pytest.raises(Exception, match="Fix grow numax needs the particles' container: the volume fraction divides"):
         lmp.command("fix g all grow 0.2 numax 0.5")
     # without a target nu is not needed: growth in a walled box is allowed
     lmp.command("fix g all grow 0.2")
+
+
+H_CAN = 0.0065   # the walled box of the container tests: the lattice spheres, floor 0, lid at H_CAN
+
+
+def container_scene(region: str, numax: float, steps: int) -> str:
+    """The lattice spheres (tests/grow_helpers.py) shrunk to 85 % of their radius in a box periodic
+    in x and y between a floor and a lid of fix wall/luding, grown at g_r = 50 towards numax
+    measured in `region` (no pair cutoff given: fix grow sizes it from the region)."""
+    return f"""
+        units lj
+        atom_style sphere 1
+        atom_modify map array
+        boundary p p f
+        newton off
+        comm_modify vel yes
+        read_data spheres.data
+        change_box all z final 0 {H_CAN} units box
+        variable d atom 1.7*radius
+        set group all diameter v_d
+        set group all density 2000
+        {region}
+        pair_style luding spring_update before
+        pair_coeff * * normal 100 100 0 0.05 2e-4 tangential 20 5e-5 0.5 0.5
+        neighbor 2e-4 bin
+        neigh_modify delay 0 every 1 check yes
+        fix nve all nve/sphere
+        fix floor all wall/luding pair zplane 0 NULL
+        fix lid all wall/luding pair zplane NULL {H_CAN}
+        fix grow all grow 50 numax {numax} region can
+        timestep 2e-6
+        thermo_style custom step f_grow[1] f_grow[4]
+        thermo_modify format float %.15g
+        thermo 500
+        run {steps}
+        print "FINAL $(f_grow[1]:%.17g) $(f_grow[4])"
+        write_dump all custom final.dump id radius modify sort id format float %.17g
+    """
+
+
+def test_growth_in_a_walled_box_stops_at_numax_in_its_container(tmp_path):
+    """A block between the walls as the container: the growth stops exactly at numax of the
+    spheres' volume over the block's (checked from the dumped radii), with the pair's cutoff
+    sized for the final radius from it (no cutoff error on the way), on 1 and 2 ranks alike."""
+    from grow_helpers import LATTICE_BOX, lattice_spheres
+
+    region = f"region can block 0 {LATTICE_BOX!r} 0 {LATTICE_BOX!r} 0 {H_CAN} units box"
+    finals = []
+    for ranks in (1, 2):
+        d = tmp_path / f"np{ranks}"
+        d.mkdir()
+        lattice_spheres(d / "spheres.data")
+        run_lmp(container_scene(region, 0.45, 1500), d, np=ranks)
+        final = [line.split()[1:] for line in (d / "log.lammps").read_text().splitlines() if line.startswith("FINAL")][-1]
+        assert float(final[0]) == pytest.approx(0.45, rel=1e-12) and float(final[1]) == 0.0   # stopped there
+        radii = np.loadtxt(d / "final.dump", skiprows=9)[:, 1]
+        nu = np.sum(4 / 3 * math.pi * radii ** 3) / (LATTICE_BOX ** 2 * H_CAN)
+        assert nu == pytest.approx(0.45, rel=1e-12)
+        finals.append(radii)
+    np.testing.assert_allclose(finals[1], finals[0], rtol=1e-14)
+
+
+def test_without_a_container_the_walled_growth_names_its_remedies(tmp_path):
+    """The same scene grown without numax: the pair's cutoff is the initial radii's, and the
+    growth stops with the error that names what a walled box can take (numax with a region, or
+    a pair cutoff), not only numax."""
+    from grow_helpers import lattice_spheres
+
+    lattice_spheres(tmp_path / "spheres.data")
+    deck = container_scene("", 0.45, 4000).replace("fix grow all grow 50 numax 0.45 region can", "fix grow all grow 50")
+    proc = run_lmp(deck, tmp_path, check=False)
+    assert proc.returncode != 0
+    assert re.search(r"ERROR: Fix grow: radius .* is beyond the pair cutoff .* give numax with 'region ID' \(the "
+                     r"particles' container\) so that the pair style sizes its cutoff for the final radius, or a "
+                     r"cutoff \('pair_coeff ... cutoff C'\)", proc.stdout), proc.stdout[-1500:]
+
+
+def test_a_cylinder_container_is_measured(tmp_path):
+    """A z cylinder as the container: the volume fraction at the start is the spheres' volume over
+    pi r^2 h, its volume counted on fix grow's grid to 3e-4 (measured 7.5e-5; an integer count, the same
+    on every CPU)."""
+    from grow_helpers import LATTICE_BOX, lattice_spheres
+
+    r = 0.4 * LATTICE_BOX
+    c = LATTICE_BOX / 2
+    lattice_spheres(tmp_path / "spheres.data")
+    run_lmp(container_scene(f"region can cylinder z {c!r} {c!r} {r!r} 0 {H_CAN} units box", 0.9, 0), tmp_path)
+    final = [line.split()[1:] for line in (tmp_path / "log.lammps").read_text().splitlines() if line.startswith("FINAL")][-1]
+    radii = np.loadtxt(tmp_path / "final.dump", skiprows=9)[:, 1]
+    exact = np.sum(4 / 3 * math.pi * radii ** 3) / (math.pi * r ** 2 * H_CAN)
+    assert float(final[0]) == pytest.approx(exact, rel=3e-4) and float(final[0]) != pytest.approx(exact, rel=1e-12)
