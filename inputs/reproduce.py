@@ -84,8 +84,10 @@ class Spec:
         return out
 
     def key(self) -> dict:
-        """What makes a result current: the knobs that change the physics and the deck version."""
-        return {"knobs": {n: v for n, v in self.knobs}, "np": self.np, "deck_version": deck_version()}
+        """What makes a result current: the knobs that change the physics, the deck version and
+        the version of its contact model's file."""
+        return {"knobs": {n: v for n, v in self.knobs}, "np": self.np, "deck_version": deck_version(),
+                "contact_version": contact_version(self.k)}
 
     def expected_steps(self) -> float:
         return total_work(self.k, 1e9)[1]
@@ -151,6 +153,14 @@ def prepare(r: Spec) -> None:
 def deck_version() -> int:
     m = re.search(r"^variable deckv\s+equal\s+(\d+)", DECK.read_text(), re.M)
     return int(m.group(1)) if m else 0
+
+
+def contact_version(k: dict) -> int:
+    """The version of the run's contact model file, inputs/contact_<model>.in (1 where it names
+    none): raised there when that model's physics changes, so that only its runs go stale."""
+    text = (DECK.parent / f"contact_{k['model']}.in").read_text()
+    m = re.search(r"^variable contactv\s+equal\s+(\d+)", text, re.M)
+    return int(m.group(1)) if m else 1
 
 
 # ------------------------------------------------------------------ the studies
@@ -364,7 +374,7 @@ def curves() -> list[Path]:
 # with what in.compress's run folders say (luding_analysis.io.deck_runs)
 RUNNER = runner.Runner(runner.Catalogue(
     root=ROOT, script=Path(__file__).resolve(), wrapper=WRAPPER, deck=COMPRESS_RUNS, defaults=DEFAULTS, doc=__doc__,
-    resolve_targets=resolve_targets, run=lambda knobs, np: spec(np=np, **knobs), deck_version=deck_version,
+    resolve_targets=resolve_targets, run=lambda knobs, np: spec(np=np, **knobs), deck_version=deck_version, contact_version=contact_version,
     total_work=total_work, figures=figures, prepare=prepare, index=index, curves=curves))
 # what the driver does with a run, under the names this script has always had
 is_done, run_dir, result_dir, reduce, check = (COMPRESS_RUNS.is_done, RUNNER.run_dir, RUNNER.result_dir,

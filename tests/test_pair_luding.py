@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_SCALAR, LMP_TYPE_VECTOR
-from lammps_helpers import new_lammps, run_lmp
+from lammps_helpers import ROOT, new_lammps, run_lmp
 from luding_reference import Contact, Mode, Model, contact, mixed, restitution_and_duration
 
 RHO = 2000.0
@@ -474,6 +474,55 @@ def test_sliding_matches_granular_linear_history(spring_first):
         stick = ~slipping[1:]
         np.testing.assert_allclose(theirs[:-1][stick], ours[1:][stick], rtol=5e-4)
     np.testing.assert_allclose(theirs[slipping], ours[slipping], rtol=1e-6)
+
+
+PEER_MAPPING = ("rolling sds $(4*v_kr) $(4*v_gammar) $(2*v_murlever)",
+                "twisting sds $(v_kr*v_lega^2) $(v_gammar*v_lega^2) $(v_murlever*v_lega)")
+
+
+@pytest.mark.parametrize("mode", ["rolling", "twisting"])
+def test_rolling_and_twisting_match_granular_sds_in_its_units(mode):
+    """Our rolling and torsion springs given to LAMMPS' granular (rolling sds, twisting sds) in its
+    units, as inputs/contact_granular.in gives them: rolling k, gamma (lever R_eff = a/2 there,
+    a'_ij here) times (a'/R_eff)^2 and mu times a'/R_eff (4, 4 and 2 for equal spheres, a' ~ a);
+    twisting (a torque per radian there, capped at mu F_n with mu a length) k a'^2, gamma a'^2 and
+    mu a'.  Sphere 2 spins about z (rolling) or x (twisting, the contact normal) against sphere 1:
+    the torque on sphere 1 at every step equals ours to round-off while the spring sticks and once
+    it slips (springs first, as granular updates them; the geometry fixed, so a' is exact)."""
+    deck = (ROOT / "inputs" / "contact_granular.in").read_text()
+    assert all(m in deck for m in PEER_MAPPING), "the deck's peer mapping changed: change this test with it"
+    a, dt, steps, k, gamma, mu = 5e-4, 1e-6, 200, 20.0, 5e-5, 0.1
+    delta = 0.01 * a
+    x2 = 2 * a - delta
+    lever = a - delta / 2                 # a'_ij of two equal spheres
+    r_eff = a / 2
+    block = Mode(k, gamma, mu, mu)
+    model = Model(100, 100, 0, 0.05, 0, roll=block if mode == "rolling" else None,
+                  twist=block if mode == "twisting" else None, spring_first=True)
+    if mode == "rolling":
+        f = lever / r_eff
+        peer = f"rolling sds {k * f * f!r} {gamma * f * f!r} {mu * f!r}"
+        axis = "0 0 1"
+    else:
+        peer = f"twisting sds {k * lever ** 2!r} {gamma * lever ** 2!r} {mu * lever!r}"
+        axis = "1 0 0"
+    granular = ("pair_style granular\npair_coeff * * hooke 100 0 tangential linear_nohistory 0 0 "
+                f"{peer} damping velocity")
+    torques = []
+    for pair in ("", granular):
+        lmp = two_spheres(model, a, a, x2, dt, pair=pair)
+        lmp.commands_list(move(f"rotate {x2!r} 0 0 {axis} 0.05", first=True))   # period 0.05: 2 pi/0.05 rad/time
+        t = []
+        for step in range(steps):
+            lmp.command("run 1 post no" if step == 0 else "run 1 pre no post no")
+            t.append(state(lmp)["torque"][0].copy())
+        lmp.close()
+        torques.append(np.array(t))
+    ours, theirs = torques
+    size = np.linalg.norm(ours, axis=1)
+    cap = mu * 100 * delta * lever          # the slip torque: mu f_N a'
+    assert size.max() == pytest.approx(cap, rel=1e-9) and 10 < np.argmax(size > 0.999 * cap) < steps - 10
+    np.testing.assert_allclose(theirs, ours, rtol=0, atol=1e-9 * cap)
 
 
 def test_guard_only_warns_when_nothing_is_integrated(tmp_path):

@@ -62,7 +62,9 @@ class Catalogue:
     wrapper: the deck's wrapper script; deck: what its run folders say; defaults: the run knobs and
     their defaults; doc: the command line's help (first paragraph: its description);
     resolve_targets: run ids and study names -> runs; run(knobs, np): the run of these knobs on np
-    ranks; deck_version(): the deck's version (part of a result's key); total_work(knobs, t): (steps
+    ranks; deck_version(): the deck's version (part of a result's key); contact_version(knobs): the
+    version of the run's contact model, part of the key too (a result written before it counts as 1);
+    total_work(knobs, t): (steps
     done by simulated time t, steps of the whole run), for the progress line; figures(extra): the
     studies' figures and tables from the results, with the runs `extra`; prepare(r): what r needs
     made before it starts (e.g. the shared start state of paired runs); index(), curves(): the record's
@@ -82,6 +84,7 @@ class Catalogue:
     prepare: Callable[[Any], None] = _nothing
     index: Callable[[], list[Path]] = list
     curves: Callable[[], list[Path]] = list
+    contact_version: Callable[[dict], int] = lambda knobs: 1
 
 
 def load_catalogue(path: Path) -> Runner:
@@ -275,7 +278,8 @@ class Runner:
             return False
         # knobs added to the deck later have their defaults in results written before
         knobs = {**self.cat.defaults, **key.get("knobs", {})}
-        return (knobs == r.k and key.get("np") == r.np and key.get("deck_version") == self.cat.deck_version())
+        return (knobs == r.k and key.get("np") == r.np and key.get("deck_version") == self.cat.deck_version()
+                and key.get("contact_version", 1) == self.cat.contact_version(r.k))
 
     def running_pid(self, d: Path) -> int | None:
         return running_pid(d, self.cat.wrapper.name)
