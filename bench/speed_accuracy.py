@@ -43,7 +43,6 @@ from luding_analysis.studies.accuracy import (P_LOW, P_RANGE, Curve, PairedError
 from luding_analysis.physics.bauer import paper_curve
 from luding_analysis.errors import AnalysisError
 from luding_analysis.io.logs import read_log
-from luding_analysis.io.machine import cpu_model
 from luding_analysis.io.provenance import analysis_commit
 from luding_analysis.jobs.results import reduce_run
 from luding_analysis.io.rundir import find_log
@@ -122,6 +121,7 @@ class Method:
     dense: Comparison | None = None   # paired from nu = 0.5 against the reference
     slow: Comparison | None = None    # against the slow growth (growth rates)
     vs_paper: float = float("nan")    # max |mean e / e_paper - 1| in P_RANGE
+    cost_note: str = ""               # where the cost comes from, when not from its own runs' machine
 
     @property
     def error(self) -> float:       # for the Pareto front: the tightest measurement there is
@@ -215,7 +215,39 @@ def collect(results: Path) -> dict[str, Method]:
             m.cost = float(np.mean([c for c, _ in costs]))
             m.cost_sd = float(np.std([c for c, _ in costs], ddof=1)) if len(costs) > 1 else float("nan")
             m.steps = float(np.mean([s for _, s in costs]))
+    on_other_machines(methods, results / "speed_accuracy" / "machine_ratios.csv")
     return methods
+
+
+def machine_of(result: Path) -> str:
+    return json.loads((result / "run.json").read_text()).get("machine", {}).get("cpu", "?")
+
+
+def on_other_machines(methods: dict[str, Method], ratios: Path) -> None:
+    """Costs are compared on one machine, the reference's: a method whose runs ran on another
+    takes its cost from a ratio measured side by side there against a method that ran on the
+    reference's machine (machine_ratios.csv: method, against, ratio, ratio_sd, machine, rounds)."""
+    ref = methods.get(REFERENCE)
+    if ref is None or not ref.runs:
+        return
+    home = {machine_of(d) for d in ref.runs.values()}
+    known = {}
+    if ratios.is_file():
+        with open(ratios, newline="") as fh:
+            known = {row["method"]: row for row in csv.DictReader(fh)}
+    for m in methods.values():
+        where = {machine_of(d) for d in m.runs.values() if (d / "run.json").is_file()}
+        if not m.runs or where <= home or where == {"?"}:
+            continue
+        row = known.get(m.label)
+        if row is None or row["machine"] not in where or row["against"] not in methods:
+            sys.exit(f"speed_accuracy: {m.label} ran on {sorted(where)}, the reference on {sorted(home)}: "
+                     f"measure its cost against one of the reference machine's methods side by side on "
+                     f"{sorted(where)} and give the ratio in {ratios}")
+        against = methods[row["against"]]
+        m.cost, m.cost_sd = float(row["ratio"]) * against.cost, float(row["ratio_sd"]) * against.cost
+        m.cost_note = (f"{m.label}: cost = {float(row['ratio']):.3f} ± {float(row['ratio_sd']):.3f} × {against.label}'s, "
+                       f"the ratio measured side by side on {row['machine']} ({row['rounds']})")
 
 
 def compare(runs: dict[int, Path], ref: dict[int, Path], against: str, paired: bool = True,
@@ -369,8 +401,9 @@ def write_outputs(methods: dict[str, Method], scatter: float, gas_sd: float, out
         "or, ids ending `_startnu0.5`, from the restart file of the halving's run of the same gas at ν = 0.5) and the",
         "LIGGGHTS runs of `python bench/speed_accuracy.py liggghts` (from the same gases' dumps). Coulomb reading:",
         "`coulomb repulsive` (the pair style's default) throughout; LAMMPS granular has no adhesion (its closest",
-        f"mapping, `results/peers/`). Machine: {cpu_model()}, 2 cores; two runs side by side, one per core, nothing",
-        "else running (the cost).",
+        f"mapping in its own units, `inputs/contact_granular.in`). Machine of the costs: "
+        f"{', '.join(sorted({machine_of(d) for d in ref.runs.values()}))}, 2 cores; two runs side by side, one per core,",
+        "nothing else running (the cost)" + "".join(f"; {m.cost_note}" for m in rows if m.cost_note) + ".",
         "",
         f"Reference: {REFERENCE}, springs first ({len(ref.runs)} gases, {len(ref.dense_runs)} dense starts). Its halving "
         f"({HALVING}) differs from it on average over p ∈ [50, 2000] by {bias_cell(h.dense if h else None)} from ν = 0.5 "
