@@ -488,7 +488,8 @@ def draw(methods: dict[str, Method], scatter: float, recommended: Method | None,
     floor_y = 0.01   # %: where a value at zero is drawn on the log axes
 
     def short(m: Method) -> str:
-        return m.label.replace(", springs first", "").replace(" (the paper's)", "")
+        return (m.label.replace(", springs first", "").replace(" (the paper's)", "")
+                .replace("LAMMPS granular, dt = ", "granular "))
 
     def mark(ax, x, y, s, c: Comparison, colour_, marker, label=None):
         yy = max(y, floor_y)

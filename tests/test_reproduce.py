@@ -243,3 +243,23 @@ def test_paired_runs_make_their_gas_once_and_start_from_it(tmp_path):
     # a method against itself: the same run id, so the same gas and the same result (current)
     again = repro(tmp_path, ids[0])
     assert again.returncode == 0 and "current, skipped" in again.stdout
+
+
+def test_a_contact_files_version_makes_only_its_models_runs_stale(tmp_path):
+    """A result is current for its knobs, ranks, the deck's version and its contact model's file
+    version (inputs/contact_<model>.in, contactv; 1 where a file or an older result names none):
+    raising the peer's version makes the peer's results stale and leaves ours current."""
+    from luding_analysis.jobs.runner import Runner
+
+    assert R.contact_version(dict(R.DEFAULTS)) == 1
+    assert R.contact_version({**R.DEFAULTS, "model": "granular"}) == 2
+    runner = Runner(R.RUNNER.cat, runs=tmp_path / "runs", results=tmp_path / "results")
+    for model in ("luding", "granular"):
+        r = R.spec(model=model, mu=0.01)
+        (tmp_path / "results" / r.id).mkdir(parents=True)
+        key = r.key()
+        write = lambda k: (tmp_path / "results" / r.id / "run.json").write_text(json.dumps({"id": r.id, "key": k}))
+        write(key)
+        assert runner.state(r) == "current"
+        write({n: v for n, v in key.items() if n != "contact_version"})   # written before versions
+        assert runner.state(r) == ("current" if model == "luding" else "stale")
