@@ -138,3 +138,32 @@ def test_bias_resolves_an_offset_the_maximum_cannot_and_the_noise_floor_says_so(
     assert abs(b0) < 2.5 * sb0
     with pytest.raises(ValueError, match="paired"):
         sa.unpaired_error(method, ref, (50, 2000)).bias()
+
+
+def test_a_cost_from_another_machine_comes_through_a_side_by_side_ratio(tmp_path):
+    """bench/speed_accuracy.py compares costs on the reference's machine only: a method whose runs
+    ran elsewhere takes ratio x the cost of the method it was timed beside there, and without a
+    ratio the chart is refused rather than drawn from two machines' seconds."""
+    import json
+
+    from lammps_helpers import ROOT, load_script
+
+    S = load_script(ROOT / "bench" / "speed_accuracy.py", "speed_accuracy_bench")
+
+    def run(name: str, cpu: str) -> Path:
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "run.json").write_text(json.dumps({"machine": {"cpu": cpu}}))
+        return tmp_path / name
+
+    ref = S.Method(S.REFERENCE, "dt = t_c/F, springs first", {}, {1: run("ref", "Intel")}, cost=300.0)
+    ours = S.Method("dt = 8e-06, springs first", "fixed dt, springs first", {}, {1: run("ours", "Intel")}, cost=100.0)
+    peer = S.Method("LAMMPS granular, dt = 8e-06", "peers", {}, {1: run("peer", "AMD EPYC")}, cost=130.0)
+    methods = {m.label: m for m in (ref, ours, peer)}
+    ratios = tmp_path / "machine_ratios.csv"
+    with pytest.raises(SystemExit, match="ran on \\['AMD EPYC'\\], the reference on \\['Intel'\\]"):
+        S.on_other_machines(methods, ratios)
+    ratios.write_text('method,against,ratio,ratio_sd,machine,rounds\n'
+                      '"LAMMPS granular, dt = 8e-06","dt = 8e-06, springs first",0.8,0.02,AMD EPYC,two\n')
+    S.on_other_machines(methods, ratios)
+    assert peer.cost == pytest.approx(80.0) and peer.cost_sd == pytest.approx(2.0) and "AMD EPYC" in peer.cost_note
+    assert ours.cost == 100.0 and not ours.cost_note   # on the reference's machine: its own seconds
