@@ -13,7 +13,7 @@
 #include "force.h"
 #include "modify.h"
 #include "output.h"
-#include "pair_luding.h"
+#include "pair.h"
 #include "update.h"
 
 #include <cmath>
@@ -58,7 +58,7 @@ int FixDtContact::setmask()
 
 void FixDtContact::init()
 {
-  pair = dynamic_cast<PairLuding *>(force->pair_match("^luding", 0));
+  pair = dynamic_cast<Luding::ContactClock *>(force->pair_match("^luding", 0));
   if (!pair) error->all(FLERR, "Fix dt/contact requires pair_style luding");
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Fix dt/contact does not support run_style respa");

@@ -7,6 +7,7 @@
 #define LMP_FIX_DT_CONTACT_H
 
 #include "fix.h"
+#include "luding_clients.h"
 
 namespace LAMMPS_NS {
 
@@ -22,7 +23,7 @@ class FixDtContact : public Fix {
  private:
   double fraction;    // dt = t_c / fraction
   double dtmax;       // upper bound of dt (0: none)
-  class PairLuding *pair;
+  Luding::ContactClock *pair;    // the pair style whose contact duration the step follows
 
   void reset_timestep();
 };

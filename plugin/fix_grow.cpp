@@ -7,9 +7,8 @@
 
 #include "fix_grow.h"
 
-#include "fix_wall_luding.h"
+#include "luding_clients.h"
 #include "luding_coeffs.h"
-#include "pair_luding.h"
 
 #include "atom.h"
 #include "atom_vec.h"
@@ -603,13 +602,15 @@ std::string FixGrow::cutoff_remedy() const
 }
 
 /* ----------------------------------------------------------------------
-   sizes and masses changed: let pair luding and every luding wall re-check
-   the time step (collective; every rank reaches here at the same step)
+   sizes and masses changed: let the pair style and every fix whose time-step
+   guard depends on the masses check again (pair luding, fix wall/luding;
+   collective: every rank reaches here at the same step)
 ------------------------------------------------------------------------- */
 
 void FixGrow::notify_guards()
 {
-  if (auto *p = dynamic_cast<PairLuding *>(force->pair_match("^luding", 0))) p->check_timestep();
-  for (auto *fix : modify->get_fix_by_style("^wall/luding"))
-    if (auto *wall = dynamic_cast<FixWallLuding *>(fix)) wall->check_timestep();
+  if (auto *pair = dynamic_cast<Luding::TimestepGuarded *>(force->pair_match("^luding", 0)))
+    pair->check_timestep();
+  for (auto *fix : modify->get_fix_list())
+    if (auto *guarded = dynamic_cast<Luding::TimestepGuarded *>(fix)) guarded->check_timestep();
 }

@@ -8,6 +8,7 @@
 #define LMP_FIX_WALL_LUDING_H
 
 #include "fix.h"
+#include "luding_clients.h"
 #include "luding_contact.h"
 #include "luding_guard.h"
 #include "luding_wall.h"
@@ -18,7 +19,7 @@
 
 namespace LAMMPS_NS {
 
-class FixWallLuding : public Fix {
+class FixWallLuding : public Fix, public Luding::TimestepGuarded {
  public:
   FixWallLuding(class LAMMPS *, int, char **);
   ~FixWallLuding() override;
@@ -33,7 +34,7 @@ class FixWallLuding : public Fix {
   void reset_dt() override;
   // re-check the time step against the current masses; fixes that change masses call
   // this (collective)
-  void check_timestep();
+  void check_timestep() override;
 
   double memory_usage() override;
   void grow_arrays(int) override;

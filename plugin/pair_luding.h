@@ -7,6 +7,7 @@
 #ifndef LMP_PAIR_LUDING_H
 #define LMP_PAIR_LUDING_H
 
+#include "luding_clients.h"
 #include "luding_contact.h"
 #include "luding_guard.h"
 #include "atom.h"
@@ -22,7 +23,7 @@
 
 namespace LAMMPS_NS {
 
-class PairLuding : public Pair {
+class PairLuding : public Pair, public Luding::TimestepGuarded, public Luding::ContactClock {
  public:
   PairLuding(class LAMMPS *);
   ~PairLuding() override;
@@ -43,10 +44,10 @@ class PairLuding : public Pair {
 
   // re-check the time step against the current particle masses; fixes that
   // change sizes or masses call this (collective)
-  void check_timestep();
+  void check_timestep() override;
   // shortest duration of a normal contact (Eq. 3 of the paper with k2 and the
   // smallest masses present), for time steps that follow the particle sizes
-  double contact_time();
+  double contact_time() override;
 
   // what fix wall/luding takes from the pair style (after init_style())
   const Luding::Coeffs &type_coeffs(int itype) const { return coeff_of(itype, itype); }
