@@ -126,3 +126,17 @@ def assert_contacts_agree(got, ref, slack: int = CONTACT_SLACK) -> None:
     assert got.shape == ref.shape and np.all(ref > 0), (got, ref)
     worst = np.abs(got - ref).max()
     assert worst <= slack, f"contact counts differ by {worst:g} (allowed {slack}): {got} against {ref}"
+
+
+def kokkos_binary(module_level: bool = False) -> str:
+    """The KOKKOS LAMMPS ($LMP_KOKKOS, from KOKKOS_SOURCE=... make setup): without it a test (or,
+    with module_level, a test file) is skipped, unless LUDING_REQUIRE_KOKKOS=1 (CI), where it fails."""
+    import pytest
+
+    binary = os.environ.get("LMP_KOKKOS", "")
+    if not (binary and Path(binary).is_file()):
+        if os.environ.get("LUDING_REQUIRE_KOKKOS") == "1":
+            raise RuntimeError("LUDING_REQUIRE_KOKKOS=1 but no KOKKOS build ($LMP_KOKKOS): "
+                               "KOKKOS_SOURCE=/path/to/kokkos-4.5.01.tar.xz make setup")
+        pytest.skip("no KOKKOS build ($LMP_KOKKOS; KOKKOS_SOURCE=... make setup)", allow_module_level=module_level)
+    return binary

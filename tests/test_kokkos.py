@@ -9,7 +9,6 @@ skipped, unless LUDING_REQUIRE_KOKKOS=1 (CI), where a missing build fails."""
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 from pathlib import Path
 
@@ -17,14 +16,9 @@ import numpy as np
 import pytest
 
 from grow_helpers import LATTICE_BOX, lattice_spheres
-from lammps_helpers import _child_env, run_compress
+from lammps_helpers import _child_env, kokkos_binary, run_compress
 
-LMP_KOKKOS = os.environ.get("LMP_KOKKOS", "")
-if not (LMP_KOKKOS and Path(LMP_KOKKOS).is_file()):
-    if os.environ.get("LUDING_REQUIRE_KOKKOS") == "1":
-        raise RuntimeError("LUDING_REQUIRE_KOKKOS=1 but no KOKKOS build ($LMP_KOKKOS): "
-                           "KOKKOS_SOURCE=/path/to/kokkos-4.5.01.tar.xz make setup")
-    pytest.skip("no KOKKOS build ($LMP_KOKKOS; KOKKOS_SOURCE=... make setup)", allow_module_level=True)
+LMP_KOKKOS = kokkos_binary(module_level=True)
 
 KK = ["-k", "on", "t", "2", "-sf", "kk", "-pk", "kokkos", "newton", "off", "neigh", "half"]
 TABLE2 = ("normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 rolling 20 5e-5 0.1 0.1 "

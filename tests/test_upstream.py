@@ -5,14 +5,13 @@ docs/upstream.md says what each is, its cause as far as traced, and the fix it s
 
 from __future__ import annotations
 
-import os
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from lammps_helpers import ROOT, _child_env, run_lmp
+from lammps_helpers import ROOT, _child_env, kokkos_binary, run_lmp
 
 DECKS = ROOT / "tests" / "upstream"
 
@@ -40,17 +39,6 @@ def test_write_restart_without_noinit_scrambles_contact_histories(tmp_path: Path
     dump = {name: tmp_path / name / "forces.dump" for name in runs}
     assert relative_difference(dump["noinit"], dump["straight"]) < 1e-12
     assert relative_difference(dump["init"], dump["straight"]) > 0.05   # the defect
-
-
-def kokkos_binary() -> str:
-    """The KOKKOS LAMMPS (KOKKOS_SOURCE=... make setup); the test skips without it, unless
-    LUDING_REQUIRE_KOKKOS=1 (CI), where it fails."""
-    binary = os.environ.get("LMP_KOKKOS", "")
-    if not (binary and Path(binary).is_file()):
-        if os.environ.get("LUDING_REQUIRE_KOKKOS") == "1":
-            raise AssertionError("LUDING_REQUIRE_KOKKOS=1 but no KOKKOS build ($LMP_KOKKOS)")
-        pytest.skip("no KOKKOS build ($LMP_KOKKOS)")
-    return binary
 
 
 @pytest.mark.parametrize("lattice, broken", [("sc", False), ("fcc", True)])
