@@ -16,6 +16,8 @@
 #                      the KOKKOS package (build/lammps-kokkos: OpenMP back end, CUDA where nvcc
 #                      and a GPU are present), the plugin against it (build/plugin-kokkos)
 #                      and build/lmp-kokkos ($LMP_KOKKOS in env.sh); once built, kept up to date
+#   KOKKOS_BACKEND     auto (default: CUDA where nvcc and a GPU are present, else OpenMP), cuda
+#                      or openmp: the back end of a Kokkos built here (bench/gpu.sh sets it)
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -211,10 +213,16 @@ ensure_kokkos() {
     die "KOKKOS_SOURCE=$KOKKOS_SOURCE is not a Kokkos source tarball, source tree or installation"
   grep -q 'Kokkos_VERSION_MINOR 5' "$src/CMakeLists.txt" && grep -q 'Kokkos_VERSION_PATCH 1' "$src/CMakeLists.txt" ||
     die "KOKKOS_SOURCE=$KOKKOS_SOURCE is not Kokkos $KOKKOS_VERSION (LAMMPS 4 Feb 2025 needs exactly that)"
-  local backend=(-DKokkos_ENABLE_OPENMP=on)
-  if command -v nvcc >/dev/null && nvidia-smi -L >/dev/null 2>&1; then
+  local backend=(-DKokkos_ENABLE_OPENMP=on) want=${KOKKOS_BACKEND:-auto}
+  case $want in
+    auto) command -v nvcc >/dev/null && nvidia-smi -L >/dev/null 2>&1 && want=cuda || want=openmp ;;
+    cuda) command -v nvcc >/dev/null || die "KOKKOS_BACKEND=cuda: no nvcc on PATH (the CUDA toolkit is needed)" ;;
+    openmp) ;;
+    *) die "KOKKOS_BACKEND=$want: give auto, cuda or openmp" ;;
+  esac
+  if [ "$want" = cuda ]; then
     backend+=(-DKokkos_ENABLE_CUDA=on -DKokkos_ENABLE_CUDA_LAMBDA=on -DCMAKE_CXX_COMPILER="$src/bin/nvcc_wrapper")
-    say "nvcc and a GPU found: Kokkos with the CUDA back end (and OpenMP on the host)"
+    say "Kokkos with the CUDA back end (and OpenMP on the host)"
   fi
   if [ ! -f "$prefix/lib/cmake/Kokkos/KokkosConfig.cmake" ]; then
     say "building Kokkos $KOKKOS_VERSION into $prefix"

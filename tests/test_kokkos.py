@@ -9,6 +9,7 @@ skipped, unless LUDING_REQUIRE_KOKKOS=1 (CI), where a missing build fails."""
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 from pathlib import Path
 
@@ -20,7 +21,8 @@ from lammps_helpers import _child_env, kokkos_binary, run_compress
 
 LMP_KOKKOS = kokkos_binary(module_level=True)
 
-KK = ["-k", "on", "t", "2", "-sf", "kk", "-pk", "kokkos", "newton", "off", "neigh", "half"]
+# the kk command line: 2 OpenMP threads, or what LUDING_KOKKOS_ARGS says (bench/gpu.sh: -k on g 1 ...)
+KK = os.environ.get("LUDING_KOKKOS_ARGS", "-k on t 2 -sf kk -pk kokkos newton off neigh half").split()
 TABLE2 = ("normal 20 100 100 0.05 2e-4 tangential 20 5e-5 1 1 rolling 20 5e-5 0.1 0.1 "
           "twisting 20 5e-5 0.1 0.1")
 PLAIN = "normal 100 100 0 0.05 2e-4 tangential 20 5e-5 0.5 0.5"

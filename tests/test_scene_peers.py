@@ -1,7 +1,8 @@
-"""The scenes' peers: the hopper's small filled silo (inputs/hopper) discharged in LIGGGHTS 3.8.0
-(in.hopper_liggghts: model luding, a primitive cylinder and a mesh floor) and in LAMMPS granular,
-read by the analysis as in.hopper's own discharges are (mass leaves at a rate near this plugin's,
-nothing is lost); the drum's poured state (inputs/drum) turned in LIGGGHTS (in.drum_liggghts: a
+"""The scenes' peers: the hopper's small silo (inputs/hopper) filled and discharged by each law
+itself, in LIGGGHTS 3.8.0 (in.hopper_liggghts: model luding, a primitive cylinder and a mesh floor)
+and in LAMMPS granular (in.hopper -var model granular), and this plugin's filled silo discharged in
+LIGGGHTS, read by the analysis as in.hopper's own discharges are (mass leaves at a rate near this
+plugin's, nothing is lost); a discharge refuses a silo another law filled; the drum's poured state (inputs/drum) turned in LIGGGHTS (in.drum_liggghts: a
 mesh drum turned by fix move/mesh) and its surface read from the dump.  About 40 s; the LIGGGHTS
 parts need Debian's `liggghts`."""
 
@@ -36,12 +37,15 @@ def checks(out: str) -> dict[str, float]:
     return {line.split()[1]: float(line.split()[2]) for line in out.splitlines() if line.startswith("CHECK ")}
 
 
+def fill(d: Path, model: str) -> Path:
+    run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/hopper/in.hopper"), "-var", "stage", "fill",
+         "-var", "model", model, "-var", "out", str(d), "-log", "none", "-nocite", *SMALL], d)
+    return d
+
+
 @pytest.fixture(scope="module")
 def filled(tmp_path_factory) -> Path:
-    d = tmp_path_factory.mktemp("hopper")
-    run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/hopper/in.hopper"), "-var", "stage", "fill",
-         "-var", "out", str(d), "-log", "none", "-nocite", *SMALL], d)
-    return d
+    return fill(tmp_path_factory.mktemp("hopper"), "luding")
 
 
 def discharge(filled: Path, tag: str, extra: list[str]) -> tuple[dict[str, float], float]:
@@ -64,7 +68,7 @@ def test_liggghts_discharges_the_same_silo(filled: Path, own) -> None:
     data_from_restart(filled / "restart.filled", filled / "filled.data")
     write_stl(filled / "floor.stl", annulus(0.5 * 5 + 0.5, 6.0, 6.0), "floor")
     out = run(["mpirun", "-np", "2", "liggghts", "-in", str(ROOT / "inputs/hopper/in.hopper_liggghts"),
-               "-var", "data", str(filled / "filled.data"), "-var", "stl", str(filled / "floor.stl"),
+               "-var", "fill", "0", "-var", "data", str(filled / "filled.data"), "-var", "stl", str(filled / "floor.stl"),
                "-var", "R", "5", "-var", "D", "5", "-var", "tflow", "16", "-log", str(filled / "log.liggghts")], filled)
     theirs = checks(out)
     assert theirs["lost"] == 0 and own["lost"] == 0
@@ -74,12 +78,44 @@ def test_liggghts_discharges_the_same_silo(filled: Path, own) -> None:
     assert 1 / 1.5 < rate / own_rate < 1.5
 
 
-def test_granular_discharges_the_same_silo(filled: Path, own) -> None:
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="liggghts not installed")
+def test_liggghts_fills_and_discharges_its_own_silo(tmp_path: Path, own) -> None:
     own, own_rate = own
-    theirs, rate = discharge(filled, "granular", ["-var", "model", "granular"])
+    write_stl(tmp_path / "floor.stl", annulus(0.5 * 5 + 0.5, 6.0, 6.0), "floor")
+    out = run(["mpirun", "-np", "2", "liggghts", "-in", str(ROOT / "inputs/hopper/in.hopper_liggghts"),
+               "-var", "stl", str(tmp_path / "floor.stl"), "-var", "R", "5", "-var", "H", "8", "-var", "tfill", "6",
+               "-var", "D", "5", "-var", "tflow", "16", "-log", str(tmp_path / "log.liggghts")], tmp_path)
+    assert "hopper: filled," in out
+    theirs = checks(out)
+    assert theirs["lost"] == 0 and theirs["discharged"] > 10
+    rate = read_discharge(tmp_path / "log.liggghts", skip=4.0).rate
+    assert 1 / 1.5 < rate / own_rate < 1.5
+
+
+@pytest.fixture(scope="module")
+def granular_filled(tmp_path_factory) -> Path:
+    return fill(tmp_path_factory.mktemp("hopper_granular"), "granular")
+
+
+def test_granular_discharges_a_silo_it_filled(granular_filled: Path, own) -> None:
+    own, own_rate = own
+    assert (granular_filled / "restart.filled.law").read_text().split() == ["granular"]
+    theirs, rate = discharge(granular_filled, "granular", ["-var", "model", "granular"])
     assert theirs["lost"] == 0 and theirs["discharged"] > 10
     assert "deep_overlaps" not in theirs and own["deep_overlaps"] == 0
     assert 1 / 1.5 < rate / own_rate < 1.5
+
+
+@pytest.mark.parametrize("law, other", [("granular", "luding"), ("luding", "granular")])
+def test_a_discharge_refuses_a_silo_another_law_filled(filled: Path, granular_filled: Path, law: str,
+                                                       other: str) -> None:
+    silo = granular_filled if law == "granular" else filled
+    proc = subprocess.run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/hopper/in.hopper"), "-var", "stage",
+                           "flow", "-var", "start", str(silo / "restart.filled"), "-var", "model", other, "-var", "D",
+                           "5", "-var", "R", "5", "-log", "none", "-nocite"], cwd=silo, env=child_env(),
+                          capture_output=True, text=True, errors="replace")
+    assert proc.returncode != 0
+    assert f"was filled with model {law}, not model {other}" in proc.stdout
 
 
 @pytest.mark.skipif(shutil.which("liggghts") is None, reason="liggghts not installed")

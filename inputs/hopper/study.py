@@ -27,7 +27,7 @@ from luding_analysis.studies.hopper import (STEADY_AFTER, Discharge, fit_beverlo
 from luding_analysis.io.meshes import annulus, write_stl
 from luding_analysis.jobs import scene_study
 from luding_analysis.jobs.launch import child_env
-from luding_analysis.jobs.scene_study import data_from_restart, is_kept, keep_run
+from luding_analysis.jobs.scene_study import is_kept, keep_run
 from luding_analysis.presentation.tables import markdown
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -61,7 +61,9 @@ def catalogue() -> dict[str, dict[str, str]]:
     """Run id -> the deck's knobs (the rest at the deck's defaults: R 12, H 24, mu 0.5)."""
     runs: dict[str, dict[str, str]] = {}
     for seed in SEEDS:
-        runs[f"fill_s{seed}"] = {"stage": "fill", "seed": str(seed)}
+        runs[fill_run(seed)] = {"stage": "fill", "seed": str(seed)}
+    for seed in PEER_SEEDS:
+        runs[fill_run(seed, "granular")] = {"stage": "fill", "seed": str(seed), "model": "granular"}
         for D, t in FLOW_TIME.items():
             runs[f"D{D}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": "0", "tflow": str(t)}
     for seed in STICKY_SEEDS:
@@ -80,8 +82,21 @@ def catalogue() -> dict[str, dict[str, str]]:
             runs[f"gran_D{D}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": "0", "tflow": str(t),
                                           "model": "granular"}
             runs[f"lig_D{D}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": "0", "tflow": str(t),
-                                         "program": "liggghts"}
+                                         "program": "liggghts", "fill": "1"}
     return runs
+
+
+def fill_run(seed: int | str, model: str = "luding") -> str:
+    """The run that fills the silo for a seed with a law: each law discharges a silo it filled."""
+    return f"{'gran_' if model == 'granular' else ''}fill_s{seed}"
+
+
+def liggghts_seed(seed: str) -> int:
+    """LIGGGHTS takes only primes above 10^4 as seeds: the first prime above 10^5 + seed."""
+    n = 100_000 + int(seed) + 1
+    while any(n % k == 0 for k in range(2, int(n ** 0.5) + 1)):
+        n += 1
+    return n
 
 
 def is_current(run: str, knobs: dict[str, str]) -> bool:
@@ -90,13 +105,14 @@ def is_current(run: str, knobs: dict[str, str]) -> bool:
 
 def run_one(run: str, knobs: dict[str, str]) -> str:
     work = RUNS / run
-    fill = RUNS / f"fill_s{knobs['seed']}" / "restart.filled"
-    if knobs["stage"] == "flow" and not fill.is_file():
-        print(run_one(f"fill_s{knobs['seed']}", {"stage": "fill", "seed": knobs["seed"]}), flush=True)
+    model = knobs.get("model", "luding")
+    fill = RUNS / fill_run(knobs["seed"], model) / "restart.filled"
+    if knobs["stage"] == "flow" and knobs.get("program") != "liggghts" and not fill.is_file():
+        print(run_one(fill_run(knobs["seed"], model), catalogue()[fill_run(knobs["seed"], model)]), flush=True)
     shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True)
     if knobs.get("program") == "liggghts":
-        cmd = liggghts_command(work, fill, knobs)
+        cmd = liggghts_command(work, knobs)
     else:
         extra = ["-var", "start", str(fill)] if knobs["stage"] == "flow" else []
         cmd = ["mpirun", "-np", str(RANKS), "lmp", "-in", DECK, "-var", "out", str(work), "-log",
@@ -115,16 +131,16 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
     return f"{run}: done"
 
 
-def liggghts_command(work: Path, fill: Path, knobs: dict[str, str]) -> list[str]:
-    """The filled silo as a data file (LAMMPS' write_data), the floor's mesh, and LIGGGHTS' command."""
-    data, stl = work / "filled.data", work / "plate.stl"
-    data_from_restart(fill, data)
+def liggghts_command(work: Path, knobs: dict[str, str]) -> list[str]:
+    """The floor's mesh and LIGGGHTS' command: it fills its own silo (in.hopper's lattice and
+    settling, its seed mapped to a prime), then discharges it."""
+    stl = work / "plate.stl"
     write_stl(stl, annulus(0.5 * float(knobs["D"]) + 0.5, 12.0 + 1.0, 6.0), "floor")
     # no '-screen none': LIGGGHTS 3.8.0 then crashes (signal 11) writing the warning that this contact
     # model is not in its whitelist
     cmd = ["mpirun", "-np", str(RANKS), "liggghts", "-in", LIGGGHTS_DECK, "-log", str(work / "log.lammps"),
-           "-var", "data", str(data), "-var", "stl", str(stl)]
-    for k in ("D", "tflow"):
+           "-var", "stl", str(stl), "-var", "seed", str(liggghts_seed(knobs["seed"]))]
+    for k in ("D", "tflow", "fill"):
         cmd += ["-var", k, knobs[k]]
     return cmd
 
@@ -197,7 +213,8 @@ def table() -> list[Path]:
                  "± C": f.C_err, "k": f.k, "± k": f.k_err, "corr(C, k)": f.corr, "χ²/dof": f.chi2_dof,
                  f"C at k = {K_HELD:g}": held[m][0], f"± C at k = {K_HELD:g}": held[m][1],
                  f"χ²/dof at k = {K_HELD:g}": held[m][2]} for m, f in fits.items()]
-    # the peers against this plugin on the same filled silo (seed) and orifice
+    # the rung and the peers against this plugin, seed by seed and orifice by orifice: the rung on
+    # the same filled silo, each peer on the silo its own law filled from the same lattice
     luding = {(k["D"], k["seed"]): q for k, q in have.values() if method(k) == "luding" and k["kc"] == "0"}
     paired = []
     for r, (k, q) in have.items():
@@ -229,7 +246,8 @@ def table() -> list[Path]:
              markdown([r for v in means.values() for r in v], ["method", "D", "seeds", "W/ρ_b", "±", "error from", "ρ_b", "W"]),
              "", "## Beverloo's fit", "", verdict, "", markdown(fit_rows, ["method", "orifices", "C", "± C", "k", "± k", "corr(C, k)", "χ²/dof",
                                     f"C at k = {K_HELD:g}", f"± C at k = {K_HELD:g}", f"χ²/dof at k = {K_HELD:g}"]),
-             "", "## The peers on the same filled silo (paired by seed)", "",
+             "", "## The rung and the peers against this plugin (seed by seed: the rung discharges the same "
+             "filled silo, each peer a silo its own law filled from the same lattice and sizes)", "",
              markdown(paired, ["run", "method", "D", "seed", "W / W_luding", "±"]) if paired else "No peer runs yet.", "",
              "## Does the flow stop? Without adhesion, and with adhesion k_c (Table 2's: k_c = k2 = 10⁴) switched on "
              "as the orifice opens", "", markdown(arch, ["D", "seed", "k_c", "flow", "W"]), "",

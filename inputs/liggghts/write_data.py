@@ -17,8 +17,11 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 import numpy as np
+
+from luding_analysis.io.datafile import write_spheres
 
 X_U = 1e-2   # m
 T_U = 1e-6   # s
@@ -78,18 +81,8 @@ def main(argv=None) -> int:
     lf, vf = (X_U, V_U) if a.si else (1.0, 1.0)
     units = "SI" if a.si else "paper units (lj)"
     n = len(pos)
-    with open(a.out, "w") as fh:
-        fh.write(f"LIGGGHTS start state: {what}; {units}\n\n{n} atoms\n1 atom types\n\n")
-        for ax in "xyz":
-            fh.write(f"{lo * lf:.17g} {hi * lf:.17g} {ax}lo {ax}hi\n")
-        fh.write("\nAtoms\n\n")
-        for i in range(n):
-            x, y, z = pos[i] * lf
-            fh.write(f"{i + 1} 1 {diam[i] * lf:.17g} {a.rho:.17g} {x:.17g} {y:.17g} {z:.17g}\n")
-        fh.write("\nVelocities\n\n")
-        for i in range(n):
-            vx, vy, vz = vel[i] * vf
-            fh.write(f"{i + 1} {vx:.17g} {vy:.17g} {vz:.17g} 0 0 0\n")
+    write_spheres(Path(a.out), (lo * lf, hi * lf), diam * lf, a.rho, pos * lf, vel * vf,
+                  title=f"LIGGGHTS start state: {what}; {units}")
     print(f"write_data: {n} spheres -> {a.out}")
     return 0
 

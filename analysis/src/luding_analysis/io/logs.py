@@ -45,6 +45,8 @@ _LOOP_RE = re.compile(r"^Loop time of ([-+.\deE]+) on (\d+) procs for (\d+) step
 # the timing breakdown after a run ("Comm    | min | avg | max | %varavg | %total") and the
 # per-rank statistics ("Nghost:    1234 ave ...")
 _TIMING_RE = re.compile(r"^(\w+)\s*\|[^|]*\|[^|]*\|[^|]*\|[^|]*\|\s*([-+.\deE]+)\s*$")
+# LIGGGHTS 3.8 (LAMMPS of 2013) writes it as "Pair  time (%) = 43.37 (60.55)"
+_OLD_TIMING_RE = re.compile(r"^(\w+)\s+time \(%\) = [-+.\deE]+ \(([-+.\deE]+)\)\s*$")
 _WALL_RE = re.compile(r"^Total wall time: (\d+):(\d+):(\d+)")
 _PER_RANK_RE = re.compile(r"^(Nlocal|Nghost|Neighs|FullNghs):\s+([-+.\deE]+) ave")
 
@@ -276,7 +278,7 @@ def read_log(path: str | os.PathLike[str], aliases: Mapping[str, str] | None = N
             raw_names, rows, first_line, skipped = tokens, [], lineno, 0
             continue
         if raw_names is None:
-            if m := _TIMING_RE.match(stripped):
+            if m := _TIMING_RE.match(stripped) or _OLD_TIMING_RE.match(stripped):
                 log.timing[m.group(1)] = float(m.group(2))
             elif m := _WALL_RE.match(stripped):
                 log.wall_seconds += int(m.group(1)) * 3600 + int(m.group(2)) * 60 + int(m.group(3))

@@ -11,7 +11,7 @@ from typing import Sequence
 import numpy as np
 from scipy.optimize import curve_fit
 
-from luding_analysis.errors import AnalysisError
+from luding_analysis.errors import AnalysisError, MissingColumnsError
 from luding_analysis.io.logs import read_log
 from luding_analysis.physics.stats import seed_mean
 
@@ -53,8 +53,11 @@ def read_discharge(log: Path, skip: float) -> Discharge:
     """W from a discharge's log: M_out(t) fitted by a line from `skip` time units after the
     orifice opened to the end (or to where it arched)."""
     thermo = read_log(log, ALIASES)
-    thermo.require(COLUMNS, "a silo's discharge")
-    run = next(r for r in reversed(thermo.runs) if len(r) and all(c in r for c in COLUMNS))
+    # the discharge's own columns: a fill in the same log (LIGGGHTS' deck) has Time but not these
+    thermo.require(COLUMNS[1:], "a silo's discharge")
+    run = next((r for r in reversed(thermo.runs) if len(r) and all(c in r for c in COLUMNS)), None)
+    if run is None:
+        raise MissingColumnsError(str(log), ["Time"], thermo.names, "a silo's discharge")
     time, mout, rho = (np.asarray(run[c], dtype=float) for c in ("Time", "Mout", "rho_b"))
     t0 = time[0] + skip
     if time[-1] - t0 < 2 * ARCH_WINDOW:
