@@ -60,3 +60,24 @@ def test_neigh_history_kk_scrambles_more_than_eight_partners(tmp_path: Path, lat
     assert "gran/hooke/history/kk" in (stock_kk / "log.lammps").read_text()
     off = relative_difference(stock_kk / "state.dump", stock_cpu / "state.dump")
     assert (off > 0.05) if broken else (off < 1e-10), off
+
+
+@pytest.mark.parametrize("again, broken", [("", True), ("pair_style granular", False)])
+def test_granular_restart_restores_no_cutoff(tmp_path: Path, again: str, broken: bool):
+    """pair_style granular read from a restart file has a cutoff of 0 where it is automatic: the
+    force on atom 1 is 0 after the restart (21.24 before); given again, pair_style granular sizes
+    it (in.hopper's workaround)."""
+    where = tmp_path / "run"
+    where.mkdir()
+    proc = subprocess.run(["lmp", "-in", str(DECKS / "in.granular_restart_cutoff"), "-var", "again", again,
+                           "-log", "none", "-nocite"], cwd=where, capture_output=True, text=True, timeout=300,
+                          env={**_child_env(), "LAMMPS_PLUGIN_PATH": ""})
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    values = {line.split()[0]: (float(line.split()[2]), float(line.split()[4]))
+              for line in proc.stdout.splitlines() if line.startswith(("BEFORE", "AFTER"))}
+    (f0, p0), (f1, p1) = values["BEFORE"], values["AFTER"]
+    assert abs(f0) > 1 and p0 > 1
+    if broken:
+        assert f1 == 0 and "Communication cutoff is 0.0" in proc.stdout
+    else:
+        assert f1 == pytest.approx(f0, rel=1e-12) and p1 == pytest.approx(p0, rel=1e-12)
