@@ -38,7 +38,7 @@ def variants(threads: int, kokkos: str) -> dict[str, tuple[str, int, list[str], 
     }
 
 
-def time_case(case: tuple[str, int, list[str], str], data: Path, replicas: int, steps: int, workdir: Path) -> float:
+def time_case(case: tuple[str, int, list[str], str], data: Path, replicas: int, steps: int, workdir: Path) -> tuple[float, float]:
     program, ranks, extra, before = case
     script = RUN.format(data=data, pair=PAIR, steps=steps)
     read = f"read_data    {data}"
@@ -47,7 +47,8 @@ def time_case(case: tuple[str, int, list[str], str], data: Path, replicas: int, 
     from luding_analysis.jobs.launch import run_deck
 
     _, log = run_deck(script, workdir, ranks=ranks, program=program, extra=["-nocite", *extra])
-    return log.loop_seconds / (log.atoms * steps) * 1e9
+    per = log.loop_seconds / (log.atoms * steps) * 1e9
+    return per, per * log.timing["Pair"] / 100
 
 
 def main() -> int:
@@ -74,14 +75,19 @@ def main() -> int:
     lines = [f"Machine: {machine.describe()}",
              f"State: bench_contact.py's dense state, {state}; {args.steps} steps, {args.repeats} alternated "
              "rounds; loop time per particle-step (all fixes, neighbor lists, communication)", "",
-             "| spheres | variant | ns per particle-step (median) | spread (min-max) | ratio to luding, 1 rank |",
-             "|---:|---|---:|---|---:|"]
+             "| spheres | variant | ns per particle-step (median) | spread (min-max) | ratio to luding, 1 rank | "
+             f"Pair ns | ratio to luding/omp, {args.threads} threads (median of the rounds) |",
+             "|---:|---|---:|---|---:|---:|---:|"]
+    omp = f"luding/omp, {args.threads} threads"
     for n in sizes:
-        ref = statistics.median(samples[(n, "luding, 1 rank")])
+        ref = statistics.median(s[0] for s in samples[(n, "luding, 1 rank")])
         for name in cases:
-            s = samples[(n, name)]
+            s = [x[0] for x in samples[(n, name)]]
             med = statistics.median(s)
-            lines.append(f"| {n} | {name} | {med:.1f} | {min(s):.1f}-{max(s):.1f} | {med / ref:.2f} |")
+            pair = statistics.median(x[1] for x in samples[(n, name)])
+            to_omp = statistics.median(a[0] / b[0] for a, b in zip(samples[(n, name)], samples[(n, omp)]))
+            lines.append(f"| {n} | {name} | {med:.1f} | {min(s):.1f}-{max(s):.1f} | {med / ref:.2f} | {pair:.1f} | "
+                         f"{to_omp:.2f} |")
     command = f"python bench/bench_kokkos.py --steps {args.steps} --repeats {args.repeats} --threads {args.threads}"
     report(lines, args.out, command)
     return 0

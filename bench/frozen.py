@@ -2,6 +2,7 @@
 """Cost per neighbour and per contact: the pair styles on frozen configurations, side by side.
 
     python bench/frozen.py [--spheres 8000] [--steps 1000] [--repeats 3] [--only NAME ...] [--out FILE]
+                           [--baseline DIR]    # DIR/ludingplugin.so: another build's luding variants beside these
 
 Every code reads the same states and none moves a particle (no integrator): fixed positions,
 velocities and spins, so each sees the same contacts and the same neighbour list at every step
@@ -9,7 +10,8 @@ velocities and spins, so each sees the same contacts and the same neighbour list
 alone.  The states: equal spheres (d = 1, density 1) placed at random with no two closer than
 0.8 d (random sequential addition), at volume fractions 0.15, 0.3 and 0.45 (about 0.5 to 3
 contacts per sphere), each with neighbour skins 0.05, 0.2 and 0.5 d (one to six neighbours per
-contact); velocities Gaussian of unit variance, spins of variance 4.  Two frictions: mu = 1e-3
+contact); velocities Gaussian of unit variance, spins of variance 4; the spheres stored in the
+order of unit bins (as LAMMPS' atom sort leaves them: with no reneighbouring it never sorts).  Two frictions: mu = 1e-3
 (every contact slides once its spring has grown, in the 200 warm-up steps) and mu = 1e3 (none
 does).  The coefficients are the hopper's (Table 2's ratios, k2 = 10^4 in gravity units).
 
@@ -22,6 +24,7 @@ A benchmark, not a test: nothing asserts on time.
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import statistics
 import sys
@@ -142,6 +145,10 @@ def random_packing(n: int, fraction: float, rng: np.random.Generator) -> tuple[n
 def make_state(workdir: Path, n: int, fraction: float, seed: int) -> State:
     rng = np.random.default_rng(seed)
     x, side = random_packing(n, fraction, rng)
+    # in memory as LAMMPS sorts atoms (by spatial bin, x fastest): without a reneighbouring it
+    # never sorts them, and spheres in insertion order would make every neighbour a cache miss
+    bins = np.minimum((x // 1.0).astype(int), int(side // 1.0) - 1)
+    x = x[np.lexsort((bins[:, 0], bins[:, 1], bins[:, 2]))]
     v = rng.normal(0.0, 1.0, (n, 3))
     w = rng.normal(0.0, 2.0, (n, 3))
     data = write_spheres(workdir / f"frozen_{fraction:g}.data", (0.0, side), np.ones(n), 1.0, x, v, w,
@@ -156,11 +163,23 @@ class Sample:
     neighbours: float    # pairs in the (half) neighbour list
 
 
-def time_variant(name: str, state: State, skin: float, mu: float, steps: int, workdir: Path) -> Sample:
-    program, pair = VARIANTS[name]
+BASELINE = ", baseline plugin"
+
+
+def time_variant(name: str, state: State, skin: float, mu: float, steps: int, workdir: Path,
+                 baseline: Path | None = None) -> Sample:
+    """One run; a name ending in BASELINE runs its luding variant with the plugin in `baseline`."""
+    plugin = baseline if name.endswith(BASELINE) else None
+    program, pair = VARIANTS[name.removesuffix(BASELINE)]
     deck = DECK.format(comm=COMM[program], data=state.data, skin=skin, pair=pair.format(mu=mu), dt=DT,
                        steps=steps, warmup=WARMUP)
-    _, log = run_deck(deck, workdir, program=program)
+    saved = os.environ.get("LAMMPS_PLUGIN_PATH", "")
+    if plugin:
+        os.environ["LAMMPS_PLUGIN_PATH"] = str(plugin)
+    try:
+        _, log = run_deck(deck, workdir, program=program)
+    finally:
+        os.environ["LAMMPS_PLUGIN_PATH"] = saved
     seconds, nsteps, _ = log.loops[-1]
     return Sample(seconds * log.timing["Pair"] / 100 / nsteps * 1e9, log.per_rank["Neighs"])
 
@@ -179,12 +198,17 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--only", nargs="*", help="variant names (default: all)")
     parser.add_argument("--out", type=Path, help="also write the tables (Markdown) here")
+    parser.add_argument("--baseline", type=Path, help="a folder with another build of ludingplugin.so")
     args = parser.parse_args()
     names = list(args.only or VARIANTS)
+    if args.baseline:
+        if not (args.baseline / "ludingplugin.so").is_file():
+            parser.error(f"--baseline {args.baseline}: no ludingplugin.so there")
+        names += [n + BASELINE for n in names if n.startswith("luding")]
     if not shutil.which("liggghts"):
-        names = [n for n in names if VARIANTS[n][0] != "liggghts"]
+        names = [n for n in names if VARIANTS[n.removesuffix(BASELINE)][0] != "liggghts"]
         print("frozen: liggghts not found, its variants are left out", file=sys.stderr)
-    unknown = [n for n in names if n not in VARIANTS]
+    unknown = [n for n in names if n.removesuffix(BASELINE) not in VARIANTS]
     if unknown:
         parser.error(f"--only {unknown[0]!r}: no such variant (known: {', '.join(VARIANTS)})")
 
@@ -200,7 +224,7 @@ def main() -> int:
                     rows = []
                     for state in states:
                         for skin in SKINS:
-                            s = time_variant(name, state, skin, mu, args.steps, workdir)
+                            s = time_variant(name, state, skin, mu, args.steps, workdir, args.baseline)
                             rows.append((s.pair_ns, s.neighbours, float(state.contacts)))
                     rounds[(friction, name)].append(rows)
 
@@ -239,6 +263,8 @@ def main() -> int:
         command = f"python bench/frozen.py --spheres {args.spheres} --steps {args.steps} --repeats {args.repeats}"
         if args.only:
             command += " --only " + " ".join(f"'{n}'" for n in args.only)
+        if args.baseline:
+            command += f" --baseline {args.baseline}"
         args.out.write_text(f"Command: {command}\n\n{table}\n")
     return 0
 

@@ -2,7 +2,8 @@
 """What region walls cost: fix wall/luding with its candidate lists, without them (every particle
 asked at every step), and LAMMPS' fix wall/gran/region (granular hooke + linear_history, the same
 stiffness, damping and friction) on the same particles, the pair style the same in every variant;
-and the hopper's whole step in Luding's law against LAMMPS' granular one.
+and the hopper's whole step in Luding's law against LAMMPS' granular one and LIGGGHTS' luding model,
+each on the silo its own law filled.
 
     python bench/walls.py [--steps 2000] [--repeats 3] [--out FILE]
 
@@ -10,8 +11,8 @@ Scenes: the rotating drum of inputs/drum (2 x 2000 spheres poured and turned, re
 file; three rotating region walls, few particles near them), a dense die (a monolayer of 40 x 40
 spheres of Table 2 pressed onto a plane region by a tenth of their radius and held there, no
 integrator: every particle touches the wall at every step), and the hopper of
-inputs/hopper (a filled silo of about 11 000 spheres discharging through D = 8; a side wall and a
-floor with an orifice).  The walls' cost is each variant's Modify time less that of the same run
+inputs/hopper (a silo of about 11 000 spheres, filled by each law itself, discharging through
+D = 8, timed in the steady flow after 10 time units; a side wall and a floor with an orifice).  The walls' cost is each variant's Modify time less that of the same run
 without walls (nve/sphere and gravity only), per particle-step; variants alternate within each
 round and ratios are taken per round (the VM's speed drifts).  One process, except the hopper
 (2 MPI ranks, as its study runs).  A benchmark, not a test: nothing asserts on time.
@@ -20,6 +21,7 @@ round and ratios are taken per round (the VM's speed drifts).  One process, exce
 from __future__ import annotations
 
 import argparse
+import shutil
 import statistics
 import subprocess
 import tempfile
@@ -29,6 +31,8 @@ from bench_contact import report  # beside this script
 from luding_analysis.io import machine
 from luding_analysis.jobs.launch import child_env, run_deck
 from luding_analysis.io.logs import read_log
+from luding_analysis.io.meshes import annulus, write_stl
+from luding_analysis.studies.hopper import STEADY_AFTER
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -98,11 +102,15 @@ thermo       {steps}
 run          {steps}
 """
 
+# name -> (program, the law that filled its silo, extra knobs)
 HOPPER = {
-    "luding (pair and walls), candidate lists": ["-var", "model", "luding"],
-    "luding, walls without candidate lists": ["-var", "model", "luding", "-var", "candidates", "no"],
-    "LAMMPS granular hooke + linear_history, wall/gran/region": ["-var", "model", "granular"],
+    "luding (pair and walls), candidate lists": ("lmp", "luding", []),
+    "luding, walls without candidate lists": ("lmp", "luding", ["-var", "candidates", "no"]),
+    "LAMMPS granular hooke + linear_history, wall/gran/region": ("lmp", "granular", []),
+    "LIGGGHTS 3.8 luding tan_luding, primitive and mesh walls": ("liggghts", "liggghts", []),
 }
+HOPPER_D = 8
+HOPPER_SKIP = STEADY_AFTER      # time units of discharge before the timed steps: the steady flow
 
 
 def drum_data(workdir: Path) -> Path:
@@ -112,11 +120,14 @@ def drum_data(workdir: Path) -> Path:
     return workdir / "data.drum"
 
 
-def hopper_fill(workdir: Path) -> Path:
+def hopper_fill(workdir: Path, model: str) -> Path:
+    """The silo filled by one law (in.hopper's fill stage, -var model)."""
+    out = workdir / f"fill_{model}"
+    out.mkdir()
     subprocess.run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/hopper/in.hopper"), "-var", "stage", "fill",
-                    "-var", "out", str(workdir), "-log", str(workdir / "log.fill"), "-nocite"],
+                    "-var", "model", model, "-var", "out", str(out), "-log", str(out / "log.fill"), "-nocite"],
                    cwd=workdir, capture_output=True, text=True, env=child_env(), check=True)
-    return workdir / "restart.filled"
+    return out / "restart.filled"
 
 
 def fix_lines(template: str | None, regions: tuple[str, ...]) -> str:
@@ -132,15 +143,28 @@ def timed(script: str, workdir: Path, steps: int) -> tuple[float, float, float]:
     return per, per * log.timing["Pair"] / 100, per * log.timing["Modify"] / 100
 
 
-def hopper_timed(restart: Path, extra: list[str], workdir: Path, steps: int) -> tuple[float, float, float, int]:
+def hopper_timed(variant: tuple[str, str, list[str]], fills: dict[str, Path], workdir: Path,
+                 steps: int) -> tuple[float, float, float, float]:
+    """ns per particle-step of the discharge's steady window (the run after HOPPER_SKIP time units):
+    the loop, Pair, the walls and fixes (LAMMPS' Modify; LIGGGHTS reports them in Other), and
+    the neighbour-list pairs per particle."""
+    program, law, extra = variant
     log = workdir / "log.hopper"
-    subprocess.run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/hopper/in.hopper"), "-var", "stage", "flow",
-                    "-var", "start", str(restart), "-var", "D", "8", "-var", "tflow", f"{steps * 1e-3:g}",
-                    "-log", str(log), "-screen", "none", "-nocite"] + extra,
-                   cwd=workdir, capture_output=True, text=True, env=child_env(), check=True)
+    knobs = ["-var", "D", str(HOPPER_D), "-var", "tskip", f"{HOPPER_SKIP:g}", "-var", "tflow", f"{steps * 1e-3:g}"]
+    if program == "liggghts":     # it fills its own silo in the same run (in.hopper_liggghts)
+        stl = workdir / "plate.stl"
+        write_stl(stl, annulus(0.5 * HOPPER_D + 0.5, 12.0 + 1.0, 6.0), "floor")
+        cmd = ["mpirun", "-np", "2", "liggghts", "-in", str(ROOT / "inputs/hopper/in.hopper_liggghts"),
+               "-var", "stl", str(stl), "-log", str(log)]
+    else:
+        cmd = ["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/hopper/in.hopper"), "-var", "stage", "flow",
+               "-var", "model", law, "-var", "start", str(fills[law]), "-log", str(log), "-screen", "none", "-nocite"]
+    subprocess.run(cmd + knobs + extra, cwd=workdir, capture_output=True, text=True, env=child_env(), check=True)
     th = read_log(log)
-    per = th.loop_seconds / (th.atoms * steps) * 1e9   # the last loop: the discharge
-    return per, per * th.timing["Pair"] / 100, per * th.timing["Modify"] / 100, th.atoms
+    seconds, nsteps, atoms = th.loops[-1]      # the timed run
+    per = seconds / (atoms * nsteps) * 1e9
+    walls = th.timing.get("Modify", th.timing.get("Other", float("nan")))
+    return per, per * th.timing["Pair"] / 100, per * walls / 100, th.per_rank["Neighs"] * 2 / atoms
 
 
 def main() -> int:
@@ -154,7 +178,8 @@ def main() -> int:
     hop = {n: [] for n in HOPPER}
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
-        data, restart = drum_data(work), hopper_fill(work)
+        data = drum_data(work)
+        fills = {law: hopper_fill(work, law) for law in ("luding", "granular")}
         for _ in range(args.repeats):
             for name, template in DRUM_WALLS.items():
                 walls = fix_lines(template, ("curved_wall", "bottom_wall", "top_wall"))
@@ -162,8 +187,10 @@ def main() -> int:
             for name, template in DIE_WALLS.items():
                 die[name].append(timed(DIE.format(rho=1 / (2.002 * A) ** 3, side=40, z=0.9 * A, d=2 * A, steps=args.steps,
                                                   walls=fix_lines(template, ("floor",))), work, args.steps))
-            for name, extra in HOPPER.items():
-                hop[name].append(hopper_timed(restart, extra, work, args.steps))
+            for name, variant in HOPPER.items():
+                if variant[0] == "liggghts" and not shutil.which("liggghts"):
+                    continue
+                hop[name].append(hopper_timed(variant, fills, work, args.steps))
 
     def wall_rows(runs: dict[str, list], reference: str) -> list[str]:
         bare = runs["no walls"]
@@ -184,15 +211,19 @@ def main() -> int:
              head.format(ref=ref_drum), "|---|---|---|---|---|", *wall_rows(drum, ref_drum), "",
              "## A dense die (40 x 40 spheres of Table 2 held on a plane region, every one touching it; one process)", "",
              head.format(ref=ref_die), "|---|---|---|---|---|", *wall_rows(die, ref_die), "",
-             "## The hopper (inputs/hopper, D = 8, from the filled silo; 2 MPI ranks)", "",
+             f"## The hopper (inputs/hopper, D = {HOPPER_D:g}; each law discharges the silo it filled, timed "
+             f"after {HOPPER_SKIP:g} time units of discharge; 2 MPI ranks)", "",
              "| contact law | loop ns per particle-step (median) | spread | ratio to luding (median of the rounds) | "
-             "pair | walls and fixes (Modify) |", "|---|---|---|---|---|---|"]
+             "pair | walls and fixes (Modify; LIGGGHTS: Other) | neighbour pairs per particle |",
+             "|---|---|---|---|---|---|---|"]
     first = next(iter(HOPPER))
     for n, v in hop.items():
+        if not v:
+            continue
         ratio = statistics.median(a[0] / b[0] for a, b in zip(v, hop[first]))
         lines.append(f"| {n} | {statistics.median(r[0] for r in v):.1f} | {min(r[0] for r in v):.1f}-"
                      f"{max(r[0] for r in v):.1f} | {ratio:.3f} | {statistics.median(r[1] for r in v):.1f} | "
-                     f"{statistics.median(r[2] for r in v):.1f} |")
+                     f"{statistics.median(r[2] for r in v):.1f} | {statistics.median(r[3] for r in v):.2f} |")
     report(lines, args.out, f"python bench/walls.py --steps {args.steps} --repeats {args.repeats}")
     return 0
 

@@ -37,9 +37,22 @@ def checks(out: str) -> dict[str, float]:
     return {line.split()[1]: float(line.split()[2]) for line in out.splitlines() if line.startswith("CHECK ")}
 
 
+def free_surface(out: str) -> float:
+    """The settled bed's height above the floor, as the decks print it when the silo is filled."""
+    line = next(line for line in out.splitlines() if line.startswith("hopper: filled,"))
+    return float(line.split("free surface at")[1].split()[0])
+
+
+def assert_settled(out: str) -> None:
+    """The small silo's bed settles to about its H = 8 (a random packing, not the start lattice's
+    0.31 volume fraction, which would stand about 13 high)."""
+    assert 0.85 * 8 < free_surface(out) < 1.1 * 8, free_surface(out)
+
+
 def fill(d: Path, model: str) -> Path:
-    run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/hopper/in.hopper"), "-var", "stage", "fill",
-         "-var", "model", model, "-var", "out", str(d), "-log", "none", "-nocite", *SMALL], d)
+    out = run(["mpirun", "-np", "2", "lmp", "-in", str(ROOT / "inputs/hopper/in.hopper"), "-var", "stage", "fill",
+               "-var", "model", model, "-var", "out", str(d), "-log", "none", "-nocite", *SMALL], d)
+    assert_settled(out)
     return d
 
 
@@ -85,7 +98,7 @@ def test_liggghts_fills_and_discharges_its_own_silo(tmp_path: Path, own) -> None
     out = run(["mpirun", "-np", "2", "liggghts", "-in", str(ROOT / "inputs/hopper/in.hopper_liggghts"),
                "-var", "stl", str(tmp_path / "floor.stl"), "-var", "R", "5", "-var", "H", "8", "-var", "tfill", "6",
                "-var", "D", "5", "-var", "tflow", "16", "-log", str(tmp_path / "log.liggghts")], tmp_path)
-    assert "hopper: filled," in out
+    assert_settled(out)
     theirs = checks(out)
     assert theirs["lost"] == 0 and theirs["discharged"] > 10
     rate = read_discharge(tmp_path / "log.liggghts", skip=4.0).rate

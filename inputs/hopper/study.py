@@ -62,10 +62,10 @@ def catalogue() -> dict[str, dict[str, str]]:
     runs: dict[str, dict[str, str]] = {}
     for seed in SEEDS:
         runs[fill_run(seed)] = {"stage": "fill", "seed": str(seed)}
-    for seed in PEER_SEEDS:
-        runs[fill_run(seed, "granular")] = {"stage": "fill", "seed": str(seed), "model": "granular"}
         for D, t in FLOW_TIME.items():
             runs[f"D{D}_s{seed}"] = {"stage": "flow", "seed": str(seed), "D": D, "kc": "0", "tflow": str(t)}
+    for seed in PEER_SEEDS:
+        runs[fill_run(seed, "granular")] = {"stage": "fill", "seed": str(seed), "model": "granular"}
     for seed in STICKY_SEEDS:
         for kc, sizes in STICKY.items():
             for D in sizes:
