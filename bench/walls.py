@@ -5,7 +5,7 @@ stiffness, damping and friction) on the same particles, the pair style the same 
 and the hopper's whole step in Luding's law against LAMMPS' granular one and LIGGGHTS' luding model,
 each on the silo its own law filled.
 
-    python bench/walls.py [--steps 2000] [--repeats 3] [--out FILE]
+    python bench/walls.py [--steps 2000] [--repeats 3] [--scenes drum die hopper] [--out FILE]
 
 Scenes: the rotating drum of inputs/drum (2 x 2000 spheres poured and turned, read from a data
 file; three rotating region walls, few particles near them), a dense die (a monolayer of 40 x 40
@@ -110,6 +110,7 @@ HOPPER = {
     "LIGGGHTS 3.8 luding tan_luding, primitive and mesh walls": ("liggghts", "liggghts", []),
 }
 HOPPER_D = 8
+SCENES = ("drum", "die", "hopper")
 HOPPER_SKIP = STEADY_AFTER      # time units of discharge before the timed steps: the steady flow
 
 
@@ -172,22 +173,24 @@ def main() -> int:
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--out", type=Path, help="also write the table (Markdown) here")
+    parser.add_argument("--scenes", nargs="*", choices=SCENES, default=list(SCENES),
+                        help="which scenes (default: all)")
     args = parser.parse_args()
     drum = {n: [] for n in DRUM_WALLS}
     die = {n: [] for n in DIE_WALLS}
     hop = {n: [] for n in HOPPER}
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
-        data = drum_data(work)
-        fills = {law: hopper_fill(work, law) for law in ("luding", "granular")}
+        data = drum_data(work) if "drum" in args.scenes else None
+        fills = {law: hopper_fill(work, law) for law in ("luding", "granular")} if "hopper" in args.scenes else {}
         for _ in range(args.repeats):
-            for name, template in DRUM_WALLS.items():
+            for name, template in DRUM_WALLS.items() if "drum" in args.scenes else ():
                 walls = fix_lines(template, ("curved_wall", "bottom_wall", "top_wall"))
                 drum[name].append(timed(DRUM.format(data=data, walls=walls, steps=args.steps), work, args.steps))
-            for name, template in DIE_WALLS.items():
+            for name, template in DIE_WALLS.items() if "die" in args.scenes else ():
                 die[name].append(timed(DIE.format(rho=1 / (2.002 * A) ** 3, side=40, z=0.9 * A, d=2 * A, steps=args.steps,
                                                   walls=fix_lines(template, ("floor",))), work, args.steps))
-            for name, variant in HOPPER.items():
+            for name, variant in HOPPER.items() if "hopper" in args.scenes else ():
                 if variant[0] == "liggghts" and not shutil.which("liggghts"):
                     continue
                 hop[name].append(hopper_timed(variant, fills, work, args.steps))
@@ -206,16 +209,19 @@ def main() -> int:
             "ratio to {ref} (median of the rounds) | pair ns per particle-step |")
     ref_drum, ref_die = "wall/gran/region hooke + linear_history", "wall/gran/region hooke + linear_history"
     lines = [f"Machine: {machine.describe()}",
-             f"{args.steps} steps per run, {args.repeats} rounds of alternated variants.", "",
-             "## The drum (inputs/drum: 4000 spheres, three rotating region walls; one process)", "",
-             head.format(ref=ref_drum), "|---|---|---|---|---|", *wall_rows(drum, ref_drum), "",
-             "## A dense die (40 x 40 spheres of Table 2 held on a plane region, every one touching it; one process)", "",
-             head.format(ref=ref_die), "|---|---|---|---|---|", *wall_rows(die, ref_die), "",
-             f"## The hopper (inputs/hopper, D = {HOPPER_D:g}; each law discharges the silo it filled, timed "
-             f"after {HOPPER_SKIP:g} time units of discharge; 2 MPI ranks)", "",
-             "| contact law | loop ns per particle-step (median) | spread | ratio to luding (median of the rounds) | "
-             "pair | walls and fixes (Modify; LIGGGHTS: Other) | neighbour pairs per particle |",
-             "|---|---|---|---|---|---|---|"]
+             f"{args.steps} steps per run, {args.repeats} rounds of alternated variants."]
+    if "drum" in args.scenes:
+        lines += ["", "## The drum (inputs/drum: 4000 spheres, three rotating region walls; one process)", "",
+                  head.format(ref=ref_drum), "|---|---|---|---|---|", *wall_rows(drum, ref_drum)]
+    if "die" in args.scenes:
+        lines += ["", "## A dense die (40 x 40 spheres of Table 2 held on a plane region, every one touching it; "
+                  "one process)", "", head.format(ref=ref_die), "|---|---|---|---|---|", *wall_rows(die, ref_die)]
+    if "hopper" in args.scenes:
+        lines += ["", f"## The hopper (inputs/hopper, D = {HOPPER_D:g}; each law discharges the silo it filled, "
+                  f"timed after {HOPPER_SKIP:g} time units of discharge; 2 MPI ranks)", "",
+                  "| contact law | loop ns per particle-step (median) | spread | ratio to luding (median of the rounds) "
+                  "| pair | walls and fixes (Modify; LIGGGHTS: Other) | neighbour pairs per particle |",
+                  "|---|---|---|---|---|---|---|"]
     first = next(iter(HOPPER))
     for n, v in hop.items():
         if not v:
@@ -224,7 +230,8 @@ def main() -> int:
         lines.append(f"| {n} | {statistics.median(r[0] for r in v):.1f} | {min(r[0] for r in v):.1f}-"
                      f"{max(r[0] for r in v):.1f} | {ratio:.3f} | {statistics.median(r[1] for r in v):.1f} | "
                      f"{statistics.median(r[2] for r in v):.1f} | {statistics.median(r[3] for r in v):.2f} |")
-    report(lines, args.out, f"python bench/walls.py --steps {args.steps} --repeats {args.repeats}")
+    scenes = "" if args.scenes == list(SCENES) else " --scenes " + " ".join(args.scenes)
+    report(lines, args.out, f"python bench/walls.py --steps {args.steps} --repeats {args.repeats}{scenes}")
     return 0
 
 

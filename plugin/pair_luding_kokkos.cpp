@@ -1,8 +1,7 @@
 /* ----------------------------------------------------------------------
    pair_style luding/kk: pair_style luding's per-contact kernel in a Kokkos
    parallel loop over the half neighbor list (one thread per particle i;
-   forces on j into per-thread copies on the host's threads, atomically on a
-   GPU: LAMMPS' ScatterView rule).  See docs/pair_luding.md.
+   forces on j atomically where threads share them).  See docs/pair_luding.md.
 ------------------------------------------------------------------------- */
 
 #include "pair_luding_kokkos.h"
@@ -154,15 +153,6 @@ template <class DeviceType> void PairLudingKokkos<DeviceType>::compute(int eflag
   d_firsttouch = fix_historyKK->k_firstflag.template view<DeviceType>();
   d_firsthistory = fix_historyKK->k_firstvalue.template view<DeviceType>();
   Kokkos::deep_copy(d_overlap, 0.0);
-  // threads that share an atom j add into copies of f and torque (host) or atomically (GPU)
-  need_dup = lmp->kokkos->need_dup<DeviceType>();
-  if (need_dup) {
-    dup_f = Kokkos::Experimental::create_scatter_view<KKScatterSum, KKScatterDuplicated>(f);
-    dup_torque = Kokkos::Experimental::create_scatter_view<KKScatterSum, KKScatterDuplicated>(torque);
-  } else {
-    ndup_f = Kokkos::Experimental::create_scatter_view<KKScatterSum, KKScatterNonDuplicated>(f);
-    ndup_torque = Kokkos::Experimental::create_scatter_view<KKScatterSum, KKScatterNonDuplicated>(torque);
-  }
 
   // the set-up force evaluation must not advance the history
   EV_FLOAT ev;
@@ -177,12 +167,6 @@ template <class DeviceType> void PairLudingKokkos<DeviceType>::compute(int eflag
   }
   fix_historyKK->k_firstflag.template modify<DeviceType>();
   fix_historyKK->k_firstvalue.template modify<DeviceType>();
-  if (need_dup) {
-    Kokkos::Experimental::contribute(f, dup_f);
-    Kokkos::Experimental::contribute(torque, dup_torque);
-    dup_f = {};    // the copies are freed between steps, as LAMMPS' own styles do
-    dup_torque = {};
-  }
 
   if (eflag_global) eng_vdwl += ev.evdwl;
   if (vflag_global)
@@ -264,11 +248,9 @@ template <int NEIGHFLAG, int EVFLAG, int ADVANCE, int MODES>
 KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::operator()(
     TagPairLudingCompute<NEIGHFLAG, EVFLAG, ADVANCE, MODES>, const int ii, EV_FLOAT &ev) const
 {
-  auto v_f = ScatterViewHelper<NeedDup_v<NEIGHFLAG, DeviceType>, decltype(dup_f), decltype(ndup_f)>::get(dup_f, ndup_f);
-  auto v_torque = ScatterViewHelper<NeedDup_v<NEIGHFLAG, DeviceType>, decltype(dup_torque),
-                                    decltype(ndup_torque)>::get(dup_torque, ndup_torque);
-  auto a_f = v_f.template access<AtomicDup_v<NEIGHFLAG, DeviceType>>();
-  auto a_torque = v_torque.template access<AtomicDup_v<NEIGHFLAG, DeviceType>>();
+  Kokkos::View<F_FLOAT *[3], typename DAT::t_f_array::array_layout, typename KKDevice<DeviceType>::value,
+               Kokkos::MemoryTraits<AtomicF<NEIGHFLAG>::value>>
+      a_f = f, a_torque = torque;
   const int i = d_ilist[ii];
   const double radi = radius[i];
   const double vi[3] = {v(i, 0), v(i, 1), v(i, 2)}, wi[3] = {omega(i, 0), omega(i, 1), omega(i, 2)};
@@ -288,30 +270,24 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::operator()(
       continue;
     }
     d_firsttouch(i, jj) = 1;
-    double fj[3], tj[3];
     const int m = (MODES == MIXED) ? d_pair_modes(type[i] * ntp1 + type[j]) : MODES;
     switch (m) {    // resolved at compile time for one mode set
-      case 0: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, 0>(i, j, jj, del, rsq, vi, wi, fi, ti, fj, tj, ev); break;
-      case SLIDE: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE>(i, j, jj, del, rsq, vi, wi, fi, ti, fj, tj, ev); break;
-      case ROLL: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, ROLL>(i, j, jj, del, rsq, vi, wi, fi, ti, fj, tj, ev); break;
+      case 0: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, 0>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
+      case SLIDE: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
+      case ROLL: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, ROLL>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
       case SLIDE | ROLL:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL>(i, j, jj, del, rsq, vi, wi, fi, ti, fj, tj, ev);
+        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
         break;
-      case TWIST: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, fj, tj, ev); break;
+      case TWIST: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
       case SLIDE | TWIST:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, fj, tj, ev);
+        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
         break;
       case ROLL | TWIST:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, ROLL | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, fj, tj, ev);
+        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, ROLL | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
         break;
       default:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, fj, tj, ev);
+        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
     }
-    if (newton_pair || j < nlocal)
-      for (int d = 0; d < 3; d++) {
-        a_f(j, d) += fj[d];
-        a_torque(j, d) += tj[d];
-      }
   }
   for (int d = 0; d < 3; d++) {
     a_f(i, d) += fi[d];
@@ -328,15 +304,17 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::operator()(
   this->operator()(tag, ii, ev);
 }
 
-// one contact in touch with the kernel of modes M: forces and torques (added to i's fi, ti; j's
-// returned in fj, tj), deep overlaps, tallies
+// one contact in touch with the kernel of modes M: forces and torques (i's into fi, ti; j's
+// atomically), deep overlaps, tallies
 template <class DeviceType>
 template <int NEIGHFLAG, int EVFLAG, int ADVANCE, int M>
 KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::one_contact(int i, int j, int jj, const double *del,
                                                                       double rsq, const double *vi, const double *wi,
-                                                                      double *fi, double *ti, double *fj, double *tj,
-                                                                      EV_FLOAT &ev) const
+                                                                      double *fi, double *ti, EV_FLOAT &ev) const
 {
+  Kokkos::View<F_FLOAT *[3], typename DAT::t_f_array::array_layout, typename KKDevice<DeviceType>::value,
+               Kokkos::MemoryTraits<AtomicF<NEIGHFLAG>::value>>
+      a_f = f, a_torque = torque;
   constexpr int NH = history_size(M);
   // the record's symmetric slots are signed by the tags (signed_by_tags).  A contiguous row
   // (LayoutRight: the host) is worked on in place; a strided one (LayoutLeft on GPUs), or one the
@@ -368,9 +346,12 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::one_contact(int i, int
   for (int d = 0; d < 3; d++) {
     fi[d] += fc[d];
     ti[d] += tci[d];
-    fj[d] = -fc[d];
-    tj[d] = tcj[d];
   }
+  if (newton_pair || j < nlocal)
+    for (int d = 0; d < 3; d++) {
+      a_f(j, d) -= fc[d];
+      a_torque(j, d) += tcj[d];
+    }
   const double amin = (radi < radj) ? radi : radj;
   if (report.delta > amin) {
     Kokkos::atomic_add(&d_overlap(0), 1.0);

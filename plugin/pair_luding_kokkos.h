@@ -71,16 +71,6 @@ template <class DeviceType> class PairLudingKokkos : public PairLuding {
   Kokkos::View<double[2], DeviceType> d_overlap;
   typename Kokkos::View<double[2], DeviceType>::HostMirror h_overlap;    // made once: read every step
 
-  // f and torque as the threads add into them: copies per thread (host) or atomics (GPU)
-  int need_dup = 0;
-  template <typename T> using Dup = KKScatterView<T, typename DAT::t_f_array::array_layout,
-                                                  typename KKDevice<DeviceType>::value, KKScatterSum, KKScatterDuplicated>;
-  template <typename T> using NonDup = KKScatterView<T, typename DAT::t_f_array::array_layout,
-                                                     typename KKDevice<DeviceType>::value, KKScatterSum,
-                                                     KKScatterNonDuplicated>;
-  Dup<F_FLOAT *[3]> dup_f, dup_torque;
-  NonDup<F_FLOAT *[3]> ndup_f, ndup_torque;
-
   Luding::Scheme scheme;
   int ntp1, nh, nlocal, newton_pair, neighflag;
   int eflag_atom_kk, vflag_atom_kk, vflag_global_kk, eflag_global_kk;
@@ -98,8 +88,7 @@ template <class DeviceType> class PairLudingKokkos : public PairLuding {
 
   template <int NEIGHFLAG, int EVFLAG, int ADVANCE, int M>
   KOKKOS_INLINE_FUNCTION void one_contact(int i, int j, int jj, const double *del, double rsq, const double *vi,
-                                          const double *wi, double *fi, double *ti, double *fj, double *tj,
-                                          EV_FLOAT &ev) const;
+                                          const double *wi, double *fi, double *ti, EV_FLOAT &ev) const;
   template <int NEIGHFLAG>
   KOKKOS_INLINE_FUNCTION void tally(EV_FLOAT &ev, int i, int j, double energy, const double *fc,
                                     const double *del) const;
