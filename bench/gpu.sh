@@ -2,7 +2,7 @@
 # The device check in one go: build Kokkos 4.5.01 with CUDA (from ../shared/vendor-src/ or the
 # tarball given), LAMMPS with KOKKOS and the plugin's kk styles against it (cmake/setup.sh), run
 # tests/test_kokkos.py on the device, then bench/bench_device.py (the Table-2 box at about 10^4,
-# 10^5 and 10^6 spheres against gran/hooke/history/kk).  Its table goes to bench/device-<host>.md.
+# 10^5 and 10^6 spheres against gran/hooke/history/kk).  Its table goes to bench/device-<backend>-<host>.md.
 #
 #   bench/gpu.sh [--kokkos TARBALL] [--build DIR] [--backend cuda|openmp] [--quick]
 #
@@ -57,6 +57,6 @@ export LUDING_REQUIRE_KOKKOS=1
 (cd "$ROOT" && python -m pytest -q tests/test_kokkos.py)
 echo "gpu.sh: tests done at $((SECONDS - start)) s"
 [ "$quick" = 1 ] && exit 0
-out=$ROOT/bench/device-$(hostname -s).md
+out=$ROOT/bench/device-$backend-$(hostname -s).md
 (cd "$ROOT" && python bench/bench_device.py --device "$device" --sizes "${sizes[@]}" --out "$out")
 echo "gpu.sh: done in $((SECONDS - start)) s; table in $out"
