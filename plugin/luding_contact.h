@@ -15,7 +15,8 @@
 // the kernel is large for an inliner's taste, but inlined into its loop it
 // keeps the pair's data in registers (12% fewer instructions, callgrind); the
 // same holds for the pair loop's per-contact lambda (LUDING_LAMBDA_INLINE:
-// without it the Table-2 scene ran 2-4% slower, bench_contact.py --baseline)
+// without it the Table-2 scene ran 2-4% slower, bench_contact.py --baseline) and
+// for its stick/slip and spring rotation, which the kk build left as calls (perf)
 #if defined(__GNUC__)
 #define LUDING_LAMBDA_INLINE __attribute__((always_inline))
 #else
@@ -86,7 +87,7 @@ namespace Luding {
 
   // keep a tangential spring in the tangent plane as the contact turns:
   // project it onto the plane normal to n and restore its length
-  LUDING_FUNCTION void rotate_into_plane(double *xi, const double *n)
+  LUDING_ALWAYS_INLINE void rotate_into_plane(double *xi, const double *n)
   {
     const double old2 = dot3(xi, xi);
     if (old2 == 0.0) return;
@@ -122,7 +123,7 @@ namespace Luding {
   // force f from spring xi and relative velocity v under the Coulomb force
   // f_coulomb; advances xi over the time step.  Returns true when the mode slips.
   template <int DIM>
-  LUDING_FUNCTION bool stick_slip(const Friction &c, double f_coulomb, const double *v, double *xi,
+  LUDING_ALWAYS_INLINE bool stick_slip(const Friction &c, double f_coulomb, const double *v, double *xi,
                          double *f, const Scheme &scheme)
   {
     if (scheme.spring_first)

@@ -308,7 +308,7 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::operator()(
 // atomically), deep overlaps, tallies
 template <class DeviceType>
 template <int NEIGHFLAG, int EVFLAG, int ADVANCE, int M>
-KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::one_contact(int i, int j, int jj, const double *del,
+KOKKOS_FORCEINLINE_FUNCTION void PairLudingKokkos<DeviceType>::one_contact(int i, int j, int jj, const double *del,
                                                                       double rsq, const double *vi, const double *wi,
                                                                       double *fi, double *ti, EV_FLOAT &ev) const
 {

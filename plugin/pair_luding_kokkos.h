@@ -87,7 +87,7 @@ template <class DeviceType> class PairLudingKokkos : public PairLuding {
   template <int NEIGHFLAG, int EVFLAG, int ADVANCE> void launch_modes(int inum, EV_FLOAT &ev);
 
   template <int NEIGHFLAG, int EVFLAG, int ADVANCE, int M>
-  KOKKOS_INLINE_FUNCTION void one_contact(int i, int j, int jj, const double *del, double rsq, const double *vi,
+  KOKKOS_FORCEINLINE_FUNCTION void one_contact(int i, int j, int jj, const double *del, double rsq, const double *vi,
                                           const double *wi, double *fi, double *ti, EV_FLOAT &ev) const;
   template <int NEIGHFLAG>
   KOKKOS_INLINE_FUNCTION void tally(EV_FLOAT &ev, int i, int j, double energy, const double *fc,

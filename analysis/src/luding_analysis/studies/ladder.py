@@ -767,9 +767,10 @@ def hopper_table(have: Sequence[tuple[dict, Path]], values: ScalarValues, rungs:
              f"each run's command and commit in its provenance.json; filled silos {', '.join(map(str, seeds))}). The "
              "hopper study's flat-bottomed silo (10 764 spheres d = 0.9–1.1, μ = 0.5, cohesionless, no rolling or "
              "torsion resistance: its model is sliding friction with Luding's plastic normal law, k₁ = 0.2 k̂₂), "
-             "2 MPI ranks; every rung of a seed discharges its filled silo (the full model's fill). Rung: no "
-             "plasticity (k₁ = k̂₂, `-var k1r 1`, three seeds); the peer, LAMMPS granular hooke + linear_history with "
-             "fix wall/gran/region (the hopper study's, one seed: its paired difference has no seed scatter, its "
+             "2 MPI ranks; every rung of this plugin's law discharges its seed's filled silo (the full model's "
+             "fill). Rung: no plasticity (k₁ = k̂₂, `-var k1r 1`, three seeds); the peer, LAMMPS granular hooke + "
+             "linear_history with fix wall/gran/region, discharges a silo it filled itself from the same lattice "
+             "(the hopper study's, one seed: its difference is not paired by state and has no seed scatter, its "
              "verdicts stay unresolved; its batch errors: hopper/table.md). The observable is the flow rate W (the "
              f"slope of the discharged mass from {STEADY_AFTER:g} time units after opening), one number per run: "
              "each rung's paired relative difference ± σ, the bound |Δ/x| + 2σ. " + VERDICT_RULE, "",
