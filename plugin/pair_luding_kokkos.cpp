@@ -217,19 +217,13 @@ template <class DeviceType> bool PairLudingKokkos<DeviceType>::stored_history(in
   return false;
 }
 
-// the kernel of the pairs' one mode set for the whole loop, or (a mixture) each pair's
+// the kernel of the pairs' one mode set for the whole loop (any of the 8), or (a mixture) each pair's
 template <class DeviceType>
 template <int NEIGHFLAG, int EVFLAG, int ADVANCE>
 void PairLudingKokkos<DeviceType>::launch_modes(int inum, EV_FLOAT &ev)
 {
-  switch (uniform_modes) {
-    case 0: launch<NEIGHFLAG, EVFLAG, ADVANCE, 0>(inum, ev); break;
-    case SLIDE: launch<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE>(inum, ev); break;
-    case SLIDE | ROLL: launch<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL>(inum, ev); break;
-    case SLIDE | TWIST: launch<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | TWIST>(inum, ev); break;
-    case SLIDE | ROLL | TWIST: launch<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL | TWIST>(inum, ev); break;
-    default: launch<NEIGHFLAG, EVFLAG, ADVANCE, MIXED>(inum, ev); break;
-  }
+  if (uniform_modes == MIXED) launch<NEIGHFLAG, EVFLAG, ADVANCE, MIXED>(inum, ev);
+  else with_modes(uniform_modes, [&](auto m) { launch<NEIGHFLAG, EVFLAG, ADVANCE, decltype(m)::value>(inum, ev); });
 }
 
 template <class DeviceType>

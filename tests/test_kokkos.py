@@ -156,6 +156,26 @@ def test_every_mode_equals_the_cpu_style(tmp_path: Path, settings: str):
     assert np.abs(ref[:, 10:13]).max() > 0 and np.abs(ref[:, 13:16]).max() > 0
 
 
+# TABLE2's blocks one by one
+BLOCKS = {"normal": "normal 20 100 100 0.05 2e-4", "tangential": "tangential 20 5e-5 1 1",
+          "rolling": "rolling 20 5e-5 0.1 0.1", "twisting": "twisting 20 5e-5 0.1 0.1"}
+assert " ".join(BLOCKS.values()) == TABLE2
+
+
+@pytest.mark.parametrize("modes", ["", "tangential", "rolling", "twisting", "tangential rolling",
+                                   "tangential twisting", "rolling twisting", "tangential rolling twisting"])
+def test_each_uniform_mode_set_equals_the_cpu_style(tmp_path: Path, modes: str):
+    """Every pair with the same mode set: luding/kk runs that set's own kernel for the whole loop
+    (all 8, not the mixed loop), and it gives the CPU style's state."""
+    coeffs = " ".join(BLOCKS[b] for b in ["normal", *modes.split()])
+    deck = scene("pair_style luding", f"pair_coeff * * {coeffs}", (150,))
+    ref = run(cpu(), deck, tmp_path / "cpu")
+    assert_same(run(kokkos(), deck, tmp_path / "kk", args=KK), ref)
+    assert np.abs(ref[:, 10:13]).max() > 0
+    if modes:
+        assert np.abs(ref[:, 13:16]).max() > 0     # the modes' torques acted
+
+
 def test_a_mixture_of_modes_equals_the_cpu_style(tmp_path: Path):
     """Type 1 plain (normal and tangential), type 2 all four modes, 1-2 plain: the kernel of each
     pair's modes (luding/kk's MIXED loop)."""
