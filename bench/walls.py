@@ -31,8 +31,7 @@ from bench_contact import report  # beside this script
 from luding_analysis.io import machine
 from luding_analysis.jobs.launch import child_env, run_deck
 from luding_analysis.io.logs import read_log
-from luding_analysis.io.meshes import annulus, write_stl
-from luding_analysis.studies.hopper import STEADY_AFTER
+from luding_analysis.studies.hopper import STEADY_AFTER, write_floor_mesh
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -154,7 +153,7 @@ def hopper_timed(variant: tuple[str, str, list[str]], fills: dict[str, Path], wo
     knobs = ["-var", "D", str(HOPPER_D), "-var", "tskip", f"{HOPPER_SKIP:g}", "-var", "tflow", f"{steps * 1e-3:g}"]
     if program == "liggghts":     # it fills its own silo in the same run (in.hopper_liggghts)
         stl = workdir / "plate.stl"
-        write_stl(stl, annulus(0.5 * HOPPER_D + 0.5, 12.0 + 1.0, 6.0), "floor")
+        write_floor_mesh(stl, HOPPER_D)
         cmd = ["mpirun", "-np", "2", "liggghts", "-in", str(ROOT / "inputs/hopper/in.hopper_liggghts"),
                "-var", "stl", str(stl), "-log", str(log)]
     else:

@@ -14,12 +14,12 @@ from pathlib import Path
 
 import pytest
 
-from luding_analysis.studies.hopper import read_discharge
+from luding_analysis.studies.hopper import read_discharge, write_floor_mesh
 import numpy as np
 
 from luding_analysis.studies.drum import drum_angles
 from luding_analysis.io.dumps import read_frames
-from luding_analysis.io.meshes import annulus, closed_cylinder, write_stl
+from luding_analysis.io.meshes import closed_cylinder, write_stl
 from luding_analysis.jobs.scene_study import data_from_restart
 from luding_analysis.jobs.launch import child_env
 
@@ -79,7 +79,7 @@ def own(filled: Path) -> tuple[dict[str, float], float]:
 def test_liggghts_discharges_the_same_silo(filled: Path, own) -> None:
     own, own_rate = own
     data_from_restart(filled / "restart.filled", filled / "filled.data")
-    write_stl(filled / "floor.stl", annulus(0.5 * 5 + 0.5, 6.0, 6.0), "floor")
+    write_floor_mesh(filled / "floor.stl", 5, R=5)
     out = run(["mpirun", "-np", "2", "liggghts", "-in", str(ROOT / "inputs/hopper/in.hopper_liggghts"),
                "-var", "fill", "0", "-var", "data", str(filled / "filled.data"), "-var", "stl", str(filled / "floor.stl"),
                "-var", "R", "5", "-var", "D", "5", "-var", "tflow", "16", "-log", str(filled / "log.liggghts")], filled)
@@ -94,7 +94,7 @@ def test_liggghts_discharges_the_same_silo(filled: Path, own) -> None:
 @pytest.mark.skipif(shutil.which("liggghts") is None, reason="liggghts not installed")
 def test_liggghts_fills_and_discharges_its_own_silo(tmp_path: Path, own) -> None:
     own, own_rate = own
-    write_stl(tmp_path / "floor.stl", annulus(0.5 * 5 + 0.5, 6.0, 6.0), "floor")
+    write_floor_mesh(tmp_path / "floor.stl", 5, R=5)
     out = run(["mpirun", "-np", "2", "liggghts", "-in", str(ROOT / "inputs/hopper/in.hopper_liggghts"),
                "-var", "stl", str(tmp_path / "floor.stl"), "-var", "R", "5", "-var", "H", "8", "-var", "tfill", "6",
                "-var", "D", "5", "-var", "tflow", "16", "-log", str(tmp_path / "log.liggghts")], tmp_path)

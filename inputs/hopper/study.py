@@ -23,8 +23,7 @@ import numpy as np
 from luding_analysis.physics.stats import seed_mean
 from luding_analysis.presentation.figures import save
 from luding_analysis.studies.hopper import (STEADY_AFTER, Discharge, fit_beverloo, fit_beverloo_C, read_discharge, time_to_precision,
-                                    wall_time_to_precision)
-from luding_analysis.io.meshes import annulus, write_stl
+                                    wall_time_to_precision, write_floor_mesh)
 from luding_analysis.jobs import scene_study
 from luding_analysis.jobs.launch import child_env
 from luding_analysis.jobs.scene_study import is_kept, keep_run
@@ -135,7 +134,7 @@ def liggghts_command(work: Path, knobs: dict[str, str]) -> list[str]:
     """The floor's mesh and LIGGGHTS' command: it fills its own silo (in.hopper's lattice and
     settling, its seed mapped to a prime), then discharges it."""
     stl = work / "plate.stl"
-    write_stl(stl, annulus(0.5 * float(knobs["D"]) + 0.5, 12.0 + 1.0, 6.0), "floor")
+    write_floor_mesh(stl, float(knobs["D"]))
     # no '-screen none': LIGGGHTS 3.8.0 then crashes (signal 11) writing the warning that this contact
     # model is not in its whitelist
     cmd = ["mpirun", "-np", str(RANKS), "liggghts", "-in", LIGGGHTS_DECK, "-log", str(work / "log.lammps"),

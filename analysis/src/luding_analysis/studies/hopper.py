@@ -49,6 +49,15 @@ class Discharge:
         return self.arched_at is None
 
 
+def write_floor_mesh(path: Path, D: float, R: float = 12.0) -> Path:
+    """in.hopper's floor as LIGGGHTS' mesh (in.hopper_liggghts): the plane z = 6 from the rim's
+    torus (the orifice's radius D/2 plus the rim's rounding 0.5) out past the silo (R + 1)."""
+    from luding_analysis.io.meshes import annulus, write_stl
+
+    write_stl(path, annulus(0.5 * D + 0.5, R + 1.0, 6.0), "floor")
+    return path
+
+
 def read_discharge(log: Path, skip: float) -> Discharge:
     """W from a discharge's log: M_out(t) fitted by a line from `skip` time units after the
     orifice opened to the end (or to where it arched)."""
