@@ -8,8 +8,6 @@
 #include "fix_wall_luding.h"
 
 #include "luding_coeffs.h"
-#include "luding_guard.h"
-#include "pair_luding.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -21,6 +19,7 @@
 #include "math_const.h"
 #include "memory.h"
 #include "neighbor.h"
+#include "pair.h"
 #include "region.h"
 #include "update.h"
 #include "variable.h"
@@ -56,8 +55,12 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), region_motion_lost(false), region_has_velocity(false), region_moving(false),
     region_before{0.0, 0.0, 0.0, 0.0, 0.0}, region_restored(false), wiggle(false), shear(false),
     motion_axis(0), amplitude(0.0), period(0.0), vshear(0.0), time_origin(0), from_pair(false),
-    given_modes(0), uniform_modes(MIXED), spring_first_arg(-1), coulomb_net_arg(-1),
-    guard_arg(-1), scheme{0.0, false, false}, guard_stops(true), nslot(0), slots(nullptr), wall_summed(false),
+    given_modes(0),
+    model(Model::WALL,
+          {"Fix wall/luding", "'spring_update before' (on this fix, or on pair_style luding, which it follows)",
+           "'guard warn' on this fix", "wall contact evaluations had an overlap larger than the particle radius",
+           "move the wall slower or lower the time step"}),
+    scheme{0.0, false, false}, nslot(0), slots(nullptr), wall_summed(false),
     use_candidates(true), candidates_valid(false), built_at{0.0, 0.0, 0.0, 0.0}, turn_reach(0.0)
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
@@ -70,10 +73,9 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
     from_pair = true;
     iarg++;
   } else if (is_block(first)) {
-    iarg = read_coeffs(lmp, "fix wall/luding", narg, arg, iarg, true, given_coeffs, given_modes);
+    iarg = model.read_blocks(lmp, "fix wall/luding", narg, arg, iarg, true, given_coeffs, given_modes);
     if (given_coeffs.cutoff != 0.0)
       error->all(FLERR, "fix wall/luding: the cutoff block has no meaning for a wall");
-    check_plastic_depth(lmp, "fix wall/luding", given_coeffs, PLASTIC_DEPTH_MAX_WALL, "against a wall");
   } else {
     error->all(FLERR, "fix wall/luding: expected the coefficient blocks (normal ...) or 'pair', got '{}'",
                first);
@@ -188,21 +190,13 @@ FixWallLuding::~FixWallLuding()
 
 int FixWallLuding::parse_scheme_keyword(int iarg, int narg, char **arg)
 {
+  if (read_option(lmp, "fix wall/luding", narg, arg, iarg, given_options)) return iarg + 2;
   const std::string key = arg[iarg];
-  if (key != "coulomb" && key != "spring_update" && key != "guard" && key != "candidates")
+  if (key != "candidates")
     error->all(FLERR, "fix wall/luding: unknown keyword '{}' (expected wiggle, shear, coulomb, "
                "spring_update, guard or candidates)", key);
-  if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding " + key, error);
-  const std::string value = arg[iarg + 1];
-  auto first_of = [&](const char *a, const char *b) {
-    if (value != a && value != b)
-      error->all(FLERR, "fix wall/luding: {} {} (expected {} or {})", key, value, a, b);
-    return (value == a) ? 1 : 0;
-  };
-  if (key == "coulomb") coulomb_net_arg = 1 - first_of("repulsive", "net");
-  else if (key == "spring_update") spring_first_arg = 1 - first_of("after", "before");
-  else if (key == "candidates") use_candidates = first_of("yes", "no") == 1;
-  else guard_arg = first_of("error", "warn");
+  if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix wall/luding candidates", error);
+  use_candidates = first_of(lmp, "fix wall/luding", key, arg[iarg + 1], "yes", "no");
   return iarg + 2;
 }
 
@@ -217,66 +211,59 @@ int FixWallLuding::setmask()
 
 void FixWallLuding::init()
 {
-  auto *pair = dynamic_cast<PairLuding *>(force->pair_match("^luding", 0));
-  if (from_pair && !pair)
+  Pair *pair = force->pair_match("^luding", 0);
+  int dim;
+  const auto *pair_model = pair ? static_cast<const Model *>(pair->extract("luding/model", dim)) : nullptr;
+  if (from_pair && !pair_model)
     error->all(FLERR, "fix wall/luding pair: needs pair_style luding (or luding/omp) for the coefficients");
 
+  // each type against the wall as its own contact of pair_style luding (its blocks too), or the
+  // blocks given here
   const int ntypes = atom->ntypes;
-  coeffs.assign(ntypes + 1, given_coeffs);
-  type_modes.assign(ntypes + 1, given_modes);
-  if (from_pair) {
-    // each type against the wall as its own contact of pair_style luding: its blocks too
-    for (int t = 1; t <= ntypes; t++) {
-      if (!pair->has_type_coeffs(t)) continue;
-      coeffs[t] = pair->type_coeffs(t);
-      type_modes[t] = pair->type_modes(t);
+  auto pair_has = [&](int t) { return !pair_model->modes.empty() && pair_model->modes[pair_model->kind(t, t)] >= 0; };
+  model.assign(ntypes);
+  for (int t = 1; t <= ntypes; t++) {
+    if (!from_pair) {
+      model.coeffs[t] = given_coeffs;
+      model.modes[t] = given_modes;
+    } else if (pair_has(t)) {
+      model.coeffs[t] = pair_model->coeffs[pair_model->kind(t, t)];
+      model.modes[t] = pair_model->modes[pair_model->kind(t, t)];
     }
+  }
+  if (from_pair) {
     // every type of the group that is present needs its own coefficients
-    std::vector<int> local(ntypes + 1, 0), present(ntypes + 1, 0);
-    for (int i = 0; i < atom->nlocal; i++)
-      if (atom->mask[i] & groupbit) local[atom->type[i]] = 1;
-    MPI_Allreduce(local.data(), present.data(), ntypes + 1, MPI_INT, MPI_MAX, world);
+    const std::vector<double> present = smallest_masses(lmp, groupbit);
     for (int t = 1; t <= ntypes; t++) {
-      if (!present[t]) continue;
-      if (!pair->has_type_coeffs(t))
+      if (present[t] == 0.0) continue;
+      if (!pair_has(t))
         error->all(FLERR, "fix wall/luding pair: pair_style luding has no coefficients for type {} {}", t, t);
       check_plastic_depth(lmp, fmt::format("fix wall/luding pair (type {} {} of pair_style luding)", t, t),
-                          coeffs[t], PLASTIC_DEPTH_MAX_WALL, "against a wall");
+                          model.coeffs[t], PLASTIC_DEPTH_MAX_WALL, "against a wall");
     }
   }
+  model.summarize();
 
-  // the scheme follows the pair style unless this fix says otherwise
-  const bool pair_first = pair ? pair->springs_first() : false;
-  const bool pair_net = pair ? pair->net_coulomb() : false;
-  scheme.spring_first = (spring_first_arg >= 0) ? (spring_first_arg == 1) : pair_first;
-  scheme.coulomb_net = (coulomb_net_arg >= 0) ? (coulomb_net_arg == 1) : pair_net;
-  guard_stops = (guard_arg >= 0) ? (guard_arg == 1) : (pair ? pair->guard_is_error() : true);
-  if (pair && comm->me == 0 && (scheme.spring_first != pair_first || scheme.coulomb_net != pair_net))
+  // the options follow the pair style unless this fix says otherwise
+  const Options of_pair = pair_model ? pair_model->options : Options();
+  model.options = given_options.over(of_pair);
+  if (pair_model && comm->me == 0 &&
+      (model.options.spring_first != of_pair.spring_first || model.options.coulomb_net != of_pair.coulomb_net))
     error->warning(FLERR, "fix wall/luding: the wall contacts use spring_update {} and coulomb {}, "
-                   "pair_style luding uses {} and {}", scheme.spring_first ? "before" : "after",
-                   scheme.coulomb_net ? "net" : "repulsive", pair_first ? "before" : "after",
-                   pair_net ? "net" : "repulsive");
-  scheme.dt = update->dt;
+                   "pair_style luding uses {} and {}", model.options.spring_first ? "before" : "after",
+                   model.options.coulomb_net ? "net" : "repulsive", of_pair.spring_first ? "before" : "after",
+                   of_pair.coulomb_net ? "net" : "repulsive");
+  scheme = Scheme{update->dt, model.options.spring_first, model.options.coulomb_net};
 
-  // the types of the group present share one kernel, or each atom takes its type's
-  uniform_modes = -2;    // none yet
-  for (int t = 1; t <= ntypes; t++) {
-    if (from_pair && !pair->has_type_coeffs(t)) continue;    // no atom of the group has it
-    if (uniform_modes == -2) uniform_modes = type_modes[t];
-    else if (type_modes[t] != uniform_modes) uniform_modes = MIXED;
-  }
-  if (uniform_modes == -2) uniform_modes = given_modes;
-
-  const bool same_layouts = history_type_modes.size() == type_modes.size() &&
-      std::equal(type_modes.begin() + 1, type_modes.end(), history_type_modes.begin() + 1);
-  if (!history_type_modes.empty() && !same_layouts) {
-    // a contact's history is laid out by its type's modes: with others it means nothing
+  // a contact's history is laid out by its type's modes: with others it means nothing
+  const std::string changed = model.changed_layout();
+  if (!changed.empty()) {
     if (comm->me == 0)
-      error->warning(FLERR, "fix wall/luding: the blocks changed between runs: all wall contacts "
-                     "start again without history");
+      error->warning(FLERR, "fix wall/luding: the blocks changed between runs ({}): all wall contacts "
+                     "start again without history", changed);
     for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
   }
-  history_type_modes = type_modes;
+  model.keep_layout();
 
   for (Bound *b : {&lo, &hi}) {
     if (b->variable.empty()) continue;
@@ -307,8 +294,7 @@ void FixWallLuding::init()
 
 void FixWallLuding::setup(int vflag)
 {
-  overlaps = DeepOverlaps();
-  last_guard_message.clear();
+  model.start_run();
   check_timestep();
   if (region) warn_if_nobody_inside();
   post_force(vflag);
@@ -352,22 +338,7 @@ void FixWallLuding::reset_dt()
 
 void FixWallLuding::check_timestep()
 {
-  const int n = atom->ntypes + 1;
-  constexpr double NONE = std::numeric_limits<double>::max();
-  std::vector<double> local(n, NONE), mmin(n);
-  for (int i = 0; i < atom->nlocal; i++)
-    if (atom->mask[i] & groupbit) local[atom->type[i]] = MIN(local[atom->type[i]], atom->rmass[i]);
-  MPI_Allreduce(local.data(), mmin.data(), n, MPI_DOUBLE, MPI_MIN, world);
-
-  std::vector<Oscillator> modes;
-  for (int t = 1; t < n; t++)
-    if (mmin[t] != NONE)
-      add_oscillators(coeffs[t], type_modes[t], wall_masses(1.0 / mmin[t]),
-                      fmt::format("type {} against the wall", t), modes);
-  static const GuardStyle style{"Fix wall/luding",
-                                "'spring_update before' (on this fix, or on pair_style luding, which it follows)",
-                                "'guard warn' on this fix"};
-  Luding::check_timestep(lmp, style, modes, update->dt, scheme.spring_first, guard_stops, last_guard_message);
+  model.check_timestep(lmp, groupbit, update->dt);
 }
 
 /* ----------------------------------------------------------------------
@@ -461,8 +432,7 @@ void FixWallLuding::post_force(int /*vflag*/)
   if (region) update_region_velocity(advance);
   const FlatWalls walls = place_walls(advance);
   if (use_candidates && needs_new_candidates(walls)) build_candidates(walls);
-  if (uniform_modes == MIXED) eval<MIXED>(walls, advance);
-  else with_modes(uniform_modes, [&](auto m) { eval<decltype(m)::value>(walls, advance); });
+  model.dispatch([&](auto m) { eval<decltype(m)::value>(walls, advance); });
 }
 
 /* ----------------------------------------------------------------------
@@ -578,12 +548,8 @@ template <int MODES> void FixWallLuding::eval(const FlatWalls &walls, bool advan
     const int i = use_candidates ? candidates[k] : k;
     if (!(mask[i] & groupbit)) continue;
     const int nfound = find_contacts(i, walls, found.data());
-    if constexpr (MODES == MIXED)
-      wall_contacts_of(type_modes[type[i]], coeffs[type[i]], found.data(), nfound, slots[i], nslot, v[i], omega[i],
-                       radius[i], scheme, advance, f[i], torque[i], tally);
-    else
-      wall_contacts<MODES>(coeffs[type[i]], found.data(), nfound, slots[i], nslot, v[i], omega[i], radius[i], scheme,
-                           advance, f[i], torque[i], tally);
+    wall_contacts<MODES>(model.modes[type[i]], model.coeffs[type[i]], found.data(), nfound, slots[i], nslot, v[i],
+                         omega[i], radius[i], scheme, advance, f[i], torque[i], tally);
     if (tally.full) error->one(FLERR, "fix wall/luding: no free contact slot for atom {}", atom->tag[i]);
   }
   tally_walls(tally);
@@ -595,16 +561,12 @@ void FixWallLuding::tally_walls(const WallTally &tally)
   for (int d = 0; d < 3; d++) wall_local[d] = tally.force[d];
   wall_local[3] = tally.contacts;
   wall_summed = false;
-  overlaps.add(tally.deep, tally.deepest);
+  model.add_overlaps(tally.deep, tally.deepest);
 }
 
 void FixWallLuding::post_run()
 {
-  const DeepOverlaps run = overlaps.collect(world);
-  if (run.count > 0 && comm->me == 0)
-    error->warning(FLERR, "Fix wall/luding: {} wall contact evaluations had an overlap larger than "
-                   "the particle radius (worst {:.3g} radii): the contact law is not meant for "
-                   "such overlaps; move the wall slower or lower the time step", run.count, run.worst);
+  model.report_overlaps(lmp);
 }
 
 double FixWallLuding::compute_vector(int n)
@@ -701,7 +663,7 @@ void FixWallLuding::write_restart(FILE *fp)
                                 static_cast<double>(time_origin), static_cast<double>(atom->ntypes)};
   values.insert(values.end(), region_before, region_before + REGION_STATE);
   for (int t = 1; t <= atom->ntypes; t++)
-    values.push_back(history_type_modes.empty() ? -1.0 : static_cast<double>(history_type_modes[t]));
+    values.push_back(model.stored_layout.empty() ? -1.0 : static_cast<double>(model.stored_layout[t]));
   int region_size = 0;
   if (region) region->length_restart_string(region_size);
   const int size = values.size() * sizeof(double) + region_size;
@@ -735,14 +697,15 @@ void FixWallLuding::restart(char *buf)
     const int nfile = static_cast<int>(value(8));
     if (nfile != ntypes)
       error->all(FLERR, "fix wall/luding: the restart file has {} atom types, this run {}", nfile, ntypes);
-    history_type_modes.assign(ntypes + 1, -1);
-    for (int t = 1; t <= ntypes; t++) history_type_modes[t] = static_cast<int>(value(WALL_RESTART_HEAD + t - 1));
+    model.stored_layout.assign(ntypes + 1, -1);
+    for (int t = 1; t <= ntypes; t++) model.stored_layout[t] = static_cast<int>(value(WALL_RESTART_HEAD + t - 1));
     nvalues = WALL_RESTART_HEAD + ntypes;
   } else {
-    history_type_modes.assign(ntypes + 1, static_cast<int>(value(0)));
+    model.stored_layout.assign(ntypes + 1, static_cast<int>(value(0)));
+    model.stored_layout[0] = -1;
   }
   // a file written before any run holds no layout: nothing stored to misread
-  if (history_type_modes[1] < 0) history_type_modes.clear();
+  if (*std::max_element(model.stored_layout.begin(), model.stored_layout.end()) < 0) model.stored_layout.clear();
   int offset = nvalues * sizeof(double);
   if (region && (!region->restart(buf, offset) || !current)) region_motion_lost = true;
   region_restored = region && !region_motion_lost;

@@ -9,8 +9,7 @@
 
 #include "fix.h"
 #include "luding_clients.h"
-#include "luding_contact.h"
-#include "luding_guard.h"
+#include "luding_model.h"
 #include "luding_wall.h"
 
 #include <array>
@@ -82,20 +81,16 @@ class FixWallLuding : public Fix, public Luding::TimestepGuarded {
   double amplitude, period, vshear;
   bigint time_origin;
 
-  // coefficients: one set for all types, or each type's own of pair_style luding
+  // coefficients: one set for all types, or each type's own of pair_style luding; per type (its
+  // blocks make its history layout), filled at init; a mixture takes a kernel per atom
   bool from_pair;
   Luding::Coeffs given_coeffs;
   int given_modes;
-  std::vector<Luding::Coeffs> coeffs;    // per type, filled at init
-  std::vector<int> type_modes;           // per type: Mode bits of its blocks (its history layout)
-  std::vector<int> history_type_modes;   // the layouts the stored histories were written with
-  static constexpr int MIXED = -1;       // uniform_modes when the types differ: a kernel per atom
-  int uniform_modes;                     // the one mode set of all types, or MIXED
+  Luding::Model model;
 
-  // the scheme: from pair_style luding unless a keyword says otherwise
-  int spring_first_arg, coulomb_net_arg, guard_arg;    // -1: not given
+  // the options: from pair_style luding unless a keyword says otherwise
+  Luding::GivenOptions given_options;
   Luding::Scheme scheme;
-  bool guard_stops;
 
   // per atom: nslot contact slots of SLOT doubles: wall id + 1 (0: free), then the history
   static constexpr int SLOT = Luding::WALL_SLOT;
@@ -105,8 +100,6 @@ class FixWallLuding : public Fix, public Luding::TimestepGuarded {
   // the wall's force and contact count this step (summed over ranks when asked)
   double wall_local[4], wall_total[4];
   bool wall_summed;
-  Luding::DeepOverlaps overlaps;    // wall contacts deeper than the particle radius, this run
-  std::string last_guard_message;
 
   // the planes (or the cylinder) this step: position and velocity of each bound
   Luding::FlatWalls place_walls(bool advance);

@@ -50,17 +50,7 @@ template <class DeviceType> void FixWallLudingKokkos<DeviceType>::init()
   FixWallLuding::init();    // may free every slot (the blocks changed)
   k_slots.modify_host();
 
-  const int n = atom->ntypes + 1;
-  d_coeffs = Kokkos::View<Coeffs *, DeviceType>("wall/luding/kk:coeffs", n);
-  d_type_modes = Kokkos::View<int *, DeviceType>("wall/luding/kk:type_modes", n);
-  auto h_coeffs = Kokkos::create_mirror_view(d_coeffs);
-  auto h_modes = Kokkos::create_mirror_view(d_type_modes);
-  for (int t = 0; t < n; t++) {
-    h_coeffs(t) = coeffs[t];
-    h_modes(t) = type_modes[t];
-  }
-  Kokkos::deep_copy(d_coeffs, h_coeffs);
-  Kokkos::deep_copy(d_type_modes, h_modes);
+  d_model.copy(model, "wall/luding/kk");
 }
 
 template <class DeviceType> void FixWallLudingKokkos<DeviceType>::setup(int vflag)
@@ -95,8 +85,7 @@ template <class DeviceType> void FixWallLudingKokkos<DeviceType>::post_force(int
   const FlatWalls walls = place_walls(advance);
   atomKK->sync(execution_space, datamask_read);
   k_slots.template sync<DeviceType>();
-  if (uniform_modes == MIXED) eval_device<MIXED>(walls, advance);
-  else with_modes(uniform_modes, [&](auto m) { eval_device<decltype(m)::value>(walls, advance); });
+  model.dispatch([&](auto m) { eval_device<decltype(m)::value>(walls, advance); });
   k_slots.template modify<DeviceType>();
   atomKK->modified(execution_space, datamask_modify);
 }
@@ -114,8 +103,8 @@ void FixWallLudingKokkos<DeviceType>::eval_device(const FlatWalls &walls, bool a
   auto type = atomKK->k_type.view<DeviceType>();
   auto mask = atomKK->k_mask.view<DeviceType>();
   auto rows = k_slots.template view<DeviceType>();
-  auto type_coeffs = d_coeffs;
-  auto modes_of = d_type_modes;
+  auto type_coeffs = d_model.coeffs;
+  auto modes_of = d_model.modes;
   const Scheme s = scheme;
   const int n = nslot, bit = groupbit;
 
@@ -135,12 +124,8 @@ void FixWallLudingKokkos<DeviceType>::eval_device(const FlatWalls &walls, bool a
         const double vi[3] = {v(i, 0), v(i, 1), v(i, 2)}, wi[3] = {omega(i, 0), omega(i, 1), omega(i, 2)};
         double fi[3] = {0.0, 0.0, 0.0}, ti[3] = {0.0, 0.0, 0.0};
         WallTally tally{{0.0, 0.0, 0.0}, 0, 0, 0.0, false};
-        if constexpr (MODES == MIXED)
-          wall_contacts_of(modes_of(type[i]), type_coeffs(type[i]), hits, nhits, slots_i, n, vi, wi, radius[i], s,
-                           advance, fi, ti, tally);
-        else
-          wall_contacts<MODES>(type_coeffs(type[i]), hits, nhits, slots_i, n, vi, wi, radius[i], s, advance, fi, ti,
-                               tally);
+        wall_contacts<MODES>(modes_of(type[i]), type_coeffs(type[i]), hits, nhits, slots_i, n, vi, wi, radius[i], s,
+                             advance, fi, ti, tally);
         for (int d = 0; d < 3; d++) {
           f(i, d) += fi[d];
           torque(i, d) += ti[d];

@@ -13,6 +13,7 @@
 #include "fix_wall_luding.h"
 #include "kokkos_base.h"
 #include "kokkos_type.h"
+#include "luding_model_kokkos.h"
 
 namespace LAMMPS_NS {
 
@@ -47,8 +48,7 @@ template <class DeviceType> class FixWallLudingKokkos : public FixWallLuding, pu
   // rows of nslot slots, contiguous on the device too (a particle's own record); on the device
   // always (as LAMMPS' DAT arrays), so that a sort there permutes them whichever variant runs
   Kokkos::DualView<double **, Kokkos::LayoutRight, LMPDeviceType> k_slots;
-  Kokkos::View<Luding::Coeffs *, DeviceType> d_coeffs;    // per type, copied at init
-  Kokkos::View<int *, DeviceType> d_type_modes;
+  Luding::DeviceModel<DeviceType> d_model;    // per type, copied at init
   void host_post_force(int vflag);
 };
 

@@ -290,9 +290,17 @@ namespace Luding {
     }
   }
 
-  // call body(std::integral_constant<int, MODES>) for the run-time mode set, so
-  // that each set gets its own kernel and switched-off modes cost nothing
-  template <class Body> inline void with_modes(int modes, Body &&body)
+  // the mode set of styles whose contacts do not share one (a mixture of blocks): each set of
+  // contacts runs with the kernel of its own modes
+  constexpr int MIXED = -1;
+
+  // call body(std::integral_constant<int, MODES>) for the run-time mode set, so that each set gets
+  // its own kernel and switched-off modes cost nothing; the one switch from a mode set to its
+  // kernel, on the host and (KOKKOS build) on the device
+#ifdef __CUDACC__
+#pragma nv_exec_check_disable
+#endif
+  template <class Body> LUDING_ALWAYS_INLINE void with_modes(int modes, Body &&body)
   {
     switch (modes) {
       case 0: body(std::integral_constant<int, 0>()); break;

@@ -10,9 +10,6 @@
 
 #include "luding_contact.h"
 
-#include "lmptype.h"
-#include <mpi.h>
-
 #include <cmath>
 #include <string>
 #include <vector>
@@ -86,6 +83,8 @@ namespace Luding {
     std::string name;           // "Pair luding"
     std::string spring_before;  // the command that removes the spring lag
     std::string guard_warn;     // the command that runs anyway
+    std::string deep;           // what went too deep ("contact evaluations ... the smaller radius")
+    std::string deep_remedy;    // and what to do about it
   };
 
   // The guard: with an unstable mode a run that integrates stops (guard_stops) with the
@@ -94,27 +93,6 @@ namespace Luding {
   // Call on every rank; rank 0 prints.
   void check_timestep(LAMMPS *lmp, const GuardStyle &who, const std::vector<Oscillator> &modes,
                       double dt, bool spring_first, bool guard_stops, std::string &last_message);
-
-  // contact evaluations deeper than a radius, tallied over a run for the warning at its end
-  struct DeepOverlaps {
-    bigint count = 0;
-    double worst = 0.0;    // largest overlap over the radius it is measured against
-
-    void add(bigint n, double ratio)
-    {
-      count += n;
-      if (ratio > worst) worst = ratio;
-    }
-    // the run's tally summed over the ranks (collective); the next run starts from zero
-    DeepOverlaps collect(MPI_Comm world)
-    {
-      DeepOverlaps total;
-      MPI_Allreduce(&count, &total.count, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-      MPI_Allreduce(&worst, &total.worst, 1, MPI_DOUBLE, MPI_MAX, world);
-      *this = DeepOverlaps();
-      return total;
-    }
-  };
 
 }    // namespace Luding
 }    // namespace LAMMPS_NS

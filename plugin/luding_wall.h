@@ -84,90 +84,67 @@ namespace Luding {
     bool full;          // a hit found no free slot
   };
 
-  // One particle's wall contacts (nhits hits) with the kernel of MODES: slots of walls it no
-  // longer touches are freed (advance), each hit takes its slot (or a free one), and the contact
-  // law adds its force and torque to f and t; a set-up (not advance) leaves the slots as they were.
+  // One particle's wall contacts (nhits hits) with the kernel of MODES (MIXED: of the particle's
+  // modes): slots of walls it no longer touches are freed (advance), each hit takes its slot (or a
+  // free one), and the contact law adds its force and torque to f and t; a set-up (not advance)
+  // leaves the slots as they were.
   template <int MODES>
-  LUDING_FUNCTION void wall_contacts(const Coeffs &c, const WallHit *hits, int nhits, double *slots, int nslot,
-                                     const double *v, const double *omega, double radius, const Scheme &scheme,
-                                     bool advance, double *f, double *t, WallTally &tally)
+  LUDING_FUNCTION void wall_contacts(int modes, const Coeffs &c, const WallHit *hits, int nhits, double *slots,
+                                     int nslot, const double *v, const double *omega, double radius,
+                                     const Scheme &scheme, bool advance, double *f, double *t, WallTally &tally)
   {
-    for (int k = 0; k < nslot; k++) {
-      double *slot = slots + k * WALL_SLOT;
-      if (slot[0] == 0.0 || !advance) continue;
-      bool touching = false;
-      for (int h = 0; h < nhits; h++) touching |= (static_cast<int>(slot[0]) == hits[h].id + 1);
-      if (!touching)
-        for (int s = 0; s < WALL_SLOT; s++) slot[s] = 0.0;
-    }
-    const double still[3] = {0.0, 0.0, 0.0};    // the wall does not spin
-    for (int h = 0; h < nhits; h++) {
-      const WallHit &hit = hits[h];
-      double *slot = nullptr, *free_slot = nullptr;
-      for (int k = 0; k < nslot && !slot; k++) {
-        double *s = slots + k * WALL_SLOT;
-        if (static_cast<int>(s[0]) == hit.id + 1) slot = s;
-        else if (s[0] == 0.0 && !free_slot) free_slot = s;
+    if constexpr (MODES == MIXED) {
+      with_modes(modes, [&](auto m) {
+        wall_contacts<decltype(m)::value>(modes, c, hits, nhits, slots, nslot, v, omega, radius, scheme, advance, f,
+                                          t, tally);
+      });
+    } else {
+      for (int k = 0; k < nslot; k++) {
+        double *slot = slots + k * WALL_SLOT;
+        if (slot[0] == 0.0 || !advance) continue;
+        bool touching = false;
+        for (int h = 0; h < nhits; h++) touching |= (static_cast<int>(slot[0]) == hits[h].id + 1);
+        if (!touching)
+          for (int s = 0; s < WALL_SLOT; s++) slot[s] = 0.0;
       }
-      if (!slot) {
-        if (!free_slot) {
-          tally.full = true;
-          continue;
+      const double still[3] = {0.0, 0.0, 0.0};    // the wall does not spin
+      for (int h = 0; h < nhits; h++) {
+        const WallHit &hit = hits[h];
+        double *slot = nullptr, *free_slot = nullptr;
+        for (int k = 0; k < nslot && !slot; k++) {
+          double *s = slots + k * WALL_SLOT;
+          if (static_cast<int>(s[0]) == hit.id + 1) slot = s;
+          else if (s[0] == 0.0 && !free_slot) free_slot = s;
         }
-        slot = free_slot;
-        slot[0] = hit.id + 1;
+        if (!slot) {
+          if (!free_slot) {
+            tally.full = true;
+            continue;
+          }
+          slot = free_slot;
+          slot[0] = hit.id + 1;
+        }
+        double scratch[WALL_SLOT];
+        if (!advance) {
+          for (int s = 0; s < WALL_SLOT; s++) scratch[s] = slot[s];
+          slot = scratch;
+        }
+        const Touch touch = wall_touch(hit.n, hit.distance, radius);
+        const Motion motion{v, hit.v, omega, still};
+        double fc[3], ti[3], tj[3];
+        Report report;
+        contact<MODES, FORCES>(c, touch, motion, slot + 1, scheme, fc, ti, tj, report);
+        for (int d = 0; d < 3; d++) {
+          f[d] += fc[d];
+          t[d] += ti[d];
+          tally.force[d] -= fc[d];
+        }
+        tally.contacts++;
+        if (touch.delta > radius) {
+          tally.deep++;
+          tally.deepest = (touch.delta / radius > tally.deepest) ? touch.delta / radius : tally.deepest;
+        }
       }
-      double scratch[WALL_SLOT];
-      if (!advance) {
-        for (int s = 0; s < WALL_SLOT; s++) scratch[s] = slot[s];
-        slot = scratch;
-      }
-      const Touch touch = wall_touch(hit.n, hit.distance, radius);
-      const Motion motion{v, hit.v, omega, still};
-      double fc[3], ti[3], tj[3];
-      Report report;
-      contact<MODES, FORCES>(c, touch, motion, slot + 1, scheme, fc, ti, tj, report);
-      for (int d = 0; d < 3; d++) {
-        f[d] += fc[d];
-        t[d] += ti[d];
-        tally.force[d] -= fc[d];
-      }
-      tally.contacts++;
-      if (touch.delta > radius) {
-        tally.deep++;
-        tally.deepest = (touch.delta / radius > tally.deepest) ? touch.delta / radius : tally.deepest;
-      }
-    }
-  }
-
-  // wall_contacts with the kernel of a run-time mode set
-  LUDING_FUNCTION void wall_contacts_of(int modes, const Coeffs &c, const WallHit *hits, int nhits, double *slots,
-                                        int nslot, const double *v, const double *omega, double radius,
-                                        const Scheme &scheme, bool advance, double *f, double *t, WallTally &tally)
-  {
-    switch (modes) {
-      case 0: wall_contacts<0>(c, hits, nhits, slots, nslot, v, omega, radius, scheme, advance, f, t, tally); break;
-      case SLIDE:
-        wall_contacts<SLIDE>(c, hits, nhits, slots, nslot, v, omega, radius, scheme, advance, f, t, tally);
-        break;
-      case ROLL:
-        wall_contacts<ROLL>(c, hits, nhits, slots, nslot, v, omega, radius, scheme, advance, f, t, tally);
-        break;
-      case SLIDE | ROLL:
-        wall_contacts<SLIDE | ROLL>(c, hits, nhits, slots, nslot, v, omega, radius, scheme, advance, f, t, tally);
-        break;
-      case TWIST:
-        wall_contacts<TWIST>(c, hits, nhits, slots, nslot, v, omega, radius, scheme, advance, f, t, tally);
-        break;
-      case SLIDE | TWIST:
-        wall_contacts<SLIDE | TWIST>(c, hits, nhits, slots, nslot, v, omega, radius, scheme, advance, f, t, tally);
-        break;
-      case ROLL | TWIST:
-        wall_contacts<ROLL | TWIST>(c, hits, nhits, slots, nslot, v, omega, radius, scheme, advance, f, t, tally);
-        break;
-      default:
-        wall_contacts<SLIDE | ROLL | TWIST>(c, hits, nhits, slots, nslot, v, omega, radius, scheme, advance, f, t,
-                                            tally);
     }
   }
 

@@ -6,7 +6,6 @@
 #include "pair_luding.h"
 
 #include "luding_coeffs.h"
-#include "luding_guard.h"
 
 #include "atom.h"
 #include "citeme.h"
@@ -30,21 +29,6 @@
 using namespace LAMMPS_NS;
 using namespace Luding;
 
-namespace {
-const char *mode_block(int mode)
-{
-  return (mode == SLIDE) ? "tangential" : (mode == ROLL) ? "rolling" : "twisting";
-}
-
-std::string modes_text(int modes)
-{
-  std::string text = "normal";
-  for (int mode : {SLIDE, ROLL, TWIST})
-    if (modes & mode) text += std::string(" ") + mode_block(mode);
-  return text;
-}
-}    // namespace
-
 static const char cite_pair_luding[] =
     "pair_style luding: S. Luding, Granular Matter 10, 235 (2008)\n\n"
     "@Article{Luding08,\n"
@@ -59,7 +43,12 @@ static const char cite_pair_luding[] =
 /* ---------------------------------------------------------------------- */
 
 PairLuding::PairLuding(LAMMPS *lmp) :
-    Pair(lmp), layout_modes(-1), uniform_modes(MIXED), guard_stops(true), spring_first(false), coulomb_net(false), maxrad(nullptr), fix_history(nullptr), initialized_since_setup(false), had_setup(false)
+    Pair(lmp),
+    model(Model::PAIRS,
+          {"Pair luding", "'pair_style luding spring_update before'", "'pair_style luding guard warn'",
+           "contact evaluations had an overlap larger than the smaller radius",
+           "lower the growth rate or the time step"}),
+    maxrad(nullptr), fix_history(nullptr), initialized_since_setup(false), had_setup(false)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pair_luding);
   single_enable = 1;
@@ -108,8 +97,7 @@ void PairLuding::allocate()
   memory->create(cutsq, n, n, "pair:cutsq");
   for (int i = 0; i < n; i++)
     for (int j = 0; j < n; j++) setflag[i][j] = 0;
-  coeffs.assign(n * n, Coeffs());
-  pair_modes.assign(n * n, -1);
+  model.assign(atom->ntypes);
   maxrad = new double[n];
 }
 
@@ -117,28 +105,11 @@ void PairLuding::allocate()
 
 void PairLuding::settings(int narg, char **arg)
 {
-  guard_stops = true;
-  spring_first = false;
-  coulomb_net = false;
-  int iarg = 0;
-  while (iarg < narg) {
-    const std::string key = arg[iarg];
-    if (key != "guard" && key != "spring_update" && key != "coulomb")
-      error->all(FLERR, "Illegal pair_style luding command: unexpected argument {}", key);
-    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style luding " + key, error);
-    const std::string value = arg[iarg + 1];
-    // each keyword takes one of two words: true for the first, false for the second
-    auto first_of = [&](const char *first, const char *second) {
-      if (value != first && value != second)
-        error->all(FLERR, "Illegal pair_style luding command: {} {} (expected {} or {})", key, value,
-                   first, second);
-      return value == first;
-    };
-    if (key == "guard") guard_stops = first_of("error", "warn");
-    else if (key == "coulomb") coulomb_net = !first_of("repulsive", "net");
-    else spring_first = !first_of("after", "before");
-    iarg += 2;
-  }
+  GivenOptions given;
+  for (int iarg = 0; iarg < narg; iarg += 2)
+    if (!read_option(lmp, "pair_style luding", narg, arg, iarg, given))
+      error->all(FLERR, "Illegal pair_style luding command: unexpected argument {}", arg[iarg]);
+  model.options = given.over(Options());
 }
 
 void PairLuding::coeff(int narg, char **arg)
@@ -152,14 +123,13 @@ void PairLuding::coeff(int narg, char **arg)
 
   Coeffs c;
   int blocks = 0;
-  read_coeffs(lmp, "pair_coeff luding", narg, arg, 2, false, c, blocks);
-  check_plastic_depth(lmp, "pair_coeff luding", c, PLASTIC_DEPTH_MAX_SPHERES, "of equal spheres");
+  model.read_blocks(lmp, "pair_coeff luding", narg, arg, 2, false, c, blocks);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
     for (int j = MAX(jlo, i); j <= jhi; j++) {
-      coeff_of(i, j) = coeff_of(j, i) = c;
-      pair_modes[i * (atom->ntypes + 1) + j] = pair_modes[j * (atom->ntypes + 1) + i] = blocks;
+      model.coeffs[model.kind(i, j)] = model.coeffs[model.kind(j, i)] = c;
+      model.modes[model.kind(i, j)] = model.modes[model.kind(j, i)] = blocks;
       setflag[i][j] = 1;
       count++;
     }
@@ -182,19 +152,12 @@ void PairLuding::init_style()
                "fix cannot send contact histories back to their owners on a tiled domain");
 
   set_pair_modes();
-  size_history = history_size(layout_modes);
+  size_history = history_size(model.layout_modes);
 
   neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_HISTORY);
 
   // the stored springs are laid out by the modes of their pairs: with other modes they mean nothing
-  const int n = atom->ntypes + 1;
-  std::string changed;
-  if (!history_pair_modes.empty())
-    for (int i = 1; i < n && changed.empty(); i++)
-      for (int j = i; j < n && changed.empty(); j++)
-        if (history_pair_modes[i * n + j] != pair_modes[i * n + j])
-          changed = fmt::format("types {} {}: '{}', before '{}'", i, j, modes_text(pair_modes[i * n + j]),
-                                modes_text(history_pair_modes[i * n + j]));
+  const std::string changed = model.changed_layout();
   const std::string args = " all " + history_fix_style() + " " + std::to_string(size_history);
   if (fix_history == nullptr) {
     if (!changed.empty())
@@ -214,46 +177,23 @@ void PairLuding::init_style()
     }
   }
   fix_history->pair = this;
-  history_pair_modes = pair_modes;
+  model.keep_layout();
 
   set_max_radii();
   initialized_since_setup = true;
 }
 
 /* ----------------------------------------------------------------------
-   the modes of every type pair: given by pair_coeff, or mixed from two types
+   the blocks of every type pair: given by pair_coeff, or mixed from two types
    with the same blocks (unlike blocks need their own pair_coeff I J); the
    history layout is the union of them all
 ------------------------------------------------------------------------- */
 
 void PairLuding::set_pair_modes()
 {
-  const int n = atom->ntypes + 1;
-  layout_modes = -1;
-  uniform_modes = MIXED;
-  bool one_set = true;
-  for (int i = 1; i < n; i++)
-    for (int j = i; j < n; j++) {
-      int m = pair_modes[i * n + j];
-      if (!setflag[i][j]) {
-        // LAMMPS refuses the run when a type has no coefficients at all
-        if (!setflag[i][i] || !setflag[j][j]) continue;
-        const int mi = pair_modes[i * n + i], mj = pair_modes[j * n + j];
-        if (mi != mj)
-          error->all(FLERR, "Pair luding: types {} and {} use different blocks ('{}' and '{}'): their "
-                     "contact cannot be mixed; give it with 'pair_coeff {} {} normal ...' and the blocks it "
-                     "needs", i, j, modes_text(mi), modes_text(mj), i, j);
-        m = pair_modes[i * n + j] = pair_modes[j * n + i] = mi;
-      }
-      if (layout_modes < 0) {
-        layout_modes = uniform_modes = m;
-      } else {
-        one_set &= (m == uniform_modes);
-        layout_modes |= m;
-      }
-    }
-  if (layout_modes < 0) error->all(FLERR, "All pair coeffs are not set");
-  if (!one_set) uniform_modes = MIXED;
+  model.mix(lmp, setflag);
+  model.summarize();
+  if (model.layout_modes < 0) error->all(FLERR, "All pair coeffs are not set");
 }
 
 /* ----------------------------------------------------------------------
@@ -313,32 +253,8 @@ void PairLuding::warn_deep_plastic_limit(int i, int j)
 
 /* ---------------------------------------------------------------------- */
 
-void PairLuding::mix(int i, int j)
-{
-  // init_style() has made sure that the two types use the same blocks
-  const Coeffs &a = coeff_of(i, i), &b = coeff_of(j, j);
-  auto geo = [](double x, double y) { return std::sqrt(x * y); };
-  auto geo_friction = [&](const Friction &x, const Friction &y) {
-    return Friction{geo(x.k, y.k), geo(x.gamma, y.gamma), geo(x.mu_s, y.mu_s), geo(x.mu_d, y.mu_d)};
-  };
-  Coeffs c;
-  c.k1 = geo(a.k1, b.k1);
-  c.k2 = geo(a.k2, b.k2);
-  c.kc = geo(a.kc, b.kc);
-  c.phi_f = geo(a.phi_f, b.phi_f);
-  c.gamma_n = geo(a.gamma_n, b.gamma_n);
-  c.f0 = geo(a.f0, b.f0);
-  c.slide = geo_friction(a.slide, b.slide);
-  c.roll = geo_friction(a.roll, b.roll);
-  c.twist = geo_friction(a.twist, b.twist);
-  c.cutoff = 0.5 * (a.cutoff + b.cutoff);    // cutoffs are sums of radii: mix like diameters
-  set_derived(c);
-  coeff_of(i, j) = coeff_of(j, i) = c;
-}
-
 double PairLuding::init_one(int i, int j)
 {
-  if (setflag[i][j] == 0) mix(i, j);
   warn_deep_plastic_limit(i, j);
   double cut = MAX(maxrad[i] + maxrad[j], coeff_of(i, j).cutoff);
   if (cut == 0.0) {
@@ -354,8 +270,7 @@ void PairLuding::setup()
 {
   initialized_since_setup = false;
   had_setup = true;
-  overlaps = DeepOverlaps();
-  last_guard_message.clear();
+  model.start_run();
   check_timestep();
 }
 
@@ -369,46 +284,25 @@ void PairLuding::reset_dt()
    the smallest masses of the two types.
 ------------------------------------------------------------------------- */
 
-std::vector<Oscillator> PairLuding::oscillators()
-{
-  std::vector<Oscillator> result;
-  if (!allocated || layout_modes < 0) return result;
-  const int n = atom->ntypes + 1;
-  constexpr double NONE = std::numeric_limits<double>::max();
-  std::vector<double> local(n, NONE), mmin(n);
-  for (int i = 0; i < atom->nlocal; i++) local[atom->type[i]] = MIN(local[atom->type[i]], atom->rmass[i]);
-  MPI_Allreduce(local.data(), mmin.data(), n, MPI_DOUBLE, MPI_MIN, world);
-
-  for (int i = 1; i < n; i++)
-    for (int j = i; j < n; j++) {
-      if (mmin[i] == NONE || mmin[j] == NONE) continue;
-      add_oscillators(coeff_of(i, j), pair_modes[i * n + j], sphere_masses(1.0 / mmin[i] + 1.0 / mmin[j]),
-                      fmt::format("types {} {}", i, j), result);
-    }
-  return result;
-}
-
 double PairLuding::contact_time()
 {
-  return Luding::contact_time(oscillators());
+  return Luding::contact_time(model.oscillators(lmp, 1));    // group all
 }
 
 void PairLuding::check_timestep()
 {
-  static const GuardStyle style{"Pair luding", "'pair_style luding spring_update before'",
-                                "'pair_style luding guard warn'"};
-  Luding::check_timestep(lmp, style, oscillators(), update->dt, spring_first, guard_stops, last_guard_message);
+  model.check_timestep(lmp, 1, update->dt);
 }
-
-/* ---------------------------------------------------------------------- */
 
 void PairLuding::finish()
 {
-  const DeepOverlaps run = overlaps.collect(world);
-  if (run.count > 0 && comm->me == 0)
-    error->warning(FLERR, "Pair luding: {} contact evaluations had an overlap larger than the "
-                   "smaller radius (worst overlap {:.3g} radii): the contact law is not meant "
-                   "for such overlaps; lower the growth rate or the time step", run.count, run.worst);
+  model.report_overlaps(lmp);
+}
+
+void *PairLuding::extract(const char *name, int &dim)
+{
+  dim = 0;
+  return (strcmp(name, "luding/model") == 0) ? &model : nullptr;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -446,7 +340,7 @@ void PairLuding::compute(int eflag, int vflag)
 void PairLuding::report_overlap(bigint count, double worst)
 {
   pvector[0] += static_cast<double>(count);
-  overlaps.add(count, worst);
+  model.add_overlaps(count, worst);
 }
 
 /* ----------------------------------------------------------------------
@@ -462,7 +356,7 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
   const double radsum = radius[i] + radius[j];
   for (int m = 0; m < single_extra; m++) svector[m] = 0.0;
   fforce = 0.0;
-  if (rsq >= radsum * radsum || layout_modes < 0) return 0.0;
+  if (rsq >= radsum * radsum || model.layout_modes < 0) return 0.0;
 
   // this contact's history: under i, or (the caller's list may hold the pair the other way
   // round) under j, seen from i
@@ -478,8 +372,8 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
   double fc[3], ti[3], tj[3];
   Report r;
   const Coeffs &c = coeff_of(itype, jtype);
-  const Scheme scheme{update->dt, spring_first, coulomb_net};
-  with_modes(pair_modes[itype * (atom->ntypes + 1) + jtype],
+  const Scheme scheme{update->dt, model.options.spring_first, model.options.coulomb_net};
+  with_modes(model.modes[model.kind(itype, jtype)],
              [&](auto m) { contact<decltype(m)::value, REPORT>(c, touch, motion, history, scheme, fc, ti, tj, r); });
   fforce = r.fn / std::sqrt(rsq);
   const double values[] = {r.delta, r.delta_max, r.fn, r.ft, r.fr, r.fo,
@@ -516,7 +410,7 @@ bool PairLuding::stored_history(int a, int b, double *record)
 void PairLuding::transfer_history(double *source, double *target, int itype, int jtype)
 {
   for (int k = 0; k < size_history; k++) target[k] = source[k];
-  const int modes = pair_modes[itype * (atom->ntypes + 1) + jtype];
+  const int modes = model.modes[model.kind(itype, jtype)];
   if (modes & SLIDE)
     for (int d = 0; d < 3; d++) target[slide_slot(modes) + d] = -source[slide_slot(modes) + d];
 }
@@ -555,17 +449,18 @@ void PairLuding::write_restart(FILE *fp)
                    "and migrates the atoms first, which scrambles the contact histories it writes (and "
                    "those the run continues with); write the file with 'write_restart FILE noinit' after a run");
   const int head[3] = {RESTART_FORMAT,
-                       (guard_stops ? 1 : 0) | (spring_first ? 2 : 0) | (coulomb_net ? 4 : 0), NCOEFF};
+                       (model.options.guard_stops ? 1 : 0) | (model.options.spring_first ? 2 : 0) |
+                           (model.options.coulomb_net ? 4 : 0), NCOEFF};
   fwrite(head, sizeof(int), 3, fp);
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (!setflag[i][j]) continue;
       double values[NCOEFF];
-      const auto fields = coeff_values(coeff_of(i, j));
+      const auto fields = coeff_values(model.coeffs[model.kind(i, j)]);
       for (int k = 0; k < NCOEFF; k++) values[k] = *fields[k];
       fwrite(values, sizeof(double), NCOEFF, fp);
-      fwrite(&pair_modes[i * (atom->ntypes + 1) + j], sizeof(int), 1, fp);
+      fwrite(&model.modes[model.kind(i, j)], sizeof(int), 1, fp);
     }
 }
 
@@ -581,9 +476,7 @@ void PairLuding::read_restart(FILE *fp)
     error->all(FLERR, "Pair luding: the restart file holds its coefficients in another layout (format "
                "word {}, {} coefficients; this plugin writes {} with {}): write it again with this "
                "plugin, or read it with the plugin that wrote it", head[0], head[2], RESTART_FORMAT, NCOEFF);
-  guard_stops = (head[1] & 1) != 0;
-  spring_first = (head[1] & 2) != 0;
-  coulomb_net = (head[1] & 4) != 0;
+  model.options = {(head[1] & 1) != 0, (head[1] & 2) != 0, (head[1] & 4) != 0};
   for (int i = 1; i < n; i++)
     for (int j = i; j < n; j++) {
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
@@ -592,25 +485,25 @@ void PairLuding::read_restart(FILE *fp)
       double values[NCOEFF];
       if (me == 0) {
         utils::sfread(FLERR, values, sizeof(double), NCOEFF, fp, nullptr, error);
-        utils::sfread(FLERR, &pair_modes[i * n + j], sizeof(int), 1, fp, nullptr, error);
+        utils::sfread(FLERR, &model.modes[model.kind(i, j)], sizeof(int), 1, fp, nullptr, error);
       }
       MPI_Bcast(values, NCOEFF, MPI_DOUBLE, 0, world);
-      MPI_Bcast(&pair_modes[i * n + j], 1, MPI_INT, 0, world);
-      Coeffs &c = coeff_of(i, j);
+      MPI_Bcast(&model.modes[model.kind(i, j)], 1, MPI_INT, 0, world);
+      Coeffs &c = model.coeffs[model.kind(i, j)];
       const auto fields = coeff_values(c);
       for (int k = 0; k < NCOEFF; k++) *fields[k] = values[k];
       set_derived(c);
-      coeff_of(j, i) = c;
-      pair_modes[j * n + i] = pair_modes[i * n + j];
+      model.coeffs[model.kind(j, i)] = c;
+      model.modes[model.kind(j, i)] = model.modes[model.kind(i, j)];
     }
   // the contact histories in the file are laid out by these modes
   set_pair_modes();
-  history_pair_modes = pair_modes;
+  model.keep_layout();
 }
 
 /* ---------------------------------------------------------------------- */
 
 double PairLuding::memory_usage()
 {
-  return Pair::memory_usage() + coeffs.size() * sizeof(Coeffs) + pair_modes.size() * sizeof(int);
+  return Pair::memory_usage() + model.coeffs.size() * sizeof(Coeffs) + model.modes.size() * sizeof(int);
 }

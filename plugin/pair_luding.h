@@ -8,8 +8,7 @@
 #define LMP_PAIR_LUDING_H
 
 #include "luding_clients.h"
-#include "luding_contact.h"
-#include "luding_guard.h"
+#include "luding_model.h"
 #include "atom.h"
 #include "fix_neigh_history.h"
 #include "force.h"
@@ -49,27 +48,14 @@ class PairLuding : public Pair, public Luding::TimestepGuarded, public Luding::C
   // smallest masses present), for time steps that follow the particle sizes
   double contact_time() override;
 
-  // what fix wall/luding takes from the pair style (after init_style())
-  const Luding::Coeffs &type_coeffs(int itype) const { return coeff_of(itype, itype); }
-  bool has_type_coeffs(int itype) const { return allocated && setflag[itype][itype]; }
-  int type_modes(int itype) const { return pair_modes[itype * (atom->ntypes + 1) + itype]; }
-  bool springs_first() const { return spring_first; }
-  bool net_coulomb() const { return coulomb_net; }
-  bool guard_is_error() const { return guard_stops; }
+  // "luding/model": the model (fix wall/luding ... pair takes each type's blocks and the options)
+  void *extract(const char *name, int &dim) override;
 
  protected:
   // Each type pair has its own modes (Luding::Mode bits of its blocks).  One history record
-  // serves all: as wide as the union of all pairs' modes (layout_modes); a pair uses its first
-  // history_size(its modes) slots, laid out by its own modes, and never the rest.
-  static constexpr int MIXED = -1;    // uniform_modes of a mixture: its contacts in sets by modes
-  int layout_modes;     // union of the pairs' modes, -1 until known
-  int uniform_modes;    // the one mode set of every pair, or MIXED
-  bool guard_stops;    // an unstable time step is an error (else a warning)
-  bool spring_first;   // friction springs advance before the force (else after)
-  bool coulomb_net;    // Coulomb limit from the net normal force (else its repulsive part)
-  std::vector<Luding::Coeffs> coeffs;    // (ntypes+1)^2, indexed by type pair
-  std::vector<int> pair_modes;           // modes of each type pair given or mixed (-1: none yet)
-  std::vector<int> history_pair_modes;   // the modes the stored contact histories were made with
+  // serves all: as wide as the union of all pairs' modes (model.layout_modes); a pair uses its
+  // first history_size(its modes) slots, laid out by its own modes, and never the rest.
+  Luding::Model model;
   double *maxrad;                        // largest radius a type can reach
   std::vector<double> minrad;            // smallest radius of a type present (infinite: none)
   std::vector<char> plastic_warned;      // type pairs whose plastic limit was found too deep
@@ -78,17 +64,8 @@ class PairLuding : public Pair, public Luding::TimestepGuarded, public Luding::C
 
   bool initialized_since_setup;     // init_style ran after the last run's set-up (write_restart's init)
   bool had_setup;                   // a run (or run 0) has set up: contacts may hold histories
-  Luding::DeepOverlaps overlaps;    // contacts deeper than the smaller radius, this run
-  std::string last_guard_message;
 
-  const Luding::Coeffs &coeff_of(int itype, int jtype) const
-  {
-    return coeffs[itype * (atom->ntypes + 1) + jtype];
-  }
-  Luding::Coeffs &coeff_of(int itype, int jtype)
-  {
-    return coeffs[itype * (atom->ntypes + 1) + jtype];
-  }
+  const Luding::Coeffs &coeff_of(int itype, int jtype) const { return model.coeffs[model.kind(itype, jtype)]; }
 
   // the style of its history fix (pair_style luding/kk: the Kokkos one)
   virtual std::string history_fix_style() const { return "NEIGH_HISTORY"; }
@@ -96,7 +73,6 @@ class PairLuding : public Pair, public Luding::TimestepGuarded, public Luding::C
   virtual bool stored_history(int a, int b, double *record);
 
   void allocate();
-  void mix(int, int);
   void set_max_radii();
   void warn_deep_plastic_limit(int, int);
 
@@ -104,10 +80,6 @@ class PairLuding : public Pair, public Luding::TimestepGuarded, public Luding::C
   void set_pair_modes();
 
   struct SerialSink;
-
-  // every contact mode of every type pair present as a damped oscillator, for the smallest
-  // masses present (collective)
-  std::vector<Luding::Oscillator> oscillators();
 
   // what a step tallies besides forces: nothing, energy and virial as LAMMPS asks
   // (ev_tally), or only the global virial (a pressure without energy: a barostat's
@@ -153,8 +125,7 @@ void PairLuding::eval_range(int iifrom, int iito, double **f, double **torque, S
     else eval<MODES, NO_TALLY>(iifrom, iito, f, torque, sink);
   };
   // one mode set (the common case) is one kernel for the whole loop, as if it were the only one
-  if (uniform_modes == MIXED) run(std::integral_constant<int, MIXED>());
-  else Luding::with_modes(uniform_modes, run);
+  model.dispatch(run);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -168,11 +139,11 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
-  const Luding::Scheme scheme{update->dt, spring_first, coulomb_net};
+  const Luding::Scheme scheme{update->dt, model.options.spring_first, model.options.coulomb_net};
   // the set-up force evaluation must not advance the history
   const bool advance = !update->setupflag;
   // the record of every pair (a pair uses its first slots); one mode set's is known at compile time
-  const int nh = (MODES == MIXED) ? size_history : Luding::history_size(MODES);
+  const int nh = (MODES == Luding::MIXED) ? size_history : Luding::history_size(MODES);
   constexpr int NH_MAX = Luding::history_size(Luding::SLIDE | Luding::ROLL | Luding::TWIST);
   const int ntp1 = atom->ntypes + 1;
 
@@ -197,7 +168,7 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
     const Luding::Motion motion{v[i], v[j], omega[i], omega[j]};
     double fc[3], ti[3], tj[3];
     Luding::Report report;
-    Luding::contact<M, OUTPUT>(coeffs[type[i] * ntp1 + type[j]], touch_ij, motion, history, scheme, fc, ti, tj,
+    Luding::contact<M, OUTPUT>(model.coeffs[type[i] * ntp1 + type[j]], touch_ij, motion, history, scheme, fc, ti, tj,
                                report);
     for (int d = 0; d < 3; d++) {
       f[i][d] += fc[d];
@@ -227,7 +198,7 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
   // own kernel: a kernel chosen per contact inside the loop costs a mispredicted branch each
   // (bench/mixture.py: no faster than every pair with all four modes)
   PendingSets *pending = nullptr;    // taken once: a thread-local look-up per contact is not free
-  if constexpr (MODES == MIXED) {
+  if constexpr (MODES == Luding::MIXED) {
     pending = &pending_contacts();
     for (auto &set : *pending) set.clear();
   }
@@ -256,12 +227,12 @@ void PairLuding::eval(int iifrom, int iito, double **f, double **torque, Sink &s
         continue;
       }
       touch[jj] = 1;
-      if constexpr (MODES == MIXED) (*pending)[pair_modes[itype * ntp1 + type[j]]].push_back({i, j, history});
+      if constexpr (MODES == Luding::MIXED) (*pending)[model.modes[itype * ntp1 + type[j]]].push_back({i, j, history});
       else evaluate(std::integral_constant<int, MODES>(), i, j, history, del, rsq);
     }
   }
 
-  if constexpr (MODES == MIXED) {
+  if constexpr (MODES == Luding::MIXED) {
     for (int modes = 0; modes < static_cast<int>(pending->size()); modes++) {
       if ((*pending)[modes].empty()) continue;
       Luding::with_modes(modes, [&](auto m) {

@@ -80,17 +80,7 @@ template <class DeviceType> void PairLudingKokkos<DeviceType>::init_style()
   request->set_kokkos_device(std::is_same_v<DeviceType, LMPDeviceType>);
 
   // the type pairs' coefficients and modes, on the device for the run
-  const int n = (atom->ntypes + 1) * (atom->ntypes + 1);
-  d_coeffs = Kokkos::View<Coeffs *, DeviceType>("luding/kk:coeffs", n);
-  d_pair_modes = Kokkos::View<int *, DeviceType>("luding/kk:pair_modes", n);
-  auto h_coeffs = Kokkos::create_mirror_view(d_coeffs);
-  auto h_modes = Kokkos::create_mirror_view(d_pair_modes);
-  for (int k = 0; k < n; k++) {
-    h_coeffs(k) = coeffs[k];
-    h_modes(k) = pair_modes[k] < 0 ? 0 : pair_modes[k];
-  }
-  Kokkos::deep_copy(d_coeffs, h_coeffs);
-  Kokkos::deep_copy(d_pair_modes, h_modes);
+  d_model.copy(model, "luding/kk");
 }
 
 // the guard and the end-of-run report read the host's masses, radii and types
@@ -142,7 +132,7 @@ template <class DeviceType> void PairLudingKokkos<DeviceType>::compute(int eflag
   newton_pair = force->newton_pair;
   ntp1 = atom->ntypes + 1;
   nh = size_history;
-  scheme = Scheme{update->dt, spring_first, coulomb_net};
+  scheme = Scheme{update->dt, model.options.spring_first, model.options.coulomb_net};
 
   auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
   d_numneigh = k_list->d_numneigh;
@@ -206,7 +196,7 @@ template <class DeviceType> bool PairLudingKokkos<DeviceType>::stored_history(in
   const auto h_history = fix_historyKK->k_firstvalue.h_view;
   for (int jj = 0; jj < h_numneigh(a); jj++) {
     if ((h_neighbors(a, jj) & NEIGHMASK) != b) continue;
-    const int modes = pair_modes[atom->type[a] * (atom->ntypes + 1) + atom->type[b]];
+    const int modes = model.modes[model.kind(atom->type[a], atom->type[b])];
     const bool flip = atom->tag[a] > atom->tag[b];
     for (int k = 0; k < size_history; k++) {
       const double value = h_history(a, size_history * jj + k);
@@ -222,8 +212,7 @@ template <class DeviceType>
 template <int NEIGHFLAG, int EVFLAG, int ADVANCE>
 void PairLudingKokkos<DeviceType>::launch_modes(int inum, EV_FLOAT &ev)
 {
-  if (uniform_modes == MIXED) launch<NEIGHFLAG, EVFLAG, ADVANCE, MIXED>(inum, ev);
-  else with_modes(uniform_modes, [&](auto m) { launch<NEIGHFLAG, EVFLAG, ADVANCE, decltype(m)::value>(inum, ev); });
+  model.dispatch([&](auto m) { launch<NEIGHFLAG, EVFLAG, ADVANCE, decltype(m)::value>(inum, ev); });
 }
 
 template <class DeviceType>
@@ -264,24 +253,9 @@ KOKKOS_INLINE_FUNCTION void PairLudingKokkos<DeviceType>::operator()(
       continue;
     }
     d_firsttouch(i, jj) = 1;
-    const int m = (MODES == MIXED) ? d_pair_modes(type[i] * ntp1 + type[j]) : MODES;
-    switch (m) {    // resolved at compile time for one mode set
-      case 0: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, 0>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
-      case SLIDE: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
-      case ROLL: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, ROLL>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
-      case SLIDE | ROLL:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
-        break;
-      case TWIST: one_contact<NEIGHFLAG, EVFLAG, ADVANCE, TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); break;
-      case SLIDE | TWIST:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
-        break;
-      case ROLL | TWIST:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, ROLL | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
-        break;
-      default:
-        one_contact<NEIGHFLAG, EVFLAG, ADVANCE, SLIDE | ROLL | TWIST>(i, j, jj, del, rsq, vi, wi, fi, ti, ev);
-    }
+    const int m = (MODES == MIXED) ? d_model.modes(type[i] * ntp1 + type[j]) : MODES;
+    // resolved at compile time for one mode set
+    with_modes(m, [&](auto mc) { one_contact<NEIGHFLAG, EVFLAG, ADVANCE, decltype(mc)::value>(i, j, jj, del, rsq, vi, wi, fi, ti, ev); });
   }
   for (int d = 0; d < 3; d++) {
     a_f(i, d) += fi[d];
@@ -328,7 +302,7 @@ KOKKOS_FORCEINLINE_FUNCTION void PairLudingKokkos<DeviceType>::one_contact(int i
   const Motion motion{vi, vj, wi, wj};
   double fc[3], tci[3], tcj[3];
   Report report;
-  contact<M, EVFLAG ? ENERGY : FORCES>(d_coeffs(type[i] * ntp1 + type[j]), touch_ij, motion, history, scheme, fc,
+  contact<M, EVFLAG ? ENERGY : FORCES>(d_model.coeffs(type[i] * ntp1 + type[j]), touch_ij, motion, history, scheme, fc,
                                         tci, tcj, report);
   if (ADVANCE) {
     if (flip)

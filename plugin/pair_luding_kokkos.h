@@ -9,6 +9,7 @@
 #define LMP_PAIR_LUDING_KOKKOS_H
 
 #include "kokkos_type.h"
+#include "luding_model_kokkos.h"
 #include "pair_kokkos.h"
 #include "pair_luding.h"
 
@@ -65,8 +66,7 @@ template <class DeviceType> class PairLudingKokkos : public PairLuding {
   typename AT::t_float_2d d_firsthistory;
 
   // each type pair's coefficients and modes, (ntypes+1)^2, copied at init
-  Kokkos::View<Luding::Coeffs *, DeviceType> d_coeffs;
-  Kokkos::View<int *, DeviceType> d_pair_modes;
+  Luding::DeviceModel<DeviceType> d_model;
   // contacts deeper than the smaller radius this step: count and the deepest delta/a_min
   Kokkos::View<double[2], DeviceType> d_overlap;
   typename Kokkos::View<double[2], DeviceType>::HostMirror h_overlap;    // made once: read every step

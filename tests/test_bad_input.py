@@ -162,7 +162,7 @@ REFUSED = [
     ("fix wall/luding: unknown keyword", "", f"fix w all wall/luding {NORMAL} zplane -0.01 NULL skin 1",
      r"unknown keyword 'skin'"),
     ("fix wall/luding: candidates value", "", f"fix w all wall/luding {NORMAL} zplane -0.01 NULL candidates 1",
-     r"fix wall/luding: candidates 1 \(expected yes or no\)"),
+     r"Illegal fix wall/luding command: candidates 1 \(expected yes or no\)"),
     ("fix wall/luding: unknown region", "", f"fix w all wall/luding {NORMAL} region nowhere",
      r"region nowhere does not exist"),
     # LAMMPS itself checks a region's motion variables when the region is defined
