@@ -158,13 +158,16 @@ void PairLuding::init_style()
 
   // the stored springs are laid out by the modes of their pairs: with other modes they mean nothing
   const std::string changed = model.changed_layout();
+  // no suffix: with -sf omp LAMMPS would make it NEIGH_HISTORY/OMP, which ignores transfer_history()
+  // and hands every slot over negated, delta_max and the rolling and torsion springs too
+  // (docs/upstream.md); the history is kept between steps, not in the threaded force loop
   const std::string args = " all " + history_fix_style() + " " + std::to_string(size_history);
   if (fix_history == nullptr) {
     if (!changed.empty())
       error->all(FLERR, "Pair luding: the blocks differ from the restart file's ({}): its contact "
                  "histories would be misread; give the file's blocks, or start from a data file", changed);
     fix_history = dynamic_cast<FixNeighHistory *>(
-        modify->replace_fix(history_id + "_DUMMY", history_id + args, 1));
+        modify->replace_fix(history_id + "_DUMMY", history_id + args, 0));
   } else {
     fix_history = dynamic_cast<FixNeighHistory *>(modify->get_fix_by_id(history_id));
     if (!fix_history) error->all(FLERR, "Pair luding: could not find its history fix {}", history_id);
@@ -173,7 +176,7 @@ void PairLuding::init_style()
         error->warning(FLERR, "Pair luding: the blocks changed between runs ({}): all contacts start "
                        "again without history", changed);
       modify->delete_fix(history_id);
-      fix_history = dynamic_cast<FixNeighHistory *>(modify->add_fix(history_id + args, 1));
+      fix_history = dynamic_cast<FixNeighHistory *>(modify->add_fix(history_id + args, 0));
     }
   }
   fix_history->pair = this;

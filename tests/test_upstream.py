@@ -81,3 +81,26 @@ def test_granular_restart_restores_no_cutoff(tmp_path: Path, again: str, broken:
         assert f1 == 0 and "Communication cutoff is 0.0" in proc.stdout
     else:
         assert f1 == pytest.approx(f0, rel=1e-12) and p1 == pytest.approx(p0, rel=1e-12)
+
+
+def omp_difference(tmp_path: Path, tangential: str, boundary: str) -> float:
+    """in.neigh_history_omp_transfer plain and with -sf omp: the largest difference in the dumped
+    forces and torques over the largest of them."""
+    dumps = []
+    for name, suffix in (("plain", []), ("omp", ["-sf", "omp", "-pk", "omp", "1"])):
+        where = tmp_path / f"{name}-{tangential.split()[0]}-{boundary.replace(' ', '')}"
+        stock("in.neigh_history_omp_transfer", where, 1, *suffix, "-var", "tangential", tangential,
+              "-var", "boundary", boundary)
+        dumps.append(where / "forces.dump")
+    return relative_difference(dumps[1], dumps[0])
+
+
+def test_neigh_history_omp_loses_ghost_partners_and_the_transfer_rule(tmp_path: Path):
+    """-sf omp makes pair granular's history fix NEIGH_HISTORY/OMP: in a closed box on one rank
+    linear_history (histories handed over negated, as the OMP fix does) agrees to round-off
+    (measured 0); across periodic images it does not (ghost partners are dropped: 0.022), and
+    mindlin_rescale, whose contact-radius slot must keep its sign, differs even in the closed box
+    (the pair's transfer_history ignored: 2.7e-4)."""
+    assert omp_difference(tmp_path, "linear_history 1e4 1.0 0.5", "f f f") < 1e-12
+    assert omp_difference(tmp_path, "linear_history 1e4 1.0 0.5", "p p f") > 1e-3     # the defect
+    assert omp_difference(tmp_path, "mindlin_rescale NULL 1.0 0.5", "f f f") > 1e-5  # the defect
