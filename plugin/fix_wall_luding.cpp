@@ -401,7 +401,9 @@ int FixWallLuding::find_contacts(int i, const FlatWalls &w, WallHit *found)
   const double *x = atom->x[i];
   const double radius = atom->radius[i];
   if (wallstyle != REGION) return flat_hits(w, x, radius, found);
-  if (!region->match(x[0], x[1], x[2])) return 0;
+  // Region::surface() finds no contact on the other side of its surface (its surface_interior and
+  // surface_exterior each find none there; Region::surface says so for open regions): no match()
+  // first, which would transform x once more
   const int nc = region->surface(x[0], x[1], x[2], radius);
   if (nc > nslot) error->one(FLERR, "fix wall/luding: a particle touches {} surfaces of region {} "
                              "(at most {} expected)", nc, region_id, nslot);
@@ -488,7 +490,7 @@ void FixWallLuding::build_candidates(const FlatWalls &w)
     }
     bool near = false;
     if (wallstyle == REGION) {
-      near = region->match(x[i][0], x[i][1], x[i][2]) && region->surface(x[i][0], x[i][1], x[i][2], reach) > 0;
+      near = region->surface(x[i][0], x[i][1], x[i][2], reach) > 0;
     } else if (wallstyle == ZCYLINDER) {
       near = cylinder_radius - std::sqrt(x[i][0] * x[i][0] + x[i][1] * x[i][1]) < reach;
     } else {
