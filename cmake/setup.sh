@@ -43,6 +43,10 @@ ensure_system_tools() {
   command -v xz      >/dev/null || missing+=(xz-utils)
   command -v ccache  >/dev/null || missing+=(ccache)
   command -v liggghts >/dev/null || missing+=(liggghts)
+  # LAMMPS' own force-style test harness (tests/harness): googletest's sources and libyaml
+  [ -f /usr/src/googletest/CMakeLists.txt ] || missing+=(googletest)
+  command -v pkg-config >/dev/null || missing+=(pkg-config)
+  pkg-config --exists yaml-0.1 2>/dev/null || missing+=(libyaml-dev)
   python3 -c 'import venv, ensurepip' 2>/dev/null || missing+=(python3-venv)
   [ ${#missing[@]} -eq 0 ] && return 0
   if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
@@ -54,7 +58,7 @@ ensure_system_tools() {
     # liggghts and ccache are optional for a user build; the rest is not
     local required=()
     for p in "${missing[@]}"; do
-      case $p in liggghts|ccache) say "note: $p not found (optional)";; *) required+=("$p");; esac
+      case $p in liggghts|ccache|googletest|pkg-config|libyaml-dev) say "note: $p not found (optional)";; *) required+=("$p");; esac
     done
     [ ${#required[@]} -eq 0 ] || die "missing system packages: ${required[*]} (install them, e.g. with apt-get, then rerun)"
   fi
@@ -169,16 +173,42 @@ build_lammps() {
   LMP=$bld/lmp
 }
 
+# ------------------------------------------- LAMMPS' force-style test harness
+# test_pair_style of LAMMPS' unittest/force-styles against the LAMMPS just built (tests/harness);
+# skipped, with a note, where googletest's sources or libyaml are missing (a user without root)
+build_harness() {
+  local bld=$BUILD_DIR/harness
+  HARNESS=""
+  if [ ! -f /usr/src/googletest/CMakeLists.txt ] || ! pkg-config --exists yaml-0.1 2>/dev/null; then
+    say "note: LAMMPS' test harness not built (needs googletest and libyaml-dev): its CTest cases are left out"
+    return 0
+  fi
+  local launcher=()
+  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  if [ ! -f "$bld/Makefile" ]; then
+    say "configuring LAMMPS' test harness in $bld"
+    cmake -S "$ROOT/tests/harness" -B "$bld" -DLAMMPS_SOURCE_DIR="$LAMMPS_SRC" \
+      -DLAMMPS_LIBRARY="$BUILD_DIR/lammps/liblammps.so" "${launcher[@]}" >"$BUILD_DIR/harness-configure.log" 2>&1 ||
+      die "harness configuration failed, see $BUILD_DIR/harness-configure.log"
+  fi
+  say "building LAMMPS' test harness"
+  cmake --build "$bld" -j "$JOBS" --target test_pair_style >"$BUILD_DIR/harness-build.log" 2>&1 ||
+    die "harness build failed, see $BUILD_DIR/harness-build.log"
+  HARNESS=$bld
+}
+
 # ----------------------------------------------------------------------- plugin
 build_plugin() {
   local bld=$BUILD_DIR/plugin
   local launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  if [ ! -f "$bld/Makefile" ] || ! grep -q "^LAMMPS_SOURCE_DIR:PATH=$LAMMPS_SRC\$" "$bld/CMakeCache.txt"; then
+  if [ ! -f "$bld/Makefile" ] || ! grep -q "^LAMMPS_SOURCE_DIR:PATH=$LAMMPS_SRC\$" "$bld/CMakeCache.txt" ||
+     ! grep -q "^LUDING_HARNESS_DIR:PATH=$HARNESS\$" "$bld/CMakeCache.txt"; then
     say "configuring the plugin in $bld"
     rm -rf "$bld"
     cmake -S "$ROOT/plugin" -B "$bld" -DCMAKE_BUILD_TYPE=Release -DLAMMPS_SOURCE_DIR="$LAMMPS_SRC" \
-      -DLUDING_TESTS=on -DLAMMPS_BINARY="$LMP" -DLUDING_PYTHON="$PYTHON" "${launcher[@]}" >"$BUILD_DIR/plugin-configure.log" 2>&1 ||
+      -DLUDING_TESTS=on -DLAMMPS_BINARY="$LMP" -DLUDING_PYTHON="$PYTHON" -DLUDING_HARNESS_DIR="$HARNESS" \
+      "${launcher[@]}" >"$BUILD_DIR/plugin-configure.log" 2>&1 ||
       die "plugin configuration failed, see $BUILD_DIR/plugin-configure.log"
   fi
   say "building the plugin"
@@ -310,6 +340,7 @@ main() {
   unpack_lammps
   ensure_venv
   build_lammps
+  build_harness
   build_plugin
   write_env
   setup_kokkos

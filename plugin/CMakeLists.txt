@@ -66,6 +66,7 @@ install(TARGETS ludingplugin LIBRARY DESTINATION lib/lammps/plugins)
 option(LUDING_TESTS "build the CTest tests (needs LAMMPS_BINARY)" OFF)
 set(LAMMPS_BINARY "" CACHE FILEPATH "lmp executable used by the tests")
 set(LUDING_PYTHON "" CACHE FILEPATH "Python with LAMMPS' module, used by the tests")
+set(LUDING_HARNESS_DIR "" CACHE PATH "build folder of LAMMPS' force-style harness (tests/harness), or empty")
 if(LUDING_TESTS)
   if(NOT LAMMPS_BINARY OR NOT EXISTS "${LAMMPS_BINARY}")
     message(FATAL_ERROR "LUDING_TESTS=on needs LAMMPS_BINARY, the lmp executable the tests run "

@@ -66,3 +66,21 @@ run_check(drum_granular_mpi2 COMMAND ${MPIEXEC_EXECUTABLE} -np 2 ${LAMMPS_BINARY
           EXPECT "drum: contacts by type pair: 1-1 [0-9]+, 1-2 [0-9]+, 2-2 [0-9]+ \\(LAMMPS granular\\)"
           CHECKS "atoms:1000:1000|contacts_11:1:20|contacts_12:1:30|contacts_22:0:9|theta:0.3141:0.3142"
           ENV "LAMMPS_PLUGIN_PATH=${PLUGIN_DIR}")
+
+# LAMMPS' own force-style harness (tests/harness: test_pair_style of LAMMPS' unittest/force-styles,
+# built by the set-up against the project's LAMMPS) on the project's YAML files: plain (newton on
+# and off, restart, nofdotr, write_data), omp and extract, against the reference forces, stress and
+# energies the files hold
+if(LUDING_HARNESS_DIR AND EXISTS ${LUDING_HARNESS_DIR}/test_pair_style)
+  file(GLOB HARNESS_YAML ${CMAKE_CURRENT_SOURCE_DIR}/harness/pair-*.yaml)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/harness)
+  foreach(yaml ${HARNESS_YAML})
+    get_filename_component(name ${yaml} NAME_WE)
+    add_test(NAME harness_${name}
+             COMMAND ${CMAKE_COMMAND} -E env LAMMPS_PLUGIN_PATH=${PLUGIN_DIR} OMP_PROC_BIND=false
+                     ${LUDING_HARNESS_DIR}/test_pair_style ${yaml}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/harness)
+  endforeach()
+else()
+  message(STATUS "LAMMPS' force-style harness not built (LUDING_HARNESS_DIR '${LUDING_HARNESS_DIR}'): its tests are left out")
+endif()
