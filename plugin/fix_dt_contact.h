@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
    fix dt/contact: a time step that follows the contact duration of pair
-   style luding as particles grow or shrink.  See docs/fix_dt_contact.md.
+   style luding as particles grow or shrink.  See docs/fix_dt_contact.rst.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_DT_CONTACT_H

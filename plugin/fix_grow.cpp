@@ -2,7 +2,7 @@
    fix grow: every N steps each particle's radius is multiplied by
    exp(RATE dt N) (da/dt = g_r a) and its mass follows at its own, fixed
    material density; growth stops exactly at a target volume fraction of
-   the periodic box or of a container region.  See docs/fix_grow.md.
+   the periodic box or of a container region.  See docs/fix_grow.rst.
 ------------------------------------------------------------------------- */
 
 #include "fix_grow.h"

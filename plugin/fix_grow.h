@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
    fix grow: exponential growth of particle radii at fixed material density
-   (da/dt = g_r a) in a periodic box or a container region.  See docs/fix_grow.md.
+   (da/dt = g_r a) in a periodic box or a container region.  See docs/fix_grow.rst.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_GROW_H

@@ -4,7 +4,7 @@
    the host (a new growth segment, atoms the fix has not seen, restarts),
    moved on the device where LAMMPS sorts and exchanges atoms there; the
    growth step, the neighbor-list safety check and the build's positions
-   stay on the device.  See docs/fix_grow.md.
+   stay on the device.  See docs/fix_grow.rst.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_GROW_KOKKOS_H

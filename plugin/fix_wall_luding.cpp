@@ -2,7 +2,7 @@
    fix wall/luding: Luding's contact law between particles and a wall.
    The wall is a sphere of infinite radius and mass (a12 = a_i, m12 = m_i,
    a'_ij = 2 a'_i), evaluated by the kernel of pair_style luding
-   (luding_contact.h).  See docs/fix_wall_luding.md.
+   (luding_contact.h).  See docs/fix_wall_luding.rst.
 ------------------------------------------------------------------------- */
 
 #include "fix_wall_luding.h"

@@ -1,7 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    fix wall/luding: Luding's contact law between particles and a wall (plane,
    z cylinder or any region), the wall a sphere of infinite radius and mass.
-   See docs/fix_wall_luding.md.
+   See docs/fix_wall_luding.rst.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_WALL_LUDING_H

@@ -4,7 +4,7 @@
    (luding_wall.h) and kernel; a region wall runs fix wall/luding's host
    code (LAMMPS' regions are host objects).  Settings, coefficients, the
    time-step guard and restarts are fix wall/luding's.  See
-   docs/fix_wall_luding.md.
+   docs/fix_wall_luding.rst.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_WALL_LUDING_KOKKOS_H

@@ -1,6 +1,6 @@
 /* ----------------------------------------------------------------------
    The coefficient blocks of Luding's contact law (pair_coeff luding,
-   fix wall/luding).  See docs/pair_luding.md.
+   fix wall/luding).  See docs/pair_luding.rst.
 ------------------------------------------------------------------------- */
 
 #include "luding_coeffs.h"

@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
    The coefficient blocks of Luding's contact law, read in one place for
-   pair_coeff luding and fix wall/luding.  See docs/pair_luding.md.
+   pair_coeff luding and fix wall/luding.  See docs/pair_luding.rst.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_LUDING_COEFFS_H

@@ -2,7 +2,7 @@
    Luding's cohesive-frictional contact: the per-contact kernel.
 
    Shared by pair_style luding and luding/omp.  The model (and every sign
-   convention) is the one stated in docs/pair_luding.md; n points from j to i,
+   convention) is the one stated in docs/pair_luding.rst; n points from j to i,
    forces and torques are those acting on i unless named _j.
 ------------------------------------------------------------------------- */
 

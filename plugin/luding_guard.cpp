@@ -1,6 +1,6 @@
 /* ----------------------------------------------------------------------
    The time-step guard of Luding's contact law, shared by pair_style luding
-   and fix wall/luding.  See docs/pair_luding.md.
+   and fix wall/luding.  See docs/pair_luding.rst.
 ------------------------------------------------------------------------- */
 
 #include "luding_guard.h"

@@ -2,7 +2,7 @@
    The time-step guard of Luding's contact law, one for pair_style luding and
    fix wall/luding: each contact mode of each type pair (or type and wall) is a
    damped oscillator; the guard stops a run whose step makes one unstable and
-   names the ways out.  See docs/pair_luding.md.
+   names the ways out.  See docs/pair_luding.rst.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_LUDING_GUARD_H

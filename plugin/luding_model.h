@@ -4,7 +4,7 @@
    the history layout and kernel they make, the scheme's options, the time-
    step guard and the report of deep overlaps.  pair_style luding (/omp, /kk)
    and fix wall/luding (/kk) each hold one; fix wall/luding ... pair reads the
-   pair style's through Pair::extract("luding/model").  See docs/pair_luding.md.
+   pair style's through Pair::extract("luding/model").  See docs/pair_luding.rst.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_LUDING_MODEL_H

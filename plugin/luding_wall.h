@@ -3,7 +3,7 @@
    wall/luding/kk (device functions in the KOKKOS build, as the kernel):
    where a plane or a z cylinder touches the particle, and what its wall
    contacts do this step (their history slots, the contact law, the walls'
-   reaction).  See docs/fix_wall_luding.md.
+   reaction).  See docs/fix_wall_luding.rst.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_LUDING_WALL_H

@@ -1,6 +1,6 @@
 /* ----------------------------------------------------------------------
    pair_style luding: Luding's elasto-plastic adhesive contact law with
-   sliding, rolling and torsion resistance.  See docs/pair_luding.md.
+   sliding, rolling and torsion resistance.  See docs/pair_luding.rst.
 ------------------------------------------------------------------------- */
 
 #include "pair_luding.h"

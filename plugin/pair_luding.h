@@ -1,7 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    pair_style luding: Luding's elasto-plastic adhesive contact law with
    sliding, rolling and torsion resistance (Granular Matter 10, 235, 2008).
-   See docs/pair_luding.md.
+   See docs/pair_luding.rst.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_PAIR_LUDING_H

@@ -1,7 +1,7 @@
 /* ----------------------------------------------------------------------
    pair_style luding/kk: pair_style luding's per-contact kernel in a Kokkos
    parallel loop over the half neighbor list (one thread per particle i;
-   forces on j atomically where threads share them).  See docs/pair_luding.md.
+   forces on j atomically where threads share them).  See docs/pair_luding.rst.
 ------------------------------------------------------------------------- */
 
 #include "pair_luding_kokkos.h"

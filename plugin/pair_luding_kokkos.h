@@ -2,7 +2,7 @@
    pair_style luding/kk: pair_style luding through LAMMPS' KOKKOS package.
    The same per-contact kernel (luding_contact.h, device functions in this
    build), its history in fix NEIGH_HISTORY/KK; settings, coefficients, the
-   time-step guard and restarts are pair_style luding's.  See docs/pair_luding.md.
+   time-step guard and restarts are pair_style luding's.  See docs/pair_luding.rst.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_PAIR_LUDING_KOKKOS_H

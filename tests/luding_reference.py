@@ -1,6 +1,6 @@
-"""An independent implementation of the contact law of docs/pair_luding.md.
+"""An independent implementation of the contact law of docs/pair_luding.rst.
 
-Written from docs/pair_luding.md, not from the plugin, in plain Python and numpy:
+Written from docs/pair_luding.rst, not from the plugin, in plain Python and numpy:
 the tests drive two spheres through prescribed motions in LAMMPS and replay
 the recorded states through this model, step by step.
 """
@@ -55,7 +55,7 @@ class Model:
 
 @dataclass
 class Contact:
-    """History of one contact, as docs/pair_luding.md defines it."""
+    """History of one contact, as docs/pair_luding.rst defines it."""
     delta_max: float = 0.0
     xi_t: np.ndarray = field(default_factory=lambda: np.zeros(3))
     xi_r: np.ndarray = field(default_factory=lambda: np.zeros(3))
@@ -180,7 +180,7 @@ def restitution_and_duration(k: float, gamma: float, m12: float) -> tuple[float,
 
 def wall_contact(m: Model, c: Contact, d, vi, v_wall, wi, ai, dt) -> Result:
     """Force and torque on sphere i of its contact with a wall: a sphere j of infinite
-    radius and mass that does not spin (docs/fix_wall_luding.md).  d is the vector from
+    radius and mass that does not spin (docs/fix_wall_luding.rst).  d is the vector from
     the wall's nearest point to the centre of i.  The limits a_j -> infinity of the
     sphere-sphere law: a12 = a_i, a'_ij = 2 a'_i, and no sliding arm of the wall."""
     d = np.asarray(d, dtype=float)

@@ -1,5 +1,5 @@
 """The benchmark scripts run (benchmarks are not tests: nothing here looks at a time): bench/frozen.py
-on a tiny state, bench/gpu.sh's refusals, and bench/bench_device.py through Kokkos' OpenMP back end,
+on a tiny state, bench/gas.py for a few steps in each code, bench/gpu.sh's refusals, and bench/bench_device.py through Kokkos' OpenMP back end,
 the CPU check of the device script (its GPU run needs a lent device)."""
 
 from __future__ import annotations
@@ -28,6 +28,19 @@ def test_frozen_bench_fits_every_variant_it_ran(tmp_path: Path) -> None:
     rows = [line for line in table.splitlines() if line.startswith("| luding normal tangential |")]
     assert len(rows) == 2 and all(row.count("/") == 2 for row in rows)
     assert table.count("| granular hooke + linear_history |") == 2
+
+
+def test_gas_bench_runs_each_code_on_its_own_gas(tmp_path: Path) -> None:
+    out = tmp_path / "gas.md"
+    proc = run([sys.executable, "bench/gas.py", "--skip", "1500", "--steps", "200", "--repeats", "1", "--out", str(out)])
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    cells = [line.strip().strip("|").split("|") for line in out.read_text().splitlines()
+             if line.startswith("| ") and "ns per" not in line]
+    rows = {c[0].strip(): c[1:] for c in cells}
+    assert rows["luding normal tangential"][2].strip() == "1.000"
+    assert "LAMMPS granular hooke + linear_history" in rows
+    # the lattice has melted: every code's spheres have neighbours, and contacts are counted
+    assert all(float(cells[-2]) > 0 and float(cells[-1]) >= 0 for cells in rows.values()), rows
 
 
 def test_frozen_bench_refuses_an_unknown_variant() -> None:

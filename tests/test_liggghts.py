@@ -67,7 +67,7 @@ def test_defect_rolling_and_torsion_share_one_spring_and_one_limit():
     assert off["tq_roll"] == pytest.approx(off["cap"], rel=1e-9)     # rolling slips at its limit
     assert on["tq_total"] == pytest.approx(on["cap"], rel=1e-9)      # both together at one limit
     assert on["tq_roll"] < 0.75 * on["cap"] and on["tq_twist"] < 0.75 * on["cap"]
-    # the paper (docs/pair_luding.md): each mode its own limit -> |total| = sqrt(2) cap
+    # the paper (docs/pair_luding.rst): each mode its own limit -> |total| = sqrt(2) cap
 
 
 def test_defect_rolling_spring_not_turned_with_the_contact():

@@ -193,7 +193,7 @@ def test_every_study_id_parses_back_and_the_cost_model():
         assert s is not None and s.key() == r.key(), r.id
     fixed = R.spec(mu=1, gr=0.2)
     fast = R.spec(mu=1, gr=0.2, dtF=113)
-    # the growth stage with dt/contact 113 needs 1.77x fewer steps (docs/fix_dt_contact.md)
+    # the growth stage with dt/contact 113 needs 1.77x fewer steps (docs/fix_dt_contact.rst)
     tdis_steps = R.DEFAULTS["tdis"] / 2e-6
     ratio = (fixed.expected_steps() - tdis_steps) / (fast.expected_steps() - tdis_steps)
     assert ratio == pytest.approx(1.77, rel=0.02)

@@ -150,6 +150,6 @@ def test_the_cost_model_takes_its_contact_duration_from_table_2(reproduce):
 
     t2 = deck_numbers(ROOT / "inputs" / "table2.in")
     assert (t2["a0"], t2["rho"], t2["k2"], t2["gn"]) == (5e-4, 2000.0, 100.0, 2e-4)
-    # the paper's dt = 2e-6 is t_c/113 at a0 (docs/fix_dt_contact.md)
+    # the paper's dt = 2e-6 is t_c/113 at a0 (docs/fix_dt_contact.rst)
     assert reproduce.TC0 == contact_duration(100.0, 2e-4, 2000 * 4 / 3 * 3.141592653589793 * 5e-4 ** 3 / 2)
     assert reproduce.TC0 / 2e-6 == pytest.approx(113.7, abs=0.05)

@@ -6,7 +6,7 @@ LAMMPS_PLUGIN_PATH).  Used by tests/test_stability.py and bench/stability_map.py
 Velocity Verlet (forces from half-step velocities) is stable for
 omega0 dt < 2 (sqrt(1 + zeta^2) - zeta).  The friction springs take their force
 from the spring before this step's increment (step 3 of the friction rule in
-docs/pair_luding.md), a lag that acts as a viscosity -k dt: their damping ratio
+docs/pair_luding.rst), a lag that acts as a viscosity -k dt: their damping ratio
 is zeta - omega0 dt / 2 and an undamped spring gains energy at any time step."""
 
 from __future__ import annotations
