@@ -41,7 +41,7 @@ boundary     p p p
 {comm}
 newton       off
 lattice      sc {rho}
-region       box block 0 {side} 0 {side} 0 {side}
+region       box block 0 {length} 0 {length} 0 {length} units box
 create_box   1 box
 create_atoms 1 box
 set          group all diameter 1.0
@@ -55,6 +55,7 @@ compute      contacts all contact/atom
 compute      sum all reduce sum c_contacts
 timestep     {dt}
 thermo_style custom step atoms c_sum
+thermo_modify norm no
 thermo       {every}
 run          {skip}
 run          {steps}
@@ -62,7 +63,7 @@ run          {steps}
 LAMMPS_VELOCITIES = "velocity     all create 1.0 4711 loop geom"
 # LIGGGHTS has no velocity create: Gaussian velocities of temperature 1 (sigma^2 = T/m) from atom
 # variables (one random stream, seeded by its first call; LIGGGHTS takes prime seeds)
-LIGGGHTS_VELOCITIES = """variable     sigma equal sqrt(1.0/(PI/6))
+LIGGGHTS_VELOCITIES = """variable     sigma atom sqrt(1.0/mass)
 variable     vx atom normal(0,v_sigma,104729)
 variable     vy atom normal(0,v_sigma,104729)
 variable     vz atom normal(0,v_sigma,104729)
@@ -102,7 +103,7 @@ def timed(name: str, workdir: Path, skip: int, steps: int) -> tuple[float, float
     program, law = LAWS[name]
     liggghts = program == "liggghts"
     deck = COMMON.format(comm="communicate single vel yes" if liggghts else "comm_modify  vel yes",
-                         rho=1 / SPACING ** 3, side=SIDE,
+                         rho=1 / SPACING ** 3, length=SIDE * SPACING,
                          velocities=LIGGGHTS_VELOCITIES if liggghts else LAMMPS_VELOCITIES, law=law, dt=DT,
                          steps=steps, skip=skip, every=max(steps // 20, 1))
     _, log = run_deck(deck, workdir, program=program, extra=[] if liggghts else ["-screen", "none"])
