@@ -5,6 +5,7 @@ docs/upstream.md says what each is, its cause as far as traced, and the fix it s
 
 from __future__ import annotations
 
+import os
 import subprocess
 from pathlib import Path
 
@@ -104,3 +105,29 @@ def test_neigh_history_omp_loses_ghost_partners_and_the_transfer_rule(tmp_path: 
     assert omp_difference(tmp_path, "linear_history 1e4 1.0 0.5", "f f f") < 1e-12
     assert omp_difference(tmp_path, "linear_history 1e4 1.0 0.5", "p p f") > 1e-3     # the defect
     assert omp_difference(tmp_path, "mindlin_rescale NULL 1.0 0.5", "f f f") > 1e-5  # the defect
+
+
+HARNESS = Path(os.environ.get("BUILD_DIR", ROOT / "build")) / "harness" / "test_pair_style"
+
+
+@pytest.mark.parametrize("again", [False, True])
+def test_lammps_harness_fails_pair_granular_across_a_restart(tmp_path: Path, again: bool):
+    """LAMMPS' own test_pair_style (tests/harness) on pair granular (hooke, linear_history, damping
+    velocity; tests/upstream/pair-granular_hooke.yaml): `plain` fails its restart_forces (O(1): the
+    restart's cutoff is 0, in.granular_restart_cutoff's defect), and passes with `pair_style
+    granular` given again after read_restart (the harness's post_commands)."""
+    if not HARNESS.is_file():
+        pytest.skip(f"LAMMPS' harness is not built ({HARNESS}: the set-up builds it with googletest and libyaml)")
+    yaml = (DECKS / "pair-granular_hooke.yaml").read_text()
+    if again:
+        yaml = yaml.replace('post_commands: ! ""', "post_commands: ! |\n  pair_style granular")
+    (tmp_path / "test.yaml").write_text(yaml)
+    env = {**_child_env(), "LAMMPS_PLUGIN_PATH": ""}
+    proc = subprocess.run([str(HARNESS), "test.yaml", "--gtest_filter=PairStyle.plain"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=300, env=env)
+    out = proc.stdout + proc.stderr
+    if again:
+        assert proc.returncode == 0 and "[       OK ] PairStyle.plain" in out, out[-3000:]
+    else:
+        assert proc.returncode != 0 and "EXPECT_FORCES: restart_forces" in out, out[-3000:]   # the defect
+        assert "EXPECT_FORCES: init_forces" not in out and "EXPECT_FORCES: run_forces" not in out
