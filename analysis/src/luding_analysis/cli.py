@@ -1,4 +1,4 @@
-"""Command line: luding-analysis {inspect,fit,structure,figures,compare,report,reduce,derive,table,packing,knobs}."""
+"""Command line: luding-analysis {inspect,fit,structure,figures,compare,report,reduce,derive,table,packing,fields,knobs}."""
 
 from __future__ import annotations
 
@@ -8,6 +8,8 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 from typing import Sequence
+
+import numpy as np
 
 
 from luding_analysis import __version__
@@ -271,6 +273,40 @@ def cmd_packing(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_fields(args: argparse.Namespace) -> int:
+    from luding_analysis.io.csvtable import write_csv
+    from luding_analysis.io.dumps import read_tables
+    from luding_analysis.physics.coarse_grain import Grid, Kernel, fields_of_frame, time_average
+
+    frames = read_tables(args.atoms)
+    contacts = {t.step: t for t in read_tables(args.contacts)} if args.contacts else {}
+    if not args.axes or set(args.axes) - set("xyz") or len(set(args.axes)) != len(args.axes):
+        raise AnalysisError(f"--axes {args.axes}: give one to three of x, y and z, each once")
+    grid = Grid.regular(frames[0].box, frames[0].periodic, {"xyz".index(a): args.cells for a in args.axes})
+    kernel = Kernel(args.kernel, args.width)
+    fields = []
+    for frame in frames:
+        if not np.allclose(frame.box, frames[0].box):
+            raise AnalysisError(f"{args.atoms}: the box changes at step {frame.step}: one grid cannot average it")
+        if args.contacts and frame.step not in contacts:
+            raise AnalysisError(f"{args.contacts}: no contacts at step {frame.step} of {args.atoms}")
+        fields.append(fields_of_frame(frame, grid, kernel, contacts.get(frame.step), tuple(args.pair), tuple(args.force),
+                                      args.material_density))
+    mean = time_average(fields)
+    pairs = [("xx", 0, 0), ("yy", 1, 1), ("zz", 2, 2), ("xy", 0, 1), ("xz", 0, 2), ("yz", 1, 2)]
+    rows = []
+    for k, point in enumerate(grid.points):
+        row = {"xyz"[a]: point[n] for n, a in enumerate(grid.axes)}
+        row["density"] = mean.density[k]
+        row.update({f"v{c}": mean.velocity[k, n] for n, c in enumerate("xyz")})
+        row.update({f"Pk_{name}": mean.kinetic[k, a, b] for name, a, b in pairs})
+        row.update({f"Pc_{name}": mean.contact[k, a, b] for name, a, b in pairs})
+        rows.append(row)
+    out = write_csv(rows, Path(args.out))
+    print(f"wrote {out}: {len(rows)} points, {len(frames)} frames averaged, {args.kernel} kernel of width {args.width:g}")
+    return 0
+
+
 def _repository(start: Path) -> Path:
     """The checkout the docs are in: LUDING_ROOT, else the first folder up from `start` with inputs/in.compress."""
     import os
@@ -416,6 +452,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--slab", type=float, default=1.0, help="slab thickness in mean diameters (default 1)")
     _common(p)
     p.set_defaults(func=cmd_packing)
+
+    p = sub.add_parser("fields", help="coarse-grained density, velocity and stress from dumps (time-averaged)",
+                       description="Coarse-grained fields (luding_analysis.physics.coarse_grain) on a grid along "
+                                   "AXES of the box, the other axes averaged, over every frame of a per-atom dump "
+                                   "(id x y z vx vy vz, and mass or radius), with the contact stress from a local "
+                                   "dump at the same steps (the two atoms' ids and the force on the first: compute "
+                                   "property/local patom1 patom2 and compute pair/local fx fy fz, a frictionless "
+                                   "law's whole force). Writes a CSV: the grid coordinates, density, velocity, and "
+                                   "the kinetic (Pk_) and contact (Pc_) parts of the pressure tensor (compression positive).")
+    p.add_argument("atoms", metavar="ATOMS_DUMP")
+    p.add_argument("--contacts", metavar="LOCAL_DUMP", help="the contacts' local dump (default: no contact stress)")
+    p.add_argument("--pair", nargs=2, metavar="COLUMN", default=["c_pp[1]", "c_pp[2]"],
+                   help="the local dump's columns of the two atoms' ids (default c_pp[1] c_pp[2])")
+    p.add_argument("--force", nargs=3, metavar="COLUMN", default=["c_pl[1]", "c_pl[2]", "c_pl[3]"],
+                   help="its columns of the force on the first atom (default c_pl[1] c_pl[2] c_pl[3])")
+    p.add_argument("--axes", default="z", help="the grid's axes, e.g. z, xz or xyz (default z)")
+    p.add_argument("--cells", type=int, default=40, help="grid cells along each axis (default 40)")
+    p.add_argument("--kernel", choices=("gaussian", "lucy"), default="gaussian")
+    p.add_argument("--width", type=float, required=True, help="kernel width (gaussian: its standard deviation)")
+    p.add_argument("--material-density", type=float, help="for masses from the radius column (no mass column)")
+    p.add_argument("--out", required=True, metavar="CSV")
+    p.set_defaults(func=cmd_fields)
 
     p = sub.add_parser("knobs", help="the decks' knob tables (run ids, provenance names, defaults) for the docs",
                        description="Print the knob tables made from the decks' schemas (luding_analysis.io.decks): "

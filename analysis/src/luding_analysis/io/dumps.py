@@ -121,3 +121,47 @@ def load_frames(paths: Sequence[Path], steps: Sequence[int] | None = None) -> li
         what = "no frames" if steps is None else f"no frames at steps {', '.join(map(str, steps))}"
         raise DumpError(f"{what} in {', '.join(str(p) for p in paths) or 'no dump files'}")
     return sorted(frames, key=lambda f: f.step)
+
+
+@dataclass
+class Table:
+    """One frame of a LAMMPS text dump as its columns: a per-atom dump (`ITEM: ATOMS`) or a local one
+    (`ITEM: ENTRIES`, e.g. compute pair/local and property/local), with the box and which of its
+    axes are periodic."""
+
+    step: int
+    box: np.ndarray                       # (3, 2): lo, hi per axis
+    periodic: tuple[bool, bool, bool]
+    columns: dict[str, np.ndarray]
+    source: Path
+
+    def __len__(self) -> int:
+        return len(next(iter(self.columns.values()))) if self.columns else 0
+
+    def column(self, name: str) -> np.ndarray:
+        if name not in self.columns:
+            raise DumpError(f"{self.source}: no column '{name}' at step {self.step} (it has {', '.join(self.columns)})")
+        return self.columns[name]
+
+
+def read_tables(path: str | os.PathLike[str]) -> list[Table]:
+    """Every frame of a text dump, per-atom or local, as columns by name (full precision, in file order)."""
+    path = Path(path)
+    if not path.is_file():
+        raise MissingFileError(f"dump file not found: {path}")
+    lines = path.read_text(errors="replace").splitlines()
+    tables, i = [], 0
+    while i < len(lines):
+        if not lines[i].startswith("ITEM: TIMESTEP"):
+            raise DumpError(f"{path}:{i + 1}: expected 'ITEM: TIMESTEP', got '{lines[i][:40]}'")
+        step, count = int(lines[i + 1].split()[0]), int(lines[i + 3].split()[0])
+        flags = lines[i + 4].split()[3:6] or ["pp", "pp", "pp"]
+        box = np.array([[float(v) for v in lines[i + 5 + k].split()[:2]] for k in range(3)])
+        header = lines[i + 8]
+        if not (header.startswith("ITEM: ATOMS") or header.startswith("ITEM: ENTRIES")):
+            raise DumpError(f"{path}:{i + 9}: expected 'ITEM: ATOMS' or 'ITEM: ENTRIES', got '{header[:40]}'")
+        names = header.split()[2:]
+        rows = np.array([line.split() for line in lines[i + 9:i + 9 + count]], dtype=float).reshape(count, len(names))
+        tables.append(Table(step, box, tuple(f == "pp" for f in flags), {n: rows[:, k] for k, n in enumerate(names)}, path))
+        i += 9 + count
+    return tables
