@@ -243,6 +243,7 @@ void FixWallLuding::init()
     }
   }
   model.summarize();
+  model.report_kernel(lmp);
 
   // the options follow the pair style unless this fix says otherwise
   const Options of_pair = pair_model ? pair_model->options : Options();

@@ -12,6 +12,7 @@
 #include "lammps.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -141,6 +142,23 @@ void Model::summarize()
     layout_modes |= m;
   }
   if (!one_set) uniform_modes = MIXED;
+}
+
+void Model::report_kernel(LAMMPS *lmp)
+{
+  std::string report;
+  if (uniform_modes != MIXED) {
+    report = fmt::format("one kernel for every {}: '{}'", shape == PAIRS ? "type pair" : "type", modes_text(uniform_modes));
+  } else {
+    std::vector<int> sets;
+    for (int m : modes)
+      if (m >= 0 && std::find(sets.begin(), sets.end(), m) == sets.end()) sets.push_back(m);
+    std::sort(sets.begin(), sets.end());
+    report = fmt::format("a mixture: {} with the kernel of their own mode set of", shape == PAIRS ? "contacts" : "atoms");
+    for (std::size_t k = 0; k < sets.size(); k++) report += fmt::format("{} '{}'", k ? "," : "", modes_text(sets[k]));
+  }
+  if (report != last_kernel_report && lmp->comm->me == 0) utils::logmesg(lmp, "{}: {}\n", voice.name, report);
+  last_kernel_report = report;
 }
 
 std::string Model::changed_layout() const

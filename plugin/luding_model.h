@@ -75,6 +75,10 @@ namespace Luding {
     // layout_modes and uniform_modes from the kinds with blocks
     void summarize();
 
+    // say (rank 0, into the log, when it changed) which kernel dispatch() runs: the one mode set's
+    // for the whole loop, or a mixture's sets
+    void report_kernel(LAMMPS *lmp);
+
     // body(std::integral_constant<int, MODES>) with the kinds' one mode set, or MIXED
     template <class Body> void dispatch(Body &&body) const
     {
@@ -110,6 +114,7 @@ namespace Luding {
     bigint deep_count = 0;    // contact evaluations deeper than a radius this run, and the
     double deepest = 0.0;     // deepest of them over its radius
     std::string last_guard_message;
+    std::string last_kernel_report;
   };
 
 }    // namespace Luding

@@ -56,7 +56,7 @@ PairLuding::PairLuding(LAMMPS *lmp) :
   finitecutflag = 1;
   size_history = 1;
   nondefault_history_transfer = 1;
-  single_extra = 9;
+  single_extra = 12;
   svector = new double[single_extra];
   // compute pair luding: [1] contact evaluations deeper than the smaller radius on this rank
   // since the style was made (compute pair sums the ranks)
@@ -152,6 +152,7 @@ void PairLuding::init_style()
                "fix cannot send contact histories back to their owners on a tiled domain");
 
   set_pair_modes();
+  model.report_kernel(lmp);
   size_history = history_size(model.layout_modes);
 
   neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_HISTORY);
@@ -348,8 +349,9 @@ void PairLuding::report_overlap(bigint count, double worst)
 
 /* ----------------------------------------------------------------------
    single(): the contact as it stands, without advancing its history.
-   svector: delta, delta_max, f_n, |f_t|, |f_r|, |f_o|, and 1/0 for
-   sliding, rolling and twisting slipping.
+   svector: delta, delta_max, f_n, |f_t|, |f_r|, |f_o|, 1/0 for sliding,
+   rolling and twisting slipping, and the contact force on i (x, y, z: normal
+   and sliding, for the contact stress; fforce is the normal part only).
 ------------------------------------------------------------------------- */
 
 double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double /*factor_coul*/,
@@ -381,26 +383,35 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
   fforce = r.fn / std::sqrt(rsq);
   const double values[] = {r.delta, r.delta_max, r.fn, r.ft, r.fr, r.fo,
                            double((r.sliding & SLIDE) != 0), double((r.sliding & ROLL) != 0),
-                           double((r.sliding & TWIST) != 0)};
+                           double((r.sliding & TWIST) != 0), fc[0], fc[1], fc[2]};
   memcpy(svector, values, sizeof(values));
   return r.energy;
 }
 
 /* ----------------------------------------------------------------------
    the history a holds for contact (a,b) in the pair's neighbor list, into
-   record; false where a is a ghost (only owned atoms have lists) or b is not
-   in a's list
+   record; false where b is not in a's list.  A ghost a (a periodic image, or
+   an atom of another rank) has no list: its owner's list holds the contact if
+   this rank owns it, with b's image at the same separation
 ------------------------------------------------------------------------- */
 
 bool PairLuding::stored_history(int a, int b, double *record)
 {
-  if (a >= atom->nlocal) return false;
-  const int *jlist = list->firstneigh[a];
-  for (int jj = 0; jj < list->numneigh[a]; jj++)
-    if ((jlist[jj] & NEIGHMASK) == b) {
-      memcpy(record, &fix_history->firstvalue[a][size_history * jj], size_history * sizeof(double));
-      return true;
-    }
+  double **x = atom->x;
+  int owner = a;
+  if (a >= atom->nlocal) owner = (atom->map_style != Atom::MAP_NONE) ? atom->map(atom->tag[a]) : -1;
+  if (owner < 0 || owner >= atom->nlocal) return false;
+  const double del[3] = {x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]};
+  const int *jlist = list->firstneigh[owner];
+  for (int jj = 0; jj < list->numneigh[owner]; jj++) {
+    const int k = jlist[jj] & NEIGHMASK;
+    if (atom->tag[k] != atom->tag[b]) continue;
+    double mismatch = 0.0;
+    for (int d = 0; d < 3; d++) mismatch += std::fabs(x[owner][d] - x[k][d] - del[d]);
+    if (mismatch > 1e-9 * (std::fabs(del[0]) + std::fabs(del[1]) + std::fabs(del[2]))) continue;
+    memcpy(record, &fix_history->firstvalue[owner][size_history * jj], size_history * sizeof(double));
+    return true;
+  }
   return false;
 }
 

@@ -171,6 +171,9 @@ def test_each_uniform_mode_set_equals_the_cpu_style(tmp_path: Path, modes: str):
     deck = scene("pair_style luding", f"pair_coeff * * {coeffs}", (150,))
     ref = run(cpu(), deck, tmp_path / "cpu")
     assert_same(run(kokkos(), deck, tmp_path / "kk", args=KK), ref)
+    # the style says which kernel it runs: this set's for every pair, not the mixture's
+    log = (tmp_path / "kk" / "log.lammps").read_text()
+    assert f"Pair luding: one kernel for every type pair: '{' '.join(['normal', *modes.split()])}'" in log
     assert np.abs(ref[:, 10:13]).max() > 0
     if modes:
         assert np.abs(ref[:, 13:16]).max() > 0     # the modes' torques acted
@@ -182,6 +185,8 @@ def test_a_mixture_of_modes_equals_the_cpu_style(tmp_path: Path):
     coeffs = f"pair_coeff 1 1 {PLAIN}\n pair_coeff 2 2 {TABLE2}\n pair_coeff 1 2 {PLAIN}"
     deck = scene("pair_style luding", coeffs, (300,))
     assert_same(run(kokkos(), deck, tmp_path / "kk", args=KK), run(cpu(), deck, tmp_path / "cpu"))
+    assert ("Pair luding: a mixture: contacts with the kernel of their own mode set of 'normal tangential', "
+            "'normal tangential rolling twisting'") in (tmp_path / "kk" / "log.lammps").read_text()
 
 
 def test_two_ranks_and_a_restart_give_the_same_state(tmp_path: Path):

@@ -458,8 +458,8 @@ def build_parser() -> argparse.ArgumentParser:
                                    "AXES of the box, the other axes averaged, over every frame of a per-atom dump "
                                    "(id x y z vx vy vz, and mass or radius), with the contact stress from a local "
                                    "dump at the same steps (the two atoms' ids and the force on the first: compute "
-                                   "property/local patom1 patom2 and compute pair/local fx fy fz, a frictionless "
-                                   "law's whole force). Writes a CSV: the grid coordinates, density, velocity, and "
+                                   "property/local patom1 patom2 and compute pair/local p10 p11 p12, pair luding's "
+                                   "whole contact force). Writes a CSV: the grid coordinates, density, velocity, and "
                                    "the kinetic (Pk_) and contact (Pc_) parts of the pressure tensor (compression positive).")
     p.add_argument("atoms", metavar="ATOMS_DUMP")
     p.add_argument("--contacts", metavar="LOCAL_DUMP", help="the contacts' local dump (default: no contact stress)")

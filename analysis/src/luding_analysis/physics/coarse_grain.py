@@ -151,6 +151,12 @@ def coarse_grain(grid: Grid, kernel: Kernel, positions: np.ndarray, velocities: 
     the indices of the two particles and the force on i from j (K, 3), each contact once."""
     positions, velocities = np.asarray(positions, float), np.asarray(velocities, float)
     masses = np.asarray(masses, float)
+    for a in grid.axes:
+        half = 0.5 * (grid.box[a, 1] - grid.box[a, 0])
+        if grid.periodic[a] and kernel.cutoff > half:
+            raise AnalysisError(f"kernel: a {kernel.kind} of width {kernel.width:g} reaches {kernel.cutoff:g}, beyond half "
+                                f"the periodic box along {'xyz'[a]} ({half:g}): its images would overlap; use a width "
+                                f"below {half / (kernel.cutoff / kernel.width):g}")
     dim, m_points = len(grid.axes), len(grid.points)
     scale = 1.0 / grid.averaged_measure
     density = np.zeros(m_points)
@@ -197,7 +203,7 @@ def fields_of_frame(atoms: "Table", grid: Grid, kernel: Kernel, contacts: "Table
     """The fields of one frame of a per-atom dump (id, x y z, vx vy vz, and mass, or radius with the
     material density) and, for the contact stress, of a local dump at the same step with the two
     atoms' ids and the force on the first (compute property/local patom1 patom2, compute pair/local
-    fx fy fz: the whole force for a frictionless law)."""
+    p10 p11 p12: pair luding's whole contact force)."""
     ids = atoms.column("id").astype(int)
     x = np.stack([atoms.column(c) for c in ("x", "y", "z")], axis=1)
     v = np.stack([atoms.column(c) for c in ("vx", "vy", "vz")], axis=1)
