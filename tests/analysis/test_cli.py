@@ -21,7 +21,7 @@ def run_cli(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, s
     return code, out.out, out.err
 
 
-@pytest.mark.parametrize("command", ["inspect", "fit", "structure", "figures", "compare"])
+@pytest.mark.parametrize("command", ["inspect", "fit", "structure", "figures", "compare", "fields"])
 def test_help(command: str, capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as exc:
         main([command, "--help"])
@@ -211,3 +211,19 @@ def test_reductions_from_two_threads_keep_their_own_text(big_run: Path, tmp_path
         assert "two fixed windows" in (out / "fit.txt").read_text()
         assert json.loads((out / "run.json").read_text())["fit"] is True
     assert sys.stdout is stdout
+
+
+def test_luding_run_help_needs_no_catalogue(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    """luding-run --help in a folder without a catalogue (and none in the environment) says what it
+    is and how to give one; without --help the missing catalogue is an error."""
+    from luding_analysis.jobs import runner
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("LUDING_CATALOGUE", raising=False)
+    monkeypatch.setattr("sys.argv", ["luding-run", "--help"])
+    assert runner.cli() == 0
+    assert "usage: luding-run --catalogue FILE" in capsys.readouterr().out
+    monkeypatch.setattr("sys.argv", ["luding-run", "status"])
+    assert runner.cli() == 2
+    assert "no catalogue ''" in capsys.readouterr().err

@@ -108,9 +108,24 @@ def cli() -> int:
         i = argv.index("--catalogue")
         path, argv = argv[i + 1], argv[:i] + argv[i + 2:]
     if not path or not Path(path).is_file():
+        if any(a in ("-h", "--help") for a in argv):
+            print(CLI_USAGE)
+            return 0
         print(f"luding-run: no catalogue {path!r} (give --catalogue FILE or set LUDING_CATALOGUE)", file=sys.stderr)
         return 2
     return load_catalogue(Path(path)).main(argv)
+
+
+CLI_USAGE = """usage: luding-run --catalogue FILE [--help | COMMAND ...]
+
+The driver of a catalogue's runs: it starts them (or resumes them from their last restart file),
+shows their progress, checks them (--check) and writes Slurm scripts.  A catalogue is a Python file
+that defines RUNNER, a luding_analysis.jobs.runner.Runner (the paper's: inputs/reproduce.py).
+
+  --catalogue FILE   the catalogue (or set LUDING_CATALOGUE)
+  --help             this text; with a catalogue, its own commands and options
+
+luding-run --catalogue inputs/reproduce.py --help lists the paper's runs' commands."""
 
 
 def hms(s: float) -> str:
