@@ -63,13 +63,34 @@ out=$(cd "$out" && pwd)
 cmd=${exact//\\/\/}
 cmd=${cmd//\"/\'}
 logargs=(-log "$out/log.lammps")
+lmp=(lmp)
+if [ -n "$kk" ]; then
+  [ -x "${LMP_KOKKOS:-}" ] || { echo "run_compress.sh: --kk needs the KOKKOS build (KOKKOS_SOURCE=... make setup: \$LMP_KOKKOS)" >&2; exit 2; }
+  if [ "$kk" = gpu ]; then device=(g 1); else device=(t "$kk"); fi
+  lmp=("$LMP_KOKKOS" -k on "${device[@]}" -sf kk -pk kokkos newton off neigh half)
+fi
 if [ "$resume" = 1 ]; then
-  newest() { ls "$out"/restart."$1".* 2>/dev/null | sed 's/.*\.//' | grep -E '^[0-9]+$' | sort -n | tail -1; }
-  if s=$(newest unload) && [ -n "$s" ]; then file=$out/restart.unload.$s; stage=unload
-  elif [ -f "$out/restart.numax" ] && [ -f "$out/restart.numax.step" ]; then
-    file=$out/restart.numax; stage=unload; s=$(cat "$out/restart.numax.step")
-  elif s=$(newest load) && [ -n "$s" ]; then file=$out/restart.load.$s; stage=load
-  else echo "run_compress.sh: --resume: no restart file in $out" >&2; exit 1; fi
+  # the restart files of a stage, newest first
+  steps() { ls "$out"/restart."$1".* 2>/dev/null | sed 's/.*\.//' | grep -E '^[0-9]+$' | sort -rn; }
+  # a run killed while LAMMPS writes a restart file leaves it cut short: resume from the newest
+  # one LAMMPS can read back
+  readable() { echo "read_restart $1" | "${lmp[@]}" -log none -screen none -nocite >/dev/null 2>&1; }
+  file=""
+  for s in $(steps unload); do
+    if readable "$out/restart.unload.$s"; then file=$out/restart.unload.$s; stage=unload; break; fi
+    echo "[run_compress] $out/restart.unload.$s cannot be read (cut short?): an older one"
+  done
+  if [ -z "$file" ] && [ -f "$out/restart.numax" ] && [ -f "$out/restart.numax.step" ]; then
+    if readable "$out/restart.numax"; then file=$out/restart.numax; stage=unload; s=$(cat "$out/restart.numax.step")
+    else echo "[run_compress] $out/restart.numax cannot be read (cut short?): an older one"; fi
+  fi
+  if [ -z "$file" ]; then
+    for s in $(steps load); do
+      if readable "$out/restart.load.$s"; then file=$out/restart.load.$s; stage=load; break; fi
+      echo "[run_compress] $out/restart.load.$s cannot be read (cut short?): an older one"
+    done
+  fi
+  [ -n "$file" ] || { echo "run_compress.sh: --resume: no readable restart file in $out" >&2; exit 1; }
   echo "[run_compress] resuming from $file (step $s, stage $stage)"
   # drop thermo lines past the restart step: they are simulated again
   if [ -f "$out/log.lammps" ]; then
@@ -78,12 +99,6 @@ if [ "$resume" = 1 ]; then
   fi
   vars+=(-var resume "$file" -var rstage "$stage")
   logargs=(-log none)
-fi
-lmp=(lmp)
-if [ -n "$kk" ]; then
-  [ -x "${LMP_KOKKOS:-}" ] || { echo "run_compress.sh: --kk needs the KOKKOS build (KOKKOS_SOURCE=... make setup: \$LMP_KOKKOS)" >&2; exit 2; }
-  if [ "$kk" = gpu ]; then device=(g 1); else device=(t "$kk"); fi
-  lmp=("$LMP_KOKKOS" -k on "${device[@]}" -sf kk -pk kokkos newton off neigh half)
 fi
 launch=("${lmp[@]}")
 # LUDING_MPIRUN: the MPI launcher (default mpirun; srun on a Slurm cluster)

@@ -283,3 +283,20 @@ def test_dumps_read_with_mdanalysis(short_runs):
 
     u = mda.Universe(str(short_runs[1]["out"] / "dump.load_numax.lammpstrj"), format="LAMMPSDUMP")
     assert len(u.atoms) == 216
+
+
+def test_resume_skips_a_restart_file_cut_short(tmp_path):
+    """A run killed while LAMMPS writes a restart file leaves it cut short: --resume takes the newest
+    one LAMMPS can read back (here the newest is truncated to half, deterministically), says so,
+    and the run ends as a run that was not killed does."""
+    out = tmp_path / "run"
+    run_compress(out, "--quick", "-var", "rsteps", "20000", "-var", "stopnu", "0.6")
+    restarts = sorted(out.glob("restart.load.*"), key=lambda p: int(p.suffix[1:]))
+    assert len(restarts) >= 2, restarts
+    newest, second = restarts[-1], restarts[-2]
+    data = newest.read_bytes()
+    newest.write_bytes(data[:len(data) // 2])
+    proc = run_compress(out, "--quick", "--resume", "-var", "rsteps", "20000")
+    assert f"{newest} cannot be read (cut short?): an older one" in proc.stdout
+    assert f"resuming from {second} (step {second.suffix[1:]}, stage load)" in proc.stdout
+    assert "compress: done at nu = 0.75" in (out / "log.lammps").read_text()
