@@ -397,22 +397,34 @@ double PairLuding::single(int i, int j, int itype, int jtype, double rsq, double
 
 bool PairLuding::stored_history(int a, int b, double *record)
 {
-  double **x = atom->x;
-  int owner = a;
-  if (a >= atom->nlocal) owner = (atom->map_style != Atom::MAP_NONE) ? atom->map(atom->tag[a]) : -1;
-  if (owner < 0 || owner >= atom->nlocal) return false;
-  const double del[3] = {x[a][0] - x[b][0], x[a][1] - x[b][1], x[a][2] - x[b][2]};
+  const int owner = list_owner(a);
+  if (owner < 0) return false;
   const int *jlist = list->firstneigh[owner];
-  for (int jj = 0; jj < list->numneigh[owner]; jj++) {
-    const int k = jlist[jj] & NEIGHMASK;
-    if (atom->tag[k] != atom->tag[b]) continue;
-    double mismatch = 0.0;
-    for (int d = 0; d < 3; d++) mismatch += std::fabs(x[owner][d] - x[k][d] - del[d]);
-    if (mismatch > 1e-9 * (std::fabs(del[0]) + std::fabs(del[1]) + std::fabs(del[2]))) continue;
-    memcpy(record, &fix_history->firstvalue[owner][size_history * jj], size_history * sizeof(double));
-    return true;
-  }
+  for (int jj = 0; jj < list->numneigh[owner]; jj++)
+    if (same_partner(owner, jlist[jj] & NEIGHMASK, a, b)) {
+      memcpy(record, &fix_history->firstvalue[owner][size_history * jj], size_history * sizeof(double));
+      return true;
+    }
   return false;
+}
+
+int PairLuding::list_owner(int a) const
+{
+  if (a < atom->nlocal) return a;
+  const int owner = (atom->map_style != Atom::MAP_NONE) ? atom->map(atom->tag[a]) : -1;
+  return (owner >= 0 && owner < atom->nlocal) ? owner : -1;
+}
+
+bool PairLuding::same_partner(int owner, int k, int a, int b) const
+{
+  if (atom->tag[k] != atom->tag[b]) return false;
+  double **x = atom->x;
+  double mismatch = 0.0, size = 0.0;
+  for (int d = 0; d < 3; d++) {
+    mismatch += std::fabs((x[owner][d] - x[k][d]) - (x[a][d] - x[b][d]));
+    size += std::fabs(x[a][d] - x[b][d]);
+  }
+  return mismatch <= 1e-9 * size;
 }
 
 /* ----------------------------------------------------------------------

@@ -71,6 +71,10 @@ class PairLuding : public Pair, public Luding::TimestepGuarded, public Luding::C
   virtual std::string history_fix_style() const { return "NEIGH_HISTORY"; }
   // single(): the history a holds for contact (a,b), as a sees it; false if none
   virtual bool stored_history(int a, int b, double *record);
+  // the owned atom whose list holds a's contacts (a, or a ghost's owner on this rank; -1: none), and
+  // whether that list's neighbor k is b's image at a's separation from b
+  int list_owner(int a) const;
+  bool same_partner(int owner, int k, int a, int b) const;
 
   void allocate();
   void set_max_radii();

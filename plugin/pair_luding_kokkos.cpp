@@ -183,7 +183,8 @@ template <class DeviceType> void PairLudingKokkos<DeviceType>::compute(int eflag
 
 template <class DeviceType> bool PairLudingKokkos<DeviceType>::stored_history(int a, int b, double *record)
 {
-  if (a >= atom->nlocal) return false;
+  const int owner = list_owner(a);
+  if (owner < 0) return false;
   if (host_copy_of != evaluations) {
     auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
     h_neighbors = Kokkos::create_mirror_view(k_list->d_neighbors);
@@ -194,12 +195,12 @@ template <class DeviceType> bool PairLudingKokkos<DeviceType>::stored_history(in
     host_copy_of = evaluations;
   }
   const auto h_history = fix_historyKK->k_firstvalue.h_view;
-  for (int jj = 0; jj < h_numneigh(a); jj++) {
-    if ((h_neighbors(a, jj) & NEIGHMASK) != b) continue;
+  for (int jj = 0; jj < h_numneigh(owner); jj++) {
+    if (!same_partner(owner, h_neighbors(owner, jj) & NEIGHMASK, a, b)) continue;
     const int modes = model.modes[model.kind(atom->type[a], atom->type[b])];
     const bool flip = atom->tag[a] > atom->tag[b];
     for (int k = 0; k < size_history; k++) {
-      const double value = h_history(a, size_history * jj + k);
+      const double value = h_history(owner, size_history * jj + k);
       record[k] = (flip && signed_by_tags(modes, k)) ? -value : value;
     }
     return true;

@@ -115,12 +115,16 @@ class Fields:
 
     @property
     def velocity(self) -> np.ndarray:
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return np.where(self.density[:, None] > 0, self.momentum / self.density[:, None], 0.0)
+        return _velocity(self.density, self.momentum)
 
     @property
     def stress(self) -> np.ndarray:
         return self.kinetic + self.contact
+
+
+def _velocity(density: np.ndarray, momentum: np.ndarray) -> np.ndarray:
+    """momentum / density, 0 where no mass is."""
+    return np.where(density[:, None] > 0, momentum / np.where(density > 0, density, 1.0)[:, None], 0.0)
 
 
 def _near(grid: Grid, centres: np.ndarray, reach: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -165,8 +169,7 @@ def coarse_grain(grid: Grid, kernel: Kernel, positions: np.ndarray, velocities: 
     weight = kernel.value(np.sum(delta * delta, axis=1), dim) * scale * masses[pi]
     np.add.at(density, gi, weight)
     np.add.at(momentum, gi, weight[:, None] * velocities[pi])
-    velocity = np.where(density[:, None] > 0, momentum / np.where(density > 0, density, 1.0)[:, None], 0.0)
-    fluctuation = velocities[pi] - velocity[gi]
+    fluctuation = velocities[pi] - _velocity(density, momentum)[gi]
     kinetic = np.zeros((m_points, 3, 3))
     np.add.at(kinetic, gi, weight[:, None, None] * fluctuation[:, :, None] * fluctuation[:, None, :])
     contact = np.zeros((m_points, 3, 3))
