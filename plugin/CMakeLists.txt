@@ -26,7 +26,7 @@ include(LAMMPSPluginInterface)
 # when the LAMMPS it is loaded into has that package.
 option(LUDING_OPENMP "Build pair_style luding/omp (LAMMPS must have the OPENMP package)" ON)
 
-set(LUDING_SOURCES ludingplugin.cpp luding_coeffs.cpp luding_guard.cpp luding_model.cpp pair_luding.cpp fix_grow.cpp fix_wall_luding.cpp
+set(LUDING_SOURCES ludingplugin.cpp fix_atom_rows.cpp luding_coeffs.cpp luding_guard.cpp luding_model.cpp pair_luding.cpp fix_grow.cpp fix_wall_luding.cpp
   fix_dt_contact.cpp)
 add_library(ludingplugin MODULE ${LUDING_SOURCES})
 target_link_libraries(ludingplugin PRIVATE LAMMPS::headers)

@@ -62,8 +62,7 @@ static const char cite_fix_grow[] =
     "}\n\n";
 
 FixGrow::FixGrow(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), rate(0.0), target(0.0), growing(1), rho(nullptr), aref(nullptr),
-    xbuild(nullptr), nmax_build(0), have_build(false), dlog(0.0), nevents(0), lnscale(0.0),
+    FixAtomRows(lmp, narg, arg), rate(0.0), target(0.0), growing(1), xbuild(nullptr), nmax_build(0), have_build(false), dlog(0.0), nevents(0), lnscale(0.0),
     volref(0.0), sumref(0.0), amaxref(0.0), aother(0.0), mminref(0.0), count(0),
     region_volume(0.0), amax_build(0.0), mmin_check(0.0), extract_radius(0.0)
 {
@@ -135,26 +134,19 @@ FixGrow::FixGrow(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
-  restart_peratom = 1;
-  create_attribute = 1;
   force_reneighbor = 1;
   next_reneighbor = -1;
 
-  FixGrow::grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
+  width = 2;
+  restart_width = 1;
   // densities are taken when the first run starts (or come from a restart file)
-  for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
+  create_rows();
 }
 
 /* ---------------------------------------------------------------------- */
 
 FixGrow::~FixGrow()
 {
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(rho);
-  memory->destroy(aref);
   memory->destroy(xbuild);
 }
 
@@ -288,74 +280,21 @@ void FixGrow::restart(char *buf)
   if (list[1] == rate && list[2] == target) growing = static_cast<int>(list[0]);
 }
 
-int FixGrow::pack_restart(int i, double *buf)
-{
-  // buf[0] is the count including itself, as other fixes unpack it
-  buf[0] = 2;
-  buf[1] = rho[i];
-  return 2;
-}
-
-void FixGrow::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
-  m++;
-  rho[nlocal] = extra[nlocal][m];
-}
-
-int FixGrow::size_restart(int /*nlocal*/)
-{
-  return 2;
-}
-
-int FixGrow::maxsize_restart()
-{
-  return 2;
-}
-
 /* ----------------------------------------------------------------------
-   per-atom arrays: rho and aref move with their atoms; xbuild is refreshed
-   at every neighbor-list build, the only time atoms change places
+   xbuild is refreshed at every neighbor-list build, the only time atoms
+   change places; rho and aref move with their atoms (FixAtomRows)
 ------------------------------------------------------------------------- */
 
-void FixGrow::grow_arrays(int nmax)
-{
-  memory->grow(rho, nmax, "fix_grow:rho");
-  memory->grow(aref, nmax, "fix_grow:aref");
-}
-
-void FixGrow::copy_arrays(int i, int j, int /*delflag*/)
-{
-  rho[j] = rho[i];
-  aref[j] = aref[i];
-}
-
-void FixGrow::set_arrays(int i)
+void FixGrow::fresh_row(int i)
 {
   // an atom the fix has not yet seen keeps its size until the next run starts
-  rho[i] = -1.0;
-  aref[i] = atom->radius[i];
-}
-
-int FixGrow::pack_exchange(int i, double *buf)
-{
-  buf[0] = rho[i];
-  buf[1] = aref[i];
-  return 2;
-}
-
-int FixGrow::unpack_exchange(int nlocal, double *buf)
-{
-  rho[nlocal] = buf[0];
-  aref[nlocal] = buf[1];
-  return 2;
+  rho(i) = -1.0;
+  aref(i) = atom->radius[i];
 }
 
 double FixGrow::memory_usage()
 {
-  return (2.0 * atom->nmax + 3.0 * nmax_build) * sizeof(double);
+  return FixAtomRows::memory_usage() + 3.0 * nmax_build * sizeof(double);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -426,9 +365,9 @@ void FixGrow::set_densities()
   const int *mask = atom->mask;
   int bad = 0;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit) || rho[i] >= 0.0) continue;
+    if (!(mask[i] & groupbit) || rho(i) >= 0.0) continue;
     if (radius[i] <= 0.0) bad = 1;
-    else rho[i] = rmass[i] / (MY_4PI3 * radius[i] * radius[i] * radius[i]);
+    else rho(i) = rmass[i] / (MY_4PI3 * radius[i] * radius[i] * radius[i]);
   }
   int anybad = 0;
   MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, world);
@@ -452,7 +391,7 @@ void FixGrow::rebase()
       mx[1] = std::max(mx[1], radius[i]);
       continue;
     }
-    aref[i] = radius[i];
+    aref(i) = radius[i];
     sum[0] += MY_4PI3 * radius[i] * radius[i] * radius[i];
     sum[1] += radius[i];
     mx[0] = std::max(mx[0], radius[i]);
@@ -481,7 +420,7 @@ void FixGrow::fold()
   const double g = scale();
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++)
-    if ((mask[i] & groupbit) && rho[i] >= 0.0) aref[i] = atom->radius[i];
+    if ((mask[i] & groupbit) && rho(i) >= 0.0) aref(i) = atom->radius[i];
   volref *= g * g * g;
   sumref *= g;
   amaxref *= g;
@@ -498,9 +437,9 @@ void FixGrow::apply()
   double *radius = atom->radius, *rmass = atom->rmass;
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit) || rho[i] < 0.0) continue;
-    radius[i] = aref[i] * g;
-    rmass[i] = rho[i] * MY_4PI3 * radius[i] * radius[i] * radius[i];
+    if (!(mask[i] & groupbit) || rho(i) < 0.0) continue;
+    radius[i] = aref(i) * g;
+    rmass[i] = rho(i) * MY_4PI3 * radius[i] * radius[i] * radius[i];
   }
 }
 

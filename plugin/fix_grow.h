@@ -6,13 +6,13 @@
 #ifndef LMP_FIX_GROW_H
 #define LMP_FIX_GROW_H
 
-#include "fix.h"
+#include "fix_atom_rows.h"
 
 #include <string>
 
 namespace LAMMPS_NS {
 
-class FixGrow : public Fix {
+class FixGrow : public FixAtomRows {
  public:
   FixGrow(class LAMMPS *, int, char **);
   ~FixGrow() override;
@@ -31,24 +31,17 @@ class FixGrow : public Fix {
   void restart(char *) override;
 
   double memory_usage() override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
 
  protected:
   double rate;       // g_r: da/dt = rate * a
   double target;     // numax (rate > 0) or numin (rate < 0); 0 = none
   int growing;       // 1 while radii change, 0 once the target is reached
 
-  // per-atom state; rho and aref travel with their atoms
-  double *rho;       // material density, fixed when the fix first sees the atom
-  double *aref;      // radius at the base of the current growth segment
+  // per-atom rows (rho, aref) travel with their atoms; rho alone goes into restart files
+  enum { RHO, AREF };
+  double &rho(int i) { return rows[i][RHO]; }     // material density, fixed when the fix first sees the atom
+  double &aref(int i) { return rows[i][AREF]; }   // radius at the base of the current growth segment
+  void fresh_row(int) override;
   double **xbuild;   // positions at the last neighbor-list build
   int nmax_build;
   bool have_build;   // xbuild holds the last build's positions

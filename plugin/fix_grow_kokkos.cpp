@@ -7,8 +7,7 @@
 #include "atom_kokkos.h"
 #include "atom_masks.h"
 #include "math_const.h"
-#include "kokkos_atom_rows.h"
-#include "memory.h"
+#include "memory_kokkos.h"
 
 using namespace LAMMPS_NS;
 
@@ -21,46 +20,39 @@ FixGrowKokkos<DeviceType>::FixGrowKokkos(LAMMPS *lmp, int narg, char **arg) : Fi
   datamask_read = X_MASK | MASK_MASK | RADIUS_MASK | RMASS_MASK;
   datamask_modify = RADIUS_MASK | RMASS_MASK;
   sort_device = exchange_comm_device = 1;
-  maxexchange = 3;    // a device exchange sends each atom's offset too
-  // the base class made host-only arrays: the DualViews' take their place
-  memory->destroy(rho);
-  memory->destroy(aref);
-  rho = aref = nullptr;
+  maxexchange = width + 1;    // a device exchange sends each atom's offset too
+  // the base class made host-only rows: the DualView's take their place
+  memory->destroy(rows);
   grow_arrays(atom->nmax);
   for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
 }
 
-// the DualView owns what rho and aref point to
 template <class DeviceType> FixGrowKokkos<DeviceType>::~FixGrowKokkos()
 {
-  rho = aref = nullptr;
+  if (copymode) return;
+  this->destroy_rows(memoryKK, rows);
 }
 
-template <class DeviceType> void FixGrowKokkos<DeviceType>::host_read()
+template <class DeviceType> void FixGrowKokkos<DeviceType>::grow_arrays(int nmax)
 {
-  k_state.sync_host();
-}
-
-template <class DeviceType> void FixGrowKokkos<DeviceType>::host_wrote()
-{
-  k_state.modify_host();
+  this->grow_rows(memoryKK, rows, nmax, width);
 }
 
 // what runs on the host reads the host's radii and masses: densities, a new segment
 template <class DeviceType> void FixGrowKokkos<DeviceType>::init()
 {
   atomKK->sync(Host, MASK_MASK | RADIUS_MASK | RMASS_MASK);
-  host_read();
+  sync_rows();
   FixGrow::init();
-  host_wrote();
+  rows_modified();
 }
 
 template <class DeviceType> void FixGrowKokkos<DeviceType>::reset_dt()
 {
   atomKK->sync(Host, MASK_MASK | RADIUS_MASK);
-  host_read();
+  sync_rows();
   FixGrow::reset_dt();
-  host_wrote();
+  rows_modified();
 }
 
 // the guards re-check the time step from the host's masses
@@ -70,105 +62,23 @@ template <class DeviceType> void FixGrowKokkos<DeviceType>::notify_guards()
   FixGrow::notify_guards();
 }
 
-/* ----------------------------------------------------------------------
-   per-atom callbacks on the host (a CPU run sorts and exchanges there)
-------------------------------------------------------------------------- */
-
-template <class DeviceType> void FixGrowKokkos<DeviceType>::grow_arrays(int nmax)
-{
-  host_read();
-  if (k_state.extent(0) == 0) k_state = decltype(k_state)("grow/kk:state", nmax, 2);
-  else k_state.resize(nmax, 2);
-  rho = k_state.h_view.data();    // LayoutLeft: column 1 follows column 0
-  aref = rho + k_state.h_view.stride(1);
-  host_wrote();
-}
-
-template <class DeviceType> void FixGrowKokkos<DeviceType>::copy_arrays(int i, int j, int delflag)
-{
-  host_read();
-  FixGrow::copy_arrays(i, j, delflag);
-  host_wrote();
-}
-
-template <class DeviceType> void FixGrowKokkos<DeviceType>::set_arrays(int i)
-{
-  atomKK->sync(Host, RADIUS_MASK);
-  host_read();
-  FixGrow::set_arrays(i);
-  host_wrote();
-}
-
-template <class DeviceType> int FixGrowKokkos<DeviceType>::pack_exchange(int i, double *buf)
-{
-  host_read();
-  return FixGrow::pack_exchange(i, buf);
-}
-
-template <class DeviceType> int FixGrowKokkos<DeviceType>::unpack_exchange(int nlocal, double *buf)
-{
-  host_read();
-  const int n = FixGrow::unpack_exchange(nlocal, buf);
-  host_wrote();
-  return n;
-}
-
-template <class DeviceType> int FixGrowKokkos<DeviceType>::pack_restart(int i, double *buf)
-{
-  host_read();
-  return FixGrow::pack_restart(i, buf);
-}
-
-template <class DeviceType> void FixGrowKokkos<DeviceType>::unpack_restart(int nlocal, int nth)
-{
-  host_read();
-  FixGrow::unpack_restart(nlocal, nth);
-  host_wrote();
-}
-
-/* ----------------------------------------------------------------------
-   ... and on the device (a GPU's default)
-------------------------------------------------------------------------- */
-
-template <class DeviceType>
-void FixGrowKokkos<DeviceType>::sort_kokkos(Kokkos::BinSort<KeyViewType, BinOp> &Sorter)
-{
-  Luding::sort_rows(k_state, Sorter);
-}
-
-template <class DeviceType>
-int FixGrowKokkos<DeviceType>::pack_exchange_kokkos(const int &nsend, DAT::tdual_xfloat_2d &k_buf,
-                                                     DAT::tdual_int_1d k_sendlist, DAT::tdual_int_1d k_copylist,
-                                                     ExecutionSpace space)
-{
-  return Luding::pack_rows<DeviceType>(k_state, nsend, k_buf, k_sendlist, k_copylist, space);
-}
-
-template <class DeviceType>
-void FixGrowKokkos<DeviceType>::unpack_exchange_kokkos(DAT::tdual_xfloat_2d &k_buf, DAT::tdual_int_1d &indices,
-                                                        int nrecv, int nrecv1, int nextrarecv1,
-                                                        ExecutionSpace /*space*/)
-{
-  Luding::unpack_rows<DeviceType>(k_state, k_buf, indices, nrecv, nrecv1, nextrarecv1);
-}
-
 /* ---------------------------------------------------------------------- */
 
 template <class DeviceType> void FixGrowKokkos<DeviceType>::apply()
 {
-  k_state.template sync<DeviceType>();
+  this->k_rows.template sync<DeviceType>();
   atomKK->sync(execution_space, MASK_MASK | RADIUS_MASK | RMASS_MASK);
   auto radius = atomKK->k_radius.view<DeviceType>();
   auto rmass = atomKK->k_rmass.view<DeviceType>();
   auto mask = atomKK->k_mask.view<DeviceType>();
-  const auto state = k_state.template view<DeviceType>();
+  const auto state = this->k_rows.template view<DeviceType>();
   const double g = scale();
   const int bit = groupbit;
   Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, atom->nlocal), KOKKOS_LAMBDA(const int i) {
-    if (!(mask[i] & bit) || state(i, 0) < 0.0) return;
-    const double a = state(i, 1) * g;
+    if (!(mask[i] & bit) || state(i, RHO) < 0.0) return;
+    const double a = state(i, AREF) * g;
     radius[i] = a;
-    rmass[i] = state(i, 0) * MathConst::MY_4PI3 * a * a * a;
+    rmass[i] = state(i, RHO) * MathConst::MY_4PI3 * a * a * a;
   });
   atomKK->modified(execution_space, RADIUS_MASK | RMASS_MASK);
 }

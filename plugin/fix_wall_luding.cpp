@@ -52,7 +52,7 @@ int parse_axis(Error *error, const char *keyword, const std::string &word)
 /* ---------------------------------------------------------------------- */
 
 FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), region_motion_lost(false), region_has_velocity(false), region_moving(false),
+    FixAtomRows(lmp, narg, arg), axis(0), cylinder_radius(0.0), region(nullptr), region_motion_lost(false), region_has_velocity(false), region_moving(false),
     region_before{0.0, 0.0, 0.0, 0.0, 0.0}, region_restored(false), wiggle(false), shear(false),
     motion_axis(0), amplitude(0.0), period(0.0), vshear(0.0), time_origin(0), from_pair(false),
     given_modes(0),
@@ -60,7 +60,7 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
           {"Fix wall/luding", "'spring_update before' (on this fix, or on pair_style luding, which it follows)",
            "'guard warn' on this fix", "wall contact evaluations had an overlap larger than the particle radius",
            "move the wall slower or lower the time step"}),
-    scheme{0.0, false, false}, nslot(0), slots(nullptr), wall_summed(false),
+    scheme{0.0, false, false}, nslot(0), wall_summed(false),
     use_candidates(true), candidates_valid(false), built_at{0.0, 0.0, 0.0, 0.0}, turn_reach(0.0)
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
@@ -167,25 +167,13 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
   size_vector = 4;
   global_freq = 1;
   extvector = 1;
-  create_attribute = 1;
-  restart_peratom = 1;
   restart_global = 1;
   time_origin = update->ntimestep;
 
-  FixWallLuding::grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) FixWallLuding::set_arrays(i);
+  width = restart_width = nslot * SLOT;
+  create_rows();
   for (double &w : wall_local) w = 0.0;
   for (double &w : wall_total) w = 0.0;
-}
-
-FixWallLuding::~FixWallLuding()
-{
-  if (copymode) return;
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(slots);
 }
 
 int FixWallLuding::parse_scheme_keyword(int iarg, int narg, char **arg)
@@ -498,7 +486,7 @@ void FixWallLuding::build_candidates(const FlatWalls &w)
       near = (lo.given && x[i][axis] - w.lo < reach) || (hi.given && w.hi - x[i][axis] < reach);
     }
     // a particle with a wall history is asked until it lets go (as without candidates)
-    for (int k = 0; k < nslot && !near; k++) near = slots[i][k * SLOT] != 0.0;
+    for (int k = 0; k < nslot && !near; k++) near = rows[i][k * SLOT] != 0.0;
     if (near) candidates.push_back(i);
   }
   built_at = wall_position(w);
@@ -551,7 +539,7 @@ template <int MODES> void FixWallLuding::eval(const FlatWalls &walls, bool advan
     const int i = use_candidates ? candidates[k] : k;
     if (!(mask[i] & groupbit)) continue;
     const int nfound = find_contacts(i, walls, found.data());
-    wall_contacts<MODES>(model.modes[type[i]], model.coeffs[type[i]], found.data(), nfound, slots[i], nslot, v[i],
+    wall_contacts<MODES>(model.modes[type[i]], model.coeffs[type[i]], found.data(), nfound, rows[i], nslot, v[i],
                          omega[i], radius[i], scheme, advance, f[i], torque[i], tally);
     if (tally.full) error->one(FLERR, "fix wall/luding: no free contact slot for atom {}", atom->tag[i]);
   }
@@ -585,63 +573,9 @@ double FixWallLuding::compute_vector(int n)
    per-atom contact slots
 ------------------------------------------------------------------------- */
 
-double FixWallLuding::memory_usage()
+void FixWallLuding::fresh_row(int i)
 {
-  return static_cast<double>(atom->nmax) * nslot * SLOT * sizeof(double);
-}
-
-void FixWallLuding::grow_arrays(int nmax)
-{
-  memory->grow(slots, nmax, nslot * SLOT, "wall/luding:slots");
-}
-
-void FixWallLuding::copy_arrays(int i, int j, int /*delflag*/)
-{
-  for (int s = 0; s < nslot * SLOT; s++) slots[j][s] = slots[i][s];
-}
-
-void FixWallLuding::set_arrays(int i)
-{
-  for (int s = 0; s < nslot * SLOT; s++) slots[i][s] = 0.0;
-}
-
-int FixWallLuding::pack_exchange(int i, double *buf)
-{
-  for (int s = 0; s < nslot * SLOT; s++) buf[s] = slots[i][s];
-  return nslot * SLOT;
-}
-
-int FixWallLuding::unpack_exchange(int nlocal, double *buf)
-{
-  for (int s = 0; s < nslot * SLOT; s++) slots[nlocal][s] = buf[s];
-  return nslot * SLOT;
-}
-
-int FixWallLuding::pack_restart(int i, double *buf)
-{
-  buf[0] = nslot * SLOT + 1;
-  for (int s = 0; s < nslot * SLOT; s++) buf[s + 1] = slots[i][s];
-  return nslot * SLOT + 1;
-}
-
-void FixWallLuding::unpack_restart(int nlocal, int nth)
-{
-  // skip to the nth fix's values in this atom's restart data
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  m++;
-  for (int s = 0; s < nslot * SLOT; s++) slots[nlocal][s] = extra[nlocal][m++];
-}
-
-int FixWallLuding::size_restart(int /*nlocal*/)
-{
-  return nslot * SLOT + 1;
-}
-
-int FixWallLuding::maxsize_restart()
-{
-  return nslot * SLOT + 1;
+  std::fill(rows[i], rows[i] + width, 0.0);
 }
 
 /* ----------------------------------------------------------------------

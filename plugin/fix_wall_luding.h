@@ -7,7 +7,7 @@
 #ifndef LMP_FIX_WALL_LUDING_H
 #define LMP_FIX_WALL_LUDING_H
 
-#include "fix.h"
+#include "fix_atom_rows.h"
 #include "luding_clients.h"
 #include "luding_model.h"
 #include "luding_wall.h"
@@ -18,10 +18,9 @@
 
 namespace LAMMPS_NS {
 
-class FixWallLuding : public Fix, public Luding::TimestepGuarded {
+class FixWallLuding : public FixAtomRows, public Luding::TimestepGuarded {
  public:
   FixWallLuding(class LAMMPS *, int, char **);
-  ~FixWallLuding() override;
   int setmask() override;
   void init() override;
   void setup(int) override;
@@ -35,16 +34,6 @@ class FixWallLuding : public Fix, public Luding::TimestepGuarded {
   // this (collective)
   void check_timestep() override;
 
-  double memory_usage() override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
 
  protected:    // fix wall/luding/kk runs the planes and the cylinder on the device
   enum Style { XPLANE, YPLANE, ZPLANE, ZCYLINDER, REGION };
@@ -92,10 +81,11 @@ class FixWallLuding : public Fix, public Luding::TimestepGuarded {
   Luding::GivenOptions given_options;
   Luding::Scheme scheme;
 
-  // per atom: nslot contact slots of SLOT doubles: wall id + 1 (0: free), then the history
+  // per atom (FixAtomRows' rows): nslot contact slots of SLOT doubles: wall id + 1 (0: free),
+  // then the history; all of them go into restart files
   static constexpr int SLOT = Luding::WALL_SLOT;
   int nslot;
-  double **slots;
+  void fresh_row(int i) override;
 
   // the wall's force and contact count this step (summed over ranks when asked)
   double wall_local[4], wall_total[4];

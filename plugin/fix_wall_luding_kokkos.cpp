@@ -8,7 +8,6 @@
 #include "atom_kokkos.h"
 #include "atom_masks.h"
 #include "error.h"
-#include "kokkos_atom_rows.h"
 #include "memory_kokkos.h"
 #include "update.h"
 
@@ -25,17 +24,16 @@ FixWallLudingKokkos<DeviceType>::FixWallLudingKokkos(LAMMPS *lmp, int narg, char
   datamask_read = X_MASK | V_MASK | OMEGA_MASK | F_MASK | TORQUE_MASK | RADIUS_MASK | TYPE_MASK | MASK_MASK;
   datamask_modify = F_MASK | TORQUE_MASK;
   sort_device = exchange_comm_device = 1;
-  maxexchange = nslot * SLOT + 1;    // a device exchange sends each atom's offset too
+  maxexchange = width + 1;    // a device exchange sends each atom's offset too
   // the base class made host-only rows (all free): the DualView's take their place
-  memory->destroy(slots);
-  slots = nullptr;
+  memory->destroy(rows);
   grow_arrays(atom->nmax);
 }
 
 template <class DeviceType> FixWallLudingKokkos<DeviceType>::~FixWallLudingKokkos()
 {
   if (copymode) return;
-  memoryKK->destroy_kokkos(k_slots, slots);
+  this->destroy_rows(memoryKK, rows);
 }
 
 /* ----------------------------------------------------------------------
@@ -46,9 +44,9 @@ template <class DeviceType> FixWallLudingKokkos<DeviceType>::~FixWallLudingKokko
 template <class DeviceType> void FixWallLudingKokkos<DeviceType>::init()
 {
   atomKK->sync(Host, X_MASK | MASK_MASK | TYPE_MASK | RMASS_MASK);
-  k_slots.sync_host();
+  sync_rows();
   FixWallLuding::init();    // may free every slot (the blocks changed)
-  k_slots.modify_host();
+  rows_modified();
 
   d_model.copy(model, "wall/luding/kk");
 }
@@ -68,9 +66,9 @@ template <class DeviceType> void FixWallLudingKokkos<DeviceType>::reset_dt()
 template <class DeviceType> void FixWallLudingKokkos<DeviceType>::host_post_force(int vflag)
 {
   atomKK->sync(Host, datamask_read);
-  k_slots.sync_host();
+  sync_rows();
   FixWallLuding::post_force(vflag);
-  k_slots.modify_host();
+  rows_modified();
   atomKK->modified(Host, datamask_modify);
 }
 
@@ -84,9 +82,9 @@ template <class DeviceType> void FixWallLudingKokkos<DeviceType>::post_force(int
   scheme.dt = update->dt;
   const FlatWalls walls = place_walls(advance);
   atomKK->sync(execution_space, datamask_read);
-  k_slots.template sync<DeviceType>();
+  this->k_rows.template sync<DeviceType>();
   model.dispatch([&](auto m) { eval_device<decltype(m)::value>(walls, advance); });
-  k_slots.template modify<DeviceType>();
+  this->k_rows.template modify<DeviceType>();
   atomKK->modified(execution_space, datamask_modify);
 }
 
@@ -102,7 +100,7 @@ void FixWallLudingKokkos<DeviceType>::eval_device(const FlatWalls &walls, bool a
   auto radius = atomKK->k_radius.view<DeviceType>();
   auto type = atomKK->k_type.view<DeviceType>();
   auto mask = atomKK->k_mask.view<DeviceType>();
-  auto rows = k_slots.template view<DeviceType>();
+  auto slot_rows = this->k_rows.template view<DeviceType>();
   auto type_coeffs = d_model.coeffs;
   auto modes_of = d_model.modes;
   const Scheme s = scheme;
@@ -117,7 +115,7 @@ void FixWallLudingKokkos<DeviceType>::eval_device(const FlatWalls &walls, bool a
         const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)};
         WallHit hits[2];
         const int nhits = flat_hits(walls, xi, radius[i], hits);
-        double *slots_i = &rows(i, 0);
+        double *slots_i = &slot_rows(i, 0);
         bool held = false;    // a slot still holds a contact: it may end now
         for (int k = 0; k < n; k++) held |= slots_i[k * WALL_SLOT] != 0.0;
         if (nhits == 0 && !held) return;
@@ -143,82 +141,9 @@ void FixWallLudingKokkos<DeviceType>::eval_device(const FlatWalls &walls, bool a
   tally_walls(WallTally{{fx, fy, fz}, static_cast<int>(contacts), static_cast<int>(deep), deepest, false});
 }
 
-/* ----------------------------------------------------------------------
-   per-atom callbacks (grow, sort, exchange, restart) on the host rows
-------------------------------------------------------------------------- */
-
 template <class DeviceType> void FixWallLudingKokkos<DeviceType>::grow_arrays(int nmax)
 {
-  k_slots.sync_host();
-  memoryKK->grow_kokkos(k_slots, slots, nmax, nslot * SLOT, "wall/luding/kk:slots");
-  k_slots.modify_host();
-}
-
-template <class DeviceType> void FixWallLudingKokkos<DeviceType>::copy_arrays(int i, int j, int delflag)
-{
-  k_slots.sync_host();
-  FixWallLuding::copy_arrays(i, j, delflag);
-  k_slots.modify_host();
-}
-
-template <class DeviceType> void FixWallLudingKokkos<DeviceType>::set_arrays(int i)
-{
-  k_slots.sync_host();
-  FixWallLuding::set_arrays(i);
-  k_slots.modify_host();
-}
-
-template <class DeviceType> int FixWallLudingKokkos<DeviceType>::pack_exchange(int i, double *buf)
-{
-  k_slots.sync_host();
-  return FixWallLuding::pack_exchange(i, buf);
-}
-
-template <class DeviceType> int FixWallLudingKokkos<DeviceType>::unpack_exchange(int nlocal, double *buf)
-{
-  k_slots.sync_host();
-  const int n = FixWallLuding::unpack_exchange(nlocal, buf);
-  k_slots.modify_host();
-  return n;
-}
-
-template <class DeviceType> int FixWallLudingKokkos<DeviceType>::pack_restart(int i, double *buf)
-{
-  k_slots.sync_host();
-  return FixWallLuding::pack_restart(i, buf);
-}
-
-template <class DeviceType> void FixWallLudingKokkos<DeviceType>::unpack_restart(int nlocal, int nth)
-{
-  k_slots.sync_host();
-  FixWallLuding::unpack_restart(nlocal, nth);
-  k_slots.modify_host();
-}
-
-/* ----------------------------------------------------------------------
-   ... and on the device (a GPU's default)
-------------------------------------------------------------------------- */
-
-template <class DeviceType>
-void FixWallLudingKokkos<DeviceType>::sort_kokkos(Kokkos::BinSort<KeyViewType, BinOp> &Sorter)
-{
-  Luding::sort_rows(k_slots, Sorter);
-}
-
-template <class DeviceType>
-int FixWallLudingKokkos<DeviceType>::pack_exchange_kokkos(const int &nsend, DAT::tdual_xfloat_2d &k_buf,
-                                                           DAT::tdual_int_1d k_sendlist, DAT::tdual_int_1d k_copylist,
-                                                           ExecutionSpace space)
-{
-  return Luding::pack_rows<DeviceType>(k_slots, nsend, k_buf, k_sendlist, k_copylist, space);
-}
-
-template <class DeviceType>
-void FixWallLudingKokkos<DeviceType>::unpack_exchange_kokkos(DAT::tdual_xfloat_2d &k_buf, DAT::tdual_int_1d &indices,
-                                                              int nrecv, int nrecv1, int nextrarecv1,
-                                                              ExecutionSpace /*space*/)
-{
-  Luding::unpack_rows<DeviceType>(k_slots, k_buf, indices, nrecv, nrecv1, nextrarecv1);
+  this->grow_rows(memoryKK, rows, nmax, width);
 }
 
 namespace LAMMPS_NS {
