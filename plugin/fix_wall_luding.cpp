@@ -393,7 +393,7 @@ int FixWallLuding::find_contacts(int i, const FlatWalls &w, WallHit *found)
   // Region::surface() finds no contact on the other side of its surface (its surface_interior and
   // surface_exterior each find none there; Region::surface says so for open regions): no match()
   // first, which would transform x once more
-  const int nc = region->surface(x[0], x[1], x[2], radius);
+  const int nc = region_surface(x, radius);
   if (nc > nslot) error->one(FLERR, "fix wall/luding: a particle touches {} surfaces of region {} "
                              "(at most {} expected)", nc, region_id, nslot);
   int nfound = 0;
@@ -479,7 +479,7 @@ void FixWallLuding::build_candidates(const FlatWalls &w)
     }
     bool near = false;
     if (wallstyle == REGION) {
-      near = region->surface(x[i][0], x[i][1], x[i][2], reach) > 0;
+      near = region_surface(x[i], reach) > 0;
     } else if (wallstyle == ZCYLINDER) {
       near = cylinder_radius - std::sqrt(x[i][0] * x[i][0] + x[i][1] * x[i][1]) < reach;
     } else {
@@ -494,6 +494,85 @@ void FixWallLuding::build_candidates(const FlatWalls &w)
 }
 
 /* ----------------------------------------------------------------------
+   Region::surface() with the region's displacement and turn of this step
+   taken once (RegionFrame): the same contacts, to round-off
+------------------------------------------------------------------------- */
+
+namespace {
+// Region keeps its rotation point and axis protected; a class derived from it may name them
+// as pointers to members
+struct RegionAxis : Region {
+  static const double *point_of(const Region &r) { return r.*(&RegionAxis::point); }
+  static const double *axis_of(const Region &r) { return r.*(&RegionAxis::runit); }
+};
+
+// the rotation by angle about the unit vector u (Rodrigues): cos I + sin [u]x + (1 - cos) u u^T
+void rotation(const double *u, double angle, double (&m)[3][3])
+{
+  const double c = std::cos(angle), s = std::sin(angle);
+  const double cross[3][3] = {{0.0, -u[2], u[1]}, {u[2], 0.0, -u[0]}, {-u[1], u[0], 0.0}};
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) m[i][j] = (i == j ? c : 0.0) + s * cross[i][j] + (1.0 - c) * u[i] * u[j];
+}
+
+void apply(const double (&m)[3][3], double *v)
+{
+  const double x = v[0], y = v[1], z = v[2];
+  for (int i = 0; i < 3; i++) v[i] = m[i][0] * x + m[i][1] * y + m[i][2] * z;
+}
+}    // namespace
+
+void FixWallLuding::RegionFrame::take(const Region &r)
+{
+  move = r.moveflag;
+  turn = r.rotateflag;
+  const double moved[3] = {r.dx, r.dy, r.dz};
+  for (int d = 0; d < 3; d++) {
+    shift[d] = moved[d];
+    point[d] = RegionAxis::point_of(r)[d];
+  }
+  if (!turn) return;
+  rotation(RegionAxis::axis_of(r), -r.theta, back);
+  rotation(RegionAxis::axis_of(r), r.theta, forth);
+}
+
+void FixWallLuding::RegionFrame::to_region(double *x) const
+{
+  if (move)
+    for (int d = 0; d < 3; d++) x[d] -= shift[d];
+  if (!turn) return;
+  double d[3] = {x[0] - point[0], x[1] - point[1], x[2] - point[2]};
+  apply(back, d);
+  for (int k = 0; k < 3; k++) x[k] = point[k] + d[k];
+}
+
+void FixWallLuding::RegionFrame::turn_vector(double *v) const
+{
+  if (turn) apply(forth, v);
+}
+
+int FixWallLuding::region_surface(const double *x, double cutoff)
+{
+  if (!region->dynamic) return region->surface(x[0], x[1], x[2], cutoff);
+  double xnear[3] = {x[0], x[1], x[2]};
+  region_frame.to_region(xnear);
+  // an open region asks both sides: one of them finds nothing
+  int nc = 0;
+  if (region->openflag || region->interior) nc += region->surface_interior(xnear, cutoff);
+  if (region->openflag || !region->interior) nc += region->surface_exterior(xnear, cutoff);
+  // the vector from the surface to the particle turns with the region (a displacement leaves it)
+  for (int ic = 0; ic < nc; ic++) {
+    Region::Contact &rc = region->contact[ic];
+    double del[3] = {rc.delx, rc.dely, rc.delz};
+    region_frame.turn_vector(del);
+    rc.delx = del[0];
+    rc.dely = del[1];
+    rc.delz = del[2];
+  }
+  return nc;
+}
+
+/* ----------------------------------------------------------------------
    A region's velocity is the difference of its displacement (and angle, and size) over the
    last step (Region::set_velocity).  A step advances it; the set-up force of a later run
    reuses the last one (a run's init would otherwise make it zero there); after a restart the
@@ -504,6 +583,7 @@ void FixWallLuding::build_candidates(const FlatWalls &w)
 void FixWallLuding::update_region_velocity(bool advance)
 {
   region->prematch();
+  region_frame.take(*region);
   region_moving = region->dynamic_check();
   if (!region_moving) return;
   if (region_restored) {

@@ -57,6 +57,17 @@ class FixWallLuding : public FixAtomRows, public Luding::TimestepGuarded {
   bool region_motion_lost;    // the restart file did not hold this region's last displacement
   bool region_has_velocity;   // the region's velocity was computed at a step of this fix
   bool region_moving;         // the region moves (asked once per step, not per atom)
+  // a moving region's transform this step: Region::surface() rotates the point and each contact
+  // with a sine and cosine of its own (Region::rotate), a third of the drum's wall time
+  struct RegionFrame {
+    bool move = false, turn = false;
+    double shift[3] = {0.0, 0.0, 0.0}, point[3] = {0.0, 0.0, 0.0};
+    double back[3][3] = {}, forth[3][3] = {};    // the rotations by -theta and theta
+    void take(const Region &r);
+    void to_region(double *x) const;          // Region::inverse_transform
+    void turn_vector(double *v) const;        // a vector between two points of the region, rotated to the box
+  } region_frame;
+  int region_surface(const double *x, double cutoff);    // Region::surface() in region_frame
   // the region's displacement, angle and size one step before its last velocity update: with
   // the last ones (the region's own restart data) they give back its velocity, angular velocity,
   // rotation point and shape velocity exactly after a restart (Region::set_velocity recomputes
