@@ -10,7 +10,7 @@ each on the silo its own law filled.
 Scenes: the rotating drum of inputs/drum (2 x 2000 spheres poured and turned, read from a data
 file; three rotating region walls, few particles near them), a dense die (a monolayer of 40 x 40
 spheres of Table 2 pressed onto a plane region by a tenth of their radius and held there, no
-integrator: every particle touches the wall at every step), and the hopper of
+integrator: every particle touches the wall at every step; ten times --steps, as it is small), and the hopper of
 inputs/hopper (a silo of about 11 000 spheres, filled by each law itself, discharging through
 D = 8, timed in the steady flow after 10 time units; a side wall and a floor with an orifice).  The walls' cost is each variant's Modify time less that of the same run
 without walls (nve/sphere and gravity only), per particle-step; variants alternate within each
@@ -78,6 +78,7 @@ DIE_WALLS = {
     "no walls": None,
 }
 A = 5e-4
+DIE_STEPS_PER_STEP = 10     # the die's 1600 spheres take 0.15 s for 2000 steps: too short to time
 DIE = """
 units        lj
 atom_style   sphere
@@ -128,6 +129,13 @@ def hopper_fill(workdir: Path, model: str) -> Path:
                     "-var", "model", model, "-var", "out", str(out), "-log", str(out / "log.fill"), "-nocite"],
                    cwd=workdir, capture_output=True, text=True, env=child_env(), check=True)
     return out / "restart.filled"
+
+
+def in_order(variants: dict, round_: int) -> list:
+    """The variants in their order, and backwards in every other round: a variant's place in the
+    round (the one after a cold start, say) is then not part of its time."""
+    items = list(variants.items())
+    return items if round_ % 2 == 0 else items[::-1]
 
 
 def fix_lines(template: str | None, regions: tuple[str, ...]) -> str:
@@ -182,13 +190,14 @@ def main() -> int:
         work = Path(tmp)
         data = drum_data(work) if "drum" in args.scenes else None
         fills = {law: hopper_fill(work, law) for law in ("luding", "granular")} if "hopper" in args.scenes else {}
-        for _ in range(args.repeats):
-            for name, template in DRUM_WALLS.items() if "drum" in args.scenes else ():
+        die_steps = DIE_STEPS_PER_STEP * args.steps
+        for round_ in range(args.repeats):
+            for name, template in in_order(DRUM_WALLS, round_) if "drum" in args.scenes else ():
                 walls = fix_lines(template, ("curved_wall", "bottom_wall", "top_wall"))
                 drum[name].append(timed(DRUM.format(data=data, walls=walls, steps=args.steps), work, args.steps))
-            for name, template in DIE_WALLS.items() if "die" in args.scenes else ():
-                die[name].append(timed(DIE.format(rho=1 / (2.002 * A) ** 3, side=40, z=0.9 * A, d=2 * A, steps=args.steps,
-                                                  walls=fix_lines(template, ("floor",))), work, args.steps))
+            for name, template in in_order(DIE_WALLS, round_) if "die" in args.scenes else ():
+                die[name].append(timed(DIE.format(rho=1 / (2.002 * A) ** 3, side=40, z=0.9 * A, d=2 * A, steps=die_steps,
+                                                  walls=fix_lines(template, ("floor",))), work, die_steps))
             for name, variant in HOPPER.items() if "hopper" in args.scenes else ():
                 if variant[0] == "liggghts" and not shutil.which("liggghts"):
                     continue
@@ -208,7 +217,8 @@ def main() -> int:
             "ratio to {ref} (median of the rounds) | pair ns per particle-step |")
     ref_drum, ref_die = "wall/gran/region hooke + linear_history", "wall/gran/region hooke + linear_history"
     lines = [f"Machine: {machine.describe()}",
-             f"{args.steps} steps per run, {args.repeats} rounds of alternated variants."]
+             f"{args.steps} steps per run ({DIE_STEPS_PER_STEP * args.steps} in the die), {args.repeats} rounds of "
+             "alternated variants, in reverse order every other round."]
     if "drum" in args.scenes:
         lines += ["", "## The drum (inputs/drum: 4000 spheres, three rotating region walls; one process)", "",
                   head.format(ref=ref_drum), "|---|---|---|---|---|", *wall_rows(drum, ref_drum)]
