@@ -95,13 +95,3 @@ void FixAtomRows::unpack_restart(int nlocal, int nth)
   std::copy(extra + m + 1, extra + m + 1 + restart_width, rows[nlocal]);
   rows_modified();
 }
-
-int FixAtomRows::size_restart(int /*nlocal*/)
-{
-  return restart_width + 1;
-}
-
-int FixAtomRows::maxsize_restart()
-{
-  return restart_width + 1;
-}

@@ -25,8 +25,8 @@ class FixAtomRows : public Fix {
   int unpack_exchange(int, double *) override;
   int pack_restart(int, double *) override;
   void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
+  int size_restart(int) override { return restart_width + 1; }
+  int maxsize_restart() override { return restart_width + 1; }
 
  protected:
   double **rows;        // per atom: width values

@@ -524,13 +524,12 @@ void apply(const double (&m)[3][3], double *v)
 
 void FixWallLuding::RegionFrame::take(const Region &r)
 {
-  move = r.moveflag;
+  static constexpr double origin[3] = {0.0, 0.0, 0.0};
   turn = r.rotateflag;
-  const double moved[3] = {r.dx, r.dy, r.dz};
-  for (int d = 0; d < 3; d++) {
-    shift[d] = moved[d];
-    point[d] = RegionAxis::point_of(r)[d];
-  }
+  const double *p = turn ? RegionAxis::point_of(r) : origin;    // Region sets its point for a turn only
+  const double moved[3] = {r.dx, r.dy, r.dz};                    // 0 for a region that does not move
+  std::copy(p, p + 3, point);
+  for (int d = 0; d < 3; d++) moved_point[d] = p[d] + moved[d];
   if (!turn) return;
   rotation(RegionAxis::axis_of(r), -r.theta, back);
   rotation(RegionAxis::axis_of(r), r.theta, forth);
@@ -538,17 +537,19 @@ void FixWallLuding::RegionFrame::take(const Region &r)
 
 void FixWallLuding::RegionFrame::to_region(double *x) const
 {
-  if (move)
-    for (int d = 0; d < 3; d++) x[d] -= shift[d];
-  if (!turn) return;
-  double d[3] = {x[0] - point[0], x[1] - point[1], x[2] - point[2]};
-  apply(back, d);
+  // undisplace, then unturn about the point (Region::inverse_transform)
+  double d[3] = {x[0] - moved_point[0], x[1] - moved_point[1], x[2] - moved_point[2]};
+  if (turn) apply(back, d);
   for (int k = 0; k < 3; k++) x[k] = point[k] + d[k];
 }
 
-void FixWallLuding::RegionFrame::turn_vector(double *v) const
+void FixWallLuding::RegionFrame::turn_vector(double &x, double &y, double &z) const
 {
-  if (turn) apply(forth, v);
+  double v[3] = {x, y, z};
+  apply(forth, v);
+  x = v[0];
+  y = v[1];
+  z = v[2];
 }
 
 int FixWallLuding::region_surface(const double *x, double cutoff)
@@ -561,14 +562,9 @@ int FixWallLuding::region_surface(const double *x, double cutoff)
   if (region->openflag || region->interior) nc += region->surface_interior(xnear, cutoff);
   if (region->openflag || !region->interior) nc += region->surface_exterior(xnear, cutoff);
   // the vector from the surface to the particle turns with the region (a displacement leaves it)
-  for (int ic = 0; ic < nc; ic++) {
-    Region::Contact &rc = region->contact[ic];
-    double del[3] = {rc.delx, rc.dely, rc.delz};
-    region_frame.turn_vector(del);
-    rc.delx = del[0];
-    rc.dely = del[1];
-    rc.delz = del[2];
-  }
+  if (region_frame.turn)
+    for (Region::Contact *c = region->contact; c < region->contact + nc; c++)
+      region_frame.turn_vector(c->delx, c->dely, c->delz);
   return nc;
 }
 

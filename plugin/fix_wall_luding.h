@@ -60,12 +60,12 @@ class FixWallLuding : public FixAtomRows, public Luding::TimestepGuarded {
   // a moving region's transform this step: Region::surface() rotates the point and each contact
   // with a sine and cosine of its own (Region::rotate), a third of the drum's wall time
   struct RegionFrame {
-    bool move = false, turn = false;
-    double shift[3] = {0.0, 0.0, 0.0}, point[3] = {0.0, 0.0, 0.0};
+    bool turn = false;
+    double point[3] = {0.0, 0.0, 0.0}, moved_point[3] = {0.0, 0.0, 0.0};    // the rotation point, and displaced
     double back[3][3] = {}, forth[3][3] = {};    // the rotations by -theta and theta
     void take(const Region &r);
-    void to_region(double *x) const;          // Region::inverse_transform
-    void turn_vector(double *v) const;        // a vector between two points of the region, rotated to the box
+    void to_region(double *x) const;    // Region::inverse_transform
+    void turn_vector(double &x, double &y, double &z) const;    // rotated to the box
   } region_frame;
   int region_surface(const double *x, double cutoff);    // Region::surface() in region_frame
   // the region's displacement, angle and size one step before its last velocity update: with
