@@ -515,10 +515,12 @@ void rotation(const double *u, double angle, double (&m)[3][3])
     for (int j = 0; j < 3; j++) m[i][j] = (i == j ? c : 0.0) + s * cross[i][j] + (1.0 - c) * u[i] * u[j];
 }
 
-void apply(const double (&m)[3][3], double *v)
+void apply(const double (&m)[3][3], double &x, double &y, double &z)
 {
-  const double x = v[0], y = v[1], z = v[2];
-  for (int i = 0; i < 3; i++) v[i] = m[i][0] * x + m[i][1] * y + m[i][2] * z;
+  const double v[3] = {x, y, z};
+  x = m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2];
+  y = m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2];
+  z = m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2];
 }
 }    // namespace
 
@@ -539,17 +541,8 @@ void FixWallLuding::RegionFrame::to_region(double *x) const
 {
   // undisplace, then unturn about the point (Region::inverse_transform)
   double d[3] = {x[0] - moved_point[0], x[1] - moved_point[1], x[2] - moved_point[2]};
-  if (turn) apply(back, d);
+  if (turn) apply(back, d[0], d[1], d[2]);
   for (int k = 0; k < 3; k++) x[k] = point[k] + d[k];
-}
-
-void FixWallLuding::RegionFrame::turn_vector(double &x, double &y, double &z) const
-{
-  double v[3] = {x, y, z};
-  apply(forth, v);
-  x = v[0];
-  y = v[1];
-  z = v[2];
 }
 
 int FixWallLuding::region_surface(const double *x, double cutoff)
@@ -564,7 +557,7 @@ int FixWallLuding::region_surface(const double *x, double cutoff)
   // the vector from the surface to the particle turns with the region (a displacement leaves it)
   if (region_frame.turn)
     for (Region::Contact *c = region->contact; c < region->contact + nc; c++)
-      region_frame.turn_vector(c->delx, c->dely, c->delz);
+      apply(region_frame.forth, c->delx, c->dely, c->delz);
   return nc;
 }
 

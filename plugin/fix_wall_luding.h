@@ -65,7 +65,6 @@ class FixWallLuding : public FixAtomRows, public Luding::TimestepGuarded {
     double back[3][3] = {}, forth[3][3] = {};    // the rotations by -theta and theta
     void take(const Region &r);
     void to_region(double *x) const;    // Region::inverse_transform
-    void turn_vector(double &x, double &y, double &z) const;    // rotated to the box
   } region_frame;
   int region_surface(const double *x, double cutoff);    // Region::surface() in region_frame
   // the region's displacement, angle and size one step before its last velocity update: with

@@ -8,7 +8,9 @@
 
 #include "luding_contact.h"
 
+#include <array>
 #include <string>
+#include <utility>
 
 namespace LAMMPS_NS {
 class LAMMPS;
@@ -28,6 +30,17 @@ namespace Luding {
 
   // the coefficients derived from the given ones (the plastic depth)
   void set_derived(Coeffs &c);
+
+  // every given coefficient, the cutoff last: the order of pair_style luding's restart files
+  // (C: Coeffs or const Coeffs)
+  constexpr int NCOEFF = 19;
+  template <class C> std::array<decltype(&std::declval<C &>().k1), NCOEFF> coeff_values(C &c)
+  {
+    return {&c.k1,          &c.k2,          &c.kc,           &c.phi_f,        &c.gamma_n,
+            &c.f0,          &c.slide.k,     &c.slide.gamma,  &c.slide.mu_s,   &c.slide.mu_d,
+            &c.roll.k,      &c.roll.gamma,  &c.roll.mu_s,    &c.roll.mu_d,    &c.twist.k,
+            &c.twist.gamma, &c.twist.mu_s,  &c.twist.mu_d,   &c.cutoff};
+  }
 
   // The plastic limit delta*_max = plastic_depth * 2 a12 must lie within the smaller radius,
   // or the law is used where it means nothing.  2 a12 over the smaller radius is 1 for equal

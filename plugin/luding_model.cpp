@@ -99,10 +99,6 @@ int Model::read_blocks(LAMMPS *lmp, const std::string &command, int narg, char *
 
 void Model::mix(LAMMPS *lmp, int **setflag)
 {
-  auto geo = [](double x, double y) { return std::sqrt(x * y); };
-  auto geo_friction = [&](const Friction &x, const Friction &y) {
-    return Friction{geo(x.k, y.k), geo(x.gamma, y.gamma), geo(x.mu_s, y.mu_s), geo(x.mu_d, y.mu_d)};
-  };
   for (int i = 1; i <= ntypes; i++)
     for (int j = i + 1; j <= ntypes; j++) {
       // LAMMPS refuses the run when a type has no coefficients at all
@@ -112,18 +108,11 @@ void Model::mix(LAMMPS *lmp, int **setflag)
         lmp->error->all(FLERR, "Pair luding: types {} and {} use different blocks ('{}' and '{}'): their "
                         "contact cannot be mixed; give it with 'pair_coeff {} {} normal ...' and the blocks it "
                         "needs", i, j, modes_text(mi), modes_text(mj), i, j);
-      const Coeffs &a = coeffs[kind(i, i)], &b = coeffs[kind(j, j)];
+      const auto a = coeff_values(coeffs[kind(i, i)]), b = coeff_values(coeffs[kind(j, j)]);
       Coeffs c;
-      c.k1 = geo(a.k1, b.k1);
-      c.k2 = geo(a.k2, b.k2);
-      c.kc = geo(a.kc, b.kc);
-      c.phi_f = geo(a.phi_f, b.phi_f);
-      c.gamma_n = geo(a.gamma_n, b.gamma_n);
-      c.f0 = geo(a.f0, b.f0);
-      c.slide = geo_friction(a.slide, b.slide);
-      c.roll = geo_friction(a.roll, b.roll);
-      c.twist = geo_friction(a.twist, b.twist);
-      c.cutoff = 0.5 * (a.cutoff + b.cutoff);
+      const auto mixed = coeff_values(c);
+      for (int k = 0; k < NCOEFF - 1; k++) *mixed[k] = std::sqrt(*a[k] * *b[k]);
+      c.cutoff = 0.5 * (*a[NCOEFF - 1] + *b[NCOEFF - 1]);
       set_derived(c);
       coeffs[kind(i, j)] = coeffs[kind(j, i)] = c;
       modes[kind(i, j)] = modes[kind(j, i)] = mi;

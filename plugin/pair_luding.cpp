@@ -452,19 +452,7 @@ void PairLuding::transfer_history(double *source, double *target, int itype, int
    refused instead of misread.
 ------------------------------------------------------------------------- */
 
-namespace {
 constexpr int RESTART_FORMAT = 20261215;
-constexpr int NCOEFF = 19;
-
-// the documented order of the coefficients in a restart file
-std::array<double *, NCOEFF> coeff_values(Coeffs &c)
-{
-  return {&c.k1,          &c.k2,          &c.kc,           &c.phi_f,        &c.gamma_n,
-          &c.f0,          &c.slide.k,     &c.slide.gamma,  &c.slide.mu_s,   &c.slide.mu_d,
-          &c.roll.k,      &c.roll.gamma,  &c.roll.mu_s,    &c.roll.mu_d,    &c.twist.k,
-          &c.twist.gamma, &c.twist.mu_s,  &c.twist.mu_d,   &c.cutoff};
-}
-}    // namespace
 
 void PairLuding::write_restart(FILE *fp)
 {
