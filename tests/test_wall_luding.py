@@ -291,6 +291,41 @@ def test_region_cylinder_matches_zcylinder():
     np.testing.assert_allclose(region, plain, rtol=0, atol=1e-10 * np.abs(plain).max())
 
 
+@pytest.mark.parametrize("shape", ["cylinder about an axis beside it", "plane about a tilted axis"])
+def test_a_turned_region_is_the_region_built_turned(shape):
+    """A region turned by a fixed angle (region ... rotate, the angle a constant) gives the sphere
+    pressed against it and moved along it the forces of the same region built at that angle: the
+    wall takes the region's turn once per step (its rotation matrices), not per call as
+    Region::surface() does, and the rotation point, axis and sign must be right for this."""
+    theta, radius = 0.7, 4e-3
+    if shape.startswith("cylinder"):    # about the z axis through (p, 0): the centre moves
+        p = 2e-3
+        centre = (p * (1 - math.cos(theta)), -p * math.sin(theta))
+        turned = f"cylinder z 0 0 {radius} -1 1 side in rotate v_theta {p} 0 0 0 0 1"
+        built = f"cylinder z {centre[0]} {centre[1]} {radius} -1 1 side in"
+        start = (centre[0] + radius - 0.999 * A, centre[1], 0.0)
+        hows = ("linear 1e-3 0 0", "linear 0 2e-3 1e-3")
+        boundary = "f f p"
+    else:                               # the plane z = 0 about the x axis through (0, 1e-3, 0)
+        normal = (0.0, -math.sin(theta), math.cos(theta))
+        point = (0.0, 1e-3 * (1 - math.cos(theta)), -1e-3 * math.sin(theta))
+        turned = f"plane 0 0 0 0 0 1 side in rotate v_theta 0 1e-3 0 1 0 0"
+        built = f"plane {point[0]} {point[1]} {point[2]} {normal[0]} {normal[1]} {normal[2]} side in"
+        start = tuple(point[d] + 0.999 * A * normal[d] for d in range(3))
+        hows = (f"linear 0 {-normal[1] * 1e-3} {-normal[2] * 1e-3}", "linear 2e-3 0 0")
+        boundary = "p p p"
+
+    def run(region: str):
+        lmp = sphere_over_wall(f"variable theta equal {theta}\nregion wall {region} units box\n"
+                               f"fix wall one wall/luding {blocks(TABLE2)} region wall", 0.0, boundary=boundary)
+        lmp.command(f"set atom 1 x {start[0]} y {start[1]} z {start[2]}")
+        return record_path(lmp, [move(how, first=k == 0) for k, how in enumerate(hows)])
+
+    at_rest, turning = run(built), run(turned)
+    assert np.abs(at_rest[:, :3]).max() > 0
+    np.testing.assert_allclose(turning, at_rest, rtol=0, atol=1e-9 * np.abs(at_rest).max())
+
+
 # ----------------------------------------------------------- bad input
 
 def lone_sphere(commands: str) -> str:
