@@ -17,6 +17,7 @@ from lammps_helpers import close_all, new_lammps
 from luding_analysis.cli import main
 from luding_analysis.errors import AnalysisError
 from luding_analysis.io.csvtable import read_csv
+from luding_analysis.physics.axisymmetric import Rings, ring_fields
 from luding_analysis.physics.coarse_grain import Grid, Kernel, coarse_grain
 
 A = 5e-4
@@ -109,6 +110,18 @@ def test_the_box_mean_is_lammps_pressure_tensor(tmp_path: Path, monkeypatch: pyt
     np.testing.assert_allclose(table["Pc_zz"], slabs.contact[:, 2, 2], rtol=1e-9)
     np.testing.assert_allclose(table["z"], slabs.grid.points[:, 0])
     assert main(["fields", "atoms.dump", "--axes", "w", "--width", "1", "--out", "x.csv"]) == 1
+    # rings about the box's vertical centre line, from the dumps as from the state
+    (cx, cy), radius = np.mean(state.box[:2], axis=1), 0.4 * (state.box[0][1] - state.box[0][0])
+    assert main(["fields", "atoms.dump", "--contacts", "contacts.dump", "--rings", str(cx), str(cy), str(radius),
+                 "--cells", "4", "--width", str(A), "--out", "rings.csv"]) == 0
+    rings = Rings.regular((cx, cy), radius, tuple(state.box[2]), (4, 4))
+    direct = ring_fields(rings, state.box, [True] * 3, Kernel("gaussian", A), state.x, np.zeros_like(state.x), state.m,
+                         (state.pairs[touching, 0], state.pairs[touching, 1], force[touching]))
+    table = read_csv(tmp_path / "rings.csv")
+    np.testing.assert_allclose(table["r"], rings.points[:, 0])
+    for name, (a, b) in {"Pc_rr": (0, 0), "Pc_tt": (1, 1), "Pc_zz": (2, 2), "Pc_rz": (0, 2)}.items():
+        np.testing.assert_allclose(table[name], direct.contact[:, a, b], rtol=1e-9, atol=1e-12 * np.abs(tensor).max())
+    assert direct.contact[:, 2, 2].mean() == pytest.approx(tensor[2, 2], rel=0.3)    # a packing, sampled on rings
 
 
 def test_frictional_contacts_give_the_pressure_through_their_whole_force():

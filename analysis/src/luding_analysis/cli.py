@@ -276,29 +276,40 @@ def cmd_packing(args: argparse.Namespace) -> int:
 def cmd_fields(args: argparse.Namespace) -> int:
     from luding_analysis.io.csvtable import write_csv
     from luding_analysis.io.dumps import read_tables
-    from luding_analysis.physics.coarse_grain import Grid, Kernel, fields_of_frame, time_average
+    from luding_analysis.physics.axisymmetric import Rings, ring_fields
+    from luding_analysis.physics.coarse_grain import Grid, Kernel, coarse_grain, state_of_frame, time_average
 
     frames = read_tables(args.atoms)
     contacts = {t.step: t for t in read_tables(args.contacts)} if args.contacts else {}
-    if not args.axes or set(args.axes) - set("xyz") or len(set(args.axes)) != len(args.axes):
-        raise AnalysisError(f"--axes {args.axes}: give one to three of x, y and z, each once")
-    grid = Grid.regular(frames[0].box, frames[0].periodic, {"xyz".index(a): args.cells for a in args.axes})
+    box, periodic = frames[0].box, frames[0].periodic
+    if args.rings:      # (r, z) about the vertical axis through (cx, cy), over the box's heights
+        cx, cy, radius = args.rings
+        rings = Rings.regular((cx, cy), radius, (box[2][0], box[2][1]), (args.cells, args.cells))
+        coordinates = [dict(zip("rz", point)) for point in rings.points]
+        grain = lambda state: ring_fields(rings, box, periodic, kernel, *state)  # noqa: E731
+        components = "rtz"
+    else:
+        if not args.axes or set(args.axes) - set("xyz") or len(set(args.axes)) != len(args.axes):
+            raise AnalysisError(f"--axes {args.axes}: give one to three of x, y and z, each once")
+        grid = Grid.regular(box, periodic, {"xyz".index(a): args.cells for a in args.axes})
+        coordinates = [{"xyz"[a]: point[n] for n, a in enumerate(grid.axes)} for point in grid.points]
+        grain = lambda state: coarse_grain(grid, kernel, *state)  # noqa: E731
+        components = "xyz"
     kernel = Kernel(args.kernel, args.width)
     fields = []
     for frame in frames:
-        if not np.allclose(frame.box, frames[0].box):
+        if not np.allclose(frame.box, box):
             raise AnalysisError(f"{args.atoms}: the box changes at step {frame.step}: one grid cannot average it")
         if args.contacts and frame.step not in contacts:
             raise AnalysisError(f"{args.contacts}: no contacts at step {frame.step} of {args.atoms}")
-        fields.append(fields_of_frame(frame, grid, kernel, contacts.get(frame.step), tuple(args.pair), tuple(args.force),
-                                      args.material_density))
+        fields.append(grain(state_of_frame(frame, contacts.get(frame.step), tuple(args.pair), tuple(args.force),
+                                           args.material_density)))
     mean = time_average(fields)
-    pairs = [("xx", 0, 0), ("yy", 1, 1), ("zz", 2, 2), ("xy", 0, 1), ("xz", 0, 2), ("yz", 1, 2)]
+    pairs = [(components[a] + components[b], a, b) for a, b in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))]
     rows = []
-    for k, point in enumerate(grid.points):
-        row = {"xyz"[a]: point[n] for n, a in enumerate(grid.axes)}
+    for k, row in enumerate(coordinates):
         row["density"] = mean.density[k]
-        row.update({f"v{c}": mean.velocity[k, n] for n, c in enumerate("xyz")})
+        row.update({f"v{c}": mean.velocity[k, n] for n, c in enumerate(components)})
         row.update({f"Pk_{name}": mean.kinetic[k, a, b] for name, a, b in pairs})
         row.update({f"Pc_{name}": mean.contact[k, a, b] for name, a, b in pairs})
         rows.append(row)
@@ -468,7 +479,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", nargs=3, metavar="COLUMN", default=["c_pl[1]", "c_pl[2]", "c_pl[3]"],
                    help="its columns of the force on the first atom (default c_pl[1] c_pl[2] c_pl[3])")
     p.add_argument("--axes", default="z", help="the grid's axes, e.g. z, xz or xyz (default z)")
-    p.add_argument("--cells", type=int, default=40, help="grid cells along each axis (default 40)")
+    p.add_argument("--rings", nargs=3, type=float, metavar=("CX", "CY", "RADIUS"),
+                   help="instead of --axes: rings (r, z) about the vertical axis through (CX, CY) out to RADIUS, over "
+                        "the box's heights, azimuthal means in the components r, t (theta), z (a silo, a round die)")
+    p.add_argument("--cells", type=int, default=40, help="grid cells along each axis (rings: along r and z; default 40)")
     p.add_argument("--kernel", choices=("gaussian", "lucy"), default="gaussian")
     p.add_argument("--width", type=float, required=True, help="kernel width (gaussian: its standard deviation)")
     p.add_argument("--material-density", type=float, help="for masses from the radius column (no mass column)")

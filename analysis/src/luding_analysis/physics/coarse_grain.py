@@ -13,6 +13,7 @@ dP_zz/dz = -rho g.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -115,14 +116,14 @@ class Fields:
 
     @property
     def velocity(self) -> np.ndarray:
-        return _velocity(self.density, self.momentum)
+        return velocity_from(self.density, self.momentum)
 
     @property
     def stress(self) -> np.ndarray:
         return self.kinetic + self.contact
 
 
-def _velocity(density: np.ndarray, momentum: np.ndarray) -> np.ndarray:
+def velocity_from(density: np.ndarray, momentum: np.ndarray) -> np.ndarray:
     """momentum / density, 0 where no mass is."""
     return np.where(density[:, None] > 0, momentum / np.where(density > 0, density, 1.0)[:, None], 0.0)
 
@@ -169,7 +170,7 @@ def coarse_grain(grid: Grid, kernel: Kernel, positions: np.ndarray, velocities: 
     weight = kernel.value(np.sum(delta * delta, axis=1), dim) * scale * masses[pi]
     np.add.at(density, gi, weight)
     np.add.at(momentum, gi, weight[:, None] * velocities[pi])
-    fluctuation = velocities[pi] - _velocity(density, momentum)[gi]
+    fluctuation = velocities[pi] - velocity_from(density, momentum)[gi]
     kinetic = np.zeros((m_points, 3, 3))
     np.add.at(kinetic, gi, weight[:, None, None] * fluctuation[:, :, None] * fluctuation[:, None, :])
     contact = np.zeros((m_points, 3, 3))
@@ -193,20 +194,25 @@ def _branch(grid: Grid, d: np.ndarray) -> np.ndarray:
 
 
 def time_average(fields: Sequence[Fields]) -> Fields:
-    """The mean of fields on one grid (of several frames); velocity from the mean momentum."""
+    """The mean of fields on one grid (of several frames; Fields or axisymmetric RingFields);
+    velocity from the mean momentum."""
     if not fields:
         raise AnalysisError("time_average: no fields")
-    mean = lambda name: np.mean([getattr(f, name) for f in fields], axis=0)  # noqa: E731
-    return Fields(fields[0].grid, mean("density"), mean("momentum"), mean("kinetic"), mean("contact"))
+    means = {name: np.mean([getattr(f, name) for f in fields], axis=0) for name in ("density", "momentum", "kinetic", "contact")}
+    return dataclasses.replace(fields[0], **means)
 
 
-def fields_of_frame(atoms: "Table", grid: Grid, kernel: Kernel, contacts: "Table | None" = None,
-                    pair: tuple[str, str] = ("c_pp[1]", "c_pp[2]"), force: tuple[str, str, str] = ("c_pl[1]", "c_pl[2]", "c_pl[3]"),
-                    material_density: float | None = None) -> Fields:
-    """The fields of one frame of a per-atom dump (id, x y z, vx vy vz, and mass, or radius with the
-    material density) and, for the contact stress, of a local dump at the same step with the two
-    atoms' ids and the force on the first (compute property/local patom1 patom2, compute pair/local
-    p10 p11 p12: pair luding's whole contact force)."""
+State = tuple[np.ndarray, np.ndarray, np.ndarray, "tuple[np.ndarray, np.ndarray, np.ndarray] | None"]
+
+
+def state_of_frame(atoms: "Table", contacts: "Table | None" = None, pair: tuple[str, str] = ("c_pp[1]", "c_pp[2]"),
+                   force: tuple[str, str, str] = ("c_pl[1]", "c_pl[2]", "c_pl[3]"),
+                   material_density: float | None = None) -> State:
+    """Positions, velocities, masses and contacts (coarse_grain's arguments) of one frame of a
+    per-atom dump (id, x y z, vx vy vz, and mass, or radius with the material density) and, for the
+    contact stress, of a local dump at the same step with the two atoms' ids and the force on the
+    first (compute property/local patom1 patom2, compute pair/local p10 p11 p12: pair luding's whole
+    contact force)."""
     ids = atoms.column("id").astype(int)
     x = np.stack([atoms.column(c) for c in ("x", "y", "z")], axis=1)
     v = np.stack([atoms.column(c) for c in ("vx", "vy", "vz")], axis=1)
@@ -228,4 +234,5 @@ def fields_of_frame(atoms: "Table", grid: Grid, kernel: Kernel, contacts: "Table
         found = (index[first[touching]], index[second[touching]], f[touching])
         if (found[0] < 0).any() or (found[1] < 0).any():
             raise AnalysisError(f"{contacts.source}: step {contacts.step} names atoms that {atoms.source} lacks")
-    return coarse_grain(grid, kernel, x, v, m, found)
+    return x, v, m, found
+
