@@ -164,7 +164,7 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "fix wall/luding: a wall placed by a variable cannot also wiggle or shear");
 
   vector_flag = 1;
-  size_vector = 4;
+  size_vector = 5;
   global_freq = 1;
   extvector = 1;
   restart_global = 1;
@@ -601,7 +601,7 @@ template <int MODES> void FixWallLuding::eval(const FlatWalls &walls, bool advan
   const double *radius = atom->radius;
   const int *mask = atom->mask, *type = atom->type;
 
-  WallTally tally{{0.0, 0.0, 0.0}, 0, 0, 0.0, false};
+  WallTally tally{{0.0, 0.0, 0.0}, 0.0, 0, 0, 0.0, false};
   std::vector<WallHit> found(nslot);
   const int n = use_candidates ? static_cast<int>(candidates.size()) : atom->nlocal;
   for (int k = 0; k < n; k++) {
@@ -620,6 +620,7 @@ void FixWallLuding::tally_walls(const WallTally &tally)
 {
   for (int d = 0; d < 3; d++) wall_local[d] = tally.force[d];
   wall_local[3] = tally.contacts;
+  wall_local[4] = tally.normal;
   wall_summed = false;
   model.add_overlaps(tally.deep, tally.deepest);
 }
@@ -632,7 +633,7 @@ void FixWallLuding::post_run()
 double FixWallLuding::compute_vector(int n)
 {
   if (!wall_summed) {
-    MPI_Allreduce(wall_local, wall_total, 4, MPI_DOUBLE, MPI_SUM, world);
+    MPI_Allreduce(wall_local, wall_total, 5, MPI_DOUBLE, MPI_SUM, world);
     wall_summed = true;
   }
   return wall_total[n];

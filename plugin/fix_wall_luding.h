@@ -98,7 +98,7 @@ class FixWallLuding : public FixAtomRows, public Luding::TimestepGuarded {
   void fresh_row(int i) override;
 
   // the wall's force and contact count this step (summed over ranks when asked)
-  double wall_local[4], wall_total[4];
+  double wall_local[5], wall_total[5];
   bool wall_summed;
 
   // the planes (or the cylinder) this step: position and velocity of each bound

@@ -106,10 +106,10 @@ void FixWallLudingKokkos<DeviceType>::eval_device(const FlatWalls &walls, bool a
   const Scheme s = scheme;
   const int n = nslot, bit = groupbit;
 
-  double fx = 0.0, fy = 0.0, fz = 0.0, contacts = 0.0, deep = 0.0, deepest = 0.0, full = 0.0;
+  double fx = 0.0, fy = 0.0, fz = 0.0, normal = 0.0, contacts = 0.0, deep = 0.0, deepest = 0.0, full = 0.0;
   Kokkos::parallel_reduce(
       Kokkos::RangePolicy<DeviceType>(0, atom->nlocal),
-      KOKKOS_LAMBDA(const int i, double &sfx, double &sfy, double &sfz, double &scontacts, double &sdeep,
+      KOKKOS_LAMBDA(const int i, double &sfx, double &sfy, double &sfz, double &snormal, double &scontacts, double &sdeep,
                     double &sdeepest, double &sfull) {
         if (!(mask[i] & bit)) return;
         const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)};
@@ -121,7 +121,7 @@ void FixWallLudingKokkos<DeviceType>::eval_device(const FlatWalls &walls, bool a
         if (nhits == 0 && !held) return;
         const double vi[3] = {v(i, 0), v(i, 1), v(i, 2)}, wi[3] = {omega(i, 0), omega(i, 1), omega(i, 2)};
         double fi[3] = {0.0, 0.0, 0.0}, ti[3] = {0.0, 0.0, 0.0};
-        WallTally tally{{0.0, 0.0, 0.0}, 0, 0, 0.0, false};
+        WallTally tally{{0.0, 0.0, 0.0}, 0.0, 0, 0, 0.0, false};
         wall_contacts<MODES>(modes_of(type[i]), type_coeffs(type[i]), hits, nhits, slots_i, n, vi, wi, radius[i], s,
                              advance, fi, ti, tally);
         for (int d = 0; d < 3; d++) {
@@ -131,14 +131,15 @@ void FixWallLudingKokkos<DeviceType>::eval_device(const FlatWalls &walls, bool a
         sfx += tally.force[0];
         sfy += tally.force[1];
         sfz += tally.force[2];
+        snormal += tally.normal;
         scontacts += tally.contacts;
         sdeep += tally.deep;
         if (tally.deepest > sdeepest) sdeepest = tally.deepest;
         if (tally.full) sfull += 1.0;
       },
-      fx, fy, fz, contacts, deep, Kokkos::Max<double>(deepest), full);
+      fx, fy, fz, normal, contacts, deep, Kokkos::Max<double>(deepest), full);
   if (full > 0.0) error->one(FLERR, "fix wall/luding/kk: no free contact slot for {} atoms", full);
-  tally_walls(WallTally{{fx, fy, fz}, static_cast<int>(contacts), static_cast<int>(deep), deepest, false});
+  tally_walls(WallTally{{fx, fy, fz}, normal, static_cast<int>(contacts), static_cast<int>(deep), deepest, false});
 }
 
 template <class DeviceType> void FixWallLudingKokkos<DeviceType>::grow_arrays(int nmax)

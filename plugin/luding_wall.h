@@ -78,6 +78,7 @@ namespace Luding {
   // what a particle's wall contacts add up to this step
   struct WallTally {
     double force[3];    // on the walls
+    double normal;      // the contact forces along the walls' normals: the load pressing the walls
     int contacts;
     int deep;           // overlaps beyond the particle radius, and the deepest of them in radii
     double deepest;
@@ -139,6 +140,7 @@ namespace Luding {
           t[d] += ti[d];
           tally.force[d] -= fc[d];
         }
+        tally.normal += fc[0] * hit.n[0] + fc[1] * hit.n[1] + fc[2] * hit.n[2];
         tally.contacts++;
         if (touch.delta > radius) {
           tally.deep++;

@@ -291,6 +291,43 @@ def test_region_cylinder_matches_zcylinder():
     np.testing.assert_allclose(region, plain, rtol=0, atol=1e-10 * np.abs(plain).max())
 
 
+def test_the_normal_load_and_the_drag_on_a_curved_wall():
+    """Two spheres pressed outward onto opposite sides of a z cylinder by F and pulled along it
+    by 1.5 mu F slide down it: the wall's force (vector 1-2) cancels, its normal load (5) is 2 F,
+    its load along the axis (3) the dynamic friction -2 mu F, and 3 over 5 the mobilised friction
+    mu (what inputs/hopper/janssen.py reads on a silo's wall)."""
+    model = Model(20, 100, 0, 0.05, 2e-3, Mode(20, 5e-3, 0.5, 0.5))
+    f_n, radius = 1e-4, 4e-3
+    lmp = new_lammps()
+    lmp.commands_string(f"""
+        units lj
+        atom_style sphere
+        atom_modify map array
+        boundary f f p
+        region box block -0.01 0.01 -0.01 0.01 -0.01 0.01
+        create_box 1 box
+        create_atoms 1 single {radius - A + 1e-7} 0 0
+        create_atoms 1 single {-(radius - A + 1e-7)} 0 0
+        set atom * diameter {2 * A} density {RHO}
+        neighbor {0.5 * A} bin
+        timestep {DT}
+        region can cylinder z 0 0 {radius} -1 1 side in units box
+        fix wall all wall/luding {blocks(model)} region can
+        fix nve all nve
+        group one id 1
+        group two id 2
+        fix push1 one addforce {f_n} 0 {-1.5 * 0.5 * f_n}
+        fix push2 two addforce {-f_n} 0 {-1.5 * 0.5 * f_n}
+        run 20000 post no
+    """)
+    load = [lmp.numpy.extract_fix("wall", 0, 1, k) for k in range(5)]
+    lmp.close()
+    assert abs(load[0]) < 1e-9 * f_n and abs(load[1]) < 1e-9 * f_n
+    assert load[3] == 2
+    assert load[4] == pytest.approx(2 * f_n, rel=1e-6)
+    assert load[2] == pytest.approx(-2 * 0.5 * f_n, rel=1e-6)
+
+
 @pytest.mark.parametrize("shape", ["cylinder about an axis beside it", "plane about a tilted axis"])
 def test_a_turned_region_is_the_region_built_turned(shape):
     """A region turned by a fixed angle (region ... rotate, the angle a constant) gives the sphere

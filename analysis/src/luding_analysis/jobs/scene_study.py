@@ -93,10 +93,3 @@ def main(description: str, tag: str, root: Path, catalogue: Callable[[], dict[st
     for path in table():
         print(f"[{tag}] wrote {path.relative_to(root)}")
     return 0
-    if not args.table:
-        for run, knobs in runs.items():
-            if not is_current(run, knobs):
-                print(f"[{tag}] {run_one(run, knobs)}", flush=True)
-    for path in table():
-        print(f"[{tag}] wrote {path.relative_to(root)}")
-    return 0

@@ -1,19 +1,23 @@
-"""Janssen's law in the filled silo (inputs/hopper/in.hopper -var stage fill -var fields 1): the
-vertical and radial stress against depth from coarse-grained ring fields, the saturation length
-fitted, and its consistency with the walls' mobilised friction.
+"""Janssen's law in the silo (inputs/hopper/in.hopper -var fields 1): the vertical and radial
+stress against depth from coarse-grained ring fields, filled and discharging, the saturation
+length fitted, and its consistency with the load and the friction the side wall takes.
 
-Janssen: a slice of a cylinder of radius R carries dsigma_zz/dh = rho_b g - 2 mu_w K sigma_zz / R,
-with h the depth below the free surface, K = sigma_rr / sigma_zz and mu_w the friction the wall
-mobilises (its shear over its normal stress), so sigma_zz = rho_b g lambda (1 - exp(-h / lambda))
-with lambda = R / (2 mu_w K) = D / (4 mu_w K).  Here lambda is fitted to the core's sigma_zz
-(r < R/2), K is the core's sigma_rr / sigma_zz, and mu_w is measured: the vertical force on the
-side wall (fix wall/luding's vector) over its normal force (the ring fields' sigma_rr two
-diameters from the wall, over the wall's area up to the free surface).  g = 1 (the deck's units).
+Janssen: a slice of a cylinder of radius R carries d sigma_zz / dh = rho_b g - 2 mu_w K sigma_zz / R,
+with h the depth below the free surface, sigma_zz the mean over the cross-section, K the wall's
+normal stress over it and mu_w the friction the wall mobilises (its shear over its normal stress),
+so sigma_zz = rho_b g lambda (1 - exp(-h / lambda)) with lambda = R / (2 mu_w K) = D / (4 mu_w K).
+
+Measured here (g = 1, the deck's units): sigma_zz and sigma_rr as area means over the section
+r < R - WALL_GAP (the kernel does not reach through the wall there), lambda fitted to sigma_zz;
+from the side wall's own forces (fix wall/luding's vector): mu_w = its load along the axis over its
+normal load N, and K_wall = N / (2 pi R integral of sigma_zz dh), the K that the wall's total normal
+load implies; lambda predicted = R / (2 mu_w K_wall); K_section = sigma_rr / sigma_zz inside.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import gzip
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -22,117 +26,242 @@ from scipy.optimize import curve_fit
 from luding_analysis.errors import AnalysisError
 from luding_analysis.io.dumps import read_tables
 from luding_analysis.physics.axisymmetric import RingFields, Rings, ring_fields
-from luding_analysis.physics.coarse_grain import Kernel, state_of_frame
+from luding_analysis.physics.coarse_grain import Kernel, state_of_frame, time_average
 
 WIDTH = 1.0            # the Gaussian's width: one mean diameter
 CELL = 0.5             # ring and layer spacing
 ANGLES = 64            # 1.2 w apart on the silo's wall (R = 12)
-WALL_GAP = 2.0         # sigma_rr for the wall's normal stress this far from the wall (the kernel's reach)
-SURFACE_DENSITY = 0.5  # the free surface: where the core's density falls to this share of the bulk's
+WALL_GAP = 2.0         # the section's means stop this far from the wall (the kernel's reach)
+SURFACE_DENSITY = 0.5  # the free surface: where the section's density falls to this share of the bulk's
 END_LAYERS = 3.0       # the fit leaves out this many diameters below the surface and above the floor
+PAIR, FORCE = ("c_pairs[1]", "c_pairs[2]"), ("c_forces[1]", "c_forces[2]", "c_forces[3]")
 
 
 @dataclass(frozen=True)
-class SiloState:
-    """A filled silo as in.hopper -var fields 1 leaves it: its fields and the walls' forces."""
+class WallLoads:
+    """The side wall's force along the axis and its normal load, the floor's force along the axis
+    (on the walls: negative when they carry weight), and the grains' weight above the floor."""
 
-    fields: RingFields
-    radius: float
-    floor: float
-    side_force_z: float      # the vertical force on the side wall (on the wall: negative when it carries weight)
-    floor_force_z: float     # ... on the floor (negative: the floor carries weight)
+    side_z: float
+    side_normal: float
+    floor_z: float
     weight: float
 
 
 @dataclass(frozen=True)
-class Janssen:
-    """One silo's profile and fit: depth h, the core's sigma_zz, sigma_rr and density, the wall's
-    sigma_rr; lambda fitted, K, mu_w measured, lambda predicted = R / (2 mu_w K)."""
+class Profile:
+    """A silo's layers (heights): the section's density, sigma_zz and sigma_rr; its radius and
+    floor, its walls' loads and how many frames were averaged."""
 
-    depth: np.ndarray
-    sigma_zz: np.ndarray
-    sigma_rr: np.ndarray
-    density: np.ndarray
-    wall_sigma_rr: np.ndarray
+    heights: list[float]
+    density: list[float]
+    sigma_zz: list[float]
+    sigma_rr: list[float]
+    radius: float
+    floor: float
+    loads: WallLoads
+    frames: int
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Profile":
+        return cls(**{**data, "loads": WallLoads(**data["loads"])})
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class Janssen:
+    """One silo's fit: the fill height H, the bulk density, lambda fitted (and its error), K in the
+    section and from the wall's load, the mobilised wall friction, lambda predicted from them, the
+    side wall's share of the weight, what the walls carry over the weight (1 at rest), and sigma_zz
+    at the fit's deepest layer over the hydrostatic rho_b g h there."""
+
     fill_height: float
     bulk_density: float
     lam: float
     lam_error: float
-    K: float
-    mu_w: float               # the wall's load over its normal force: negative where the wall pushes grains down
-    wall_share: float         # the share of the weight the side wall carries (negative: it pushes down)
-    weight_balance: float     # what the walls carry over the weight: 1 for a silo at rest
-    radius: float
-
-    @property
-    def lam_predicted(self) -> float:
-        return self.radius / (2.0 * self.mu_w * self.K)
+    K_section: float
+    K_wall: float
+    mu_w: float
+    lam_predicted: float
+    wall_share: float
+    weight_balance: float
+    deep_over_hydrostatic: float
 
 
 def check_lines(log: Path) -> dict[str, list[float]]:
-    """The deck's CHECK lines (name -> numbers) from a LAMMPS log."""
-    found: dict[str, list[float]] = {}
-    for line in log.read_text().splitlines():
-        if line.startswith("CHECK "):
-            name, *values = line.split()[1:]
-            found[name] = [float(v) for v in values]
-    return found
+    """The deck's CHECK lines (name -> numbers) from a LAMMPS log (plain or gzip)."""
+    opener = gzip.open if log.suffix == ".gz" else open
+    with opener(log, "rt", errors="replace") as text:
+        return {fields[1]: [float(v) for v in fields[2:]] for fields in (line.split() for line in text)
+                if len(fields) > 1 and fields[0] == "CHECK"}
 
 
-def read_silo(folder: Path, radius: float, floor: float, log: Path) -> SiloState:
-    """The ring fields of a filled silo's dumps (atoms.fill.dump, contacts.fill.dump in folder) and
-    its walls' forces (the log's CHECK lines)."""
-    atoms = read_tables(folder / "atoms.fill.dump")[-1]
-    contacts = read_tables(folder / "contacts.fill.dump")[-1]
+def wall_loads(log: Path) -> WallLoads:
     checks = check_lines(log)
     for name in ("side_wall_force", "floor_force", "weight"):
         if name not in checks:
-            raise AnalysisError(f"{log}: no CHECK {name} line: was the fill run with -var fields 1?")
-    top = float(atoms.column("z").max()) + 1.0
-    rings = Rings.regular((0.0, 0.0), radius, (floor, top), (int(round(radius / CELL)), int(round((top - floor) / CELL))),
-                          angles=ANGLES)
-    state = state_of_frame(atoms, contacts, ("c_pairs[1]", "c_pairs[2]"), ("c_forces[1]", "c_forces[2]", "c_forces[3]"))
-    fields = ring_fields(rings, atoms.box, atoms.periodic, Kernel("gaussian", WIDTH), *state)
-    return SiloState(fields, radius, floor, checks["side_wall_force"][2], checks["floor_force"][2], checks["weight"][0])
+            raise AnalysisError(f"{log}: no CHECK {name} line: was the silo run with -var fields 1?")
+    if len(checks["side_wall_force"]) < 4:
+        raise AnalysisError(f"{log}: CHECK side_wall_force has no normal load (a deck before fix wall/luding's 5th value)")
+    side = checks["side_wall_force"]
+    return WallLoads(side[2], side[3], checks["floor_force"][2], checks["weight"][0])
+
+
+def ring_state(folder: Path, stage: str, radius: float, floor: float) -> tuple[RingFields, int]:
+    """The time-averaged ring fields of the dumps atoms.<stage>.dump and contacts.<stage>.dump in
+    folder (every frame of each, matched by step) over the silo, up to a diameter above its highest
+    grain, and the number of frames."""
+    atoms, contacts = read_tables(folder / f"atoms.{stage}.dump"), read_tables(folder / f"contacts.{stage}.dump")
+    if len(atoms) != len(contacts):
+        raise AnalysisError(f"{folder}: {len(atoms)} frames of atoms but {len(contacts)} of contacts")
+    top = float(atoms[0].column("z").max()) + 1.0
+    rings = Rings.regular((0.0, 0.0), radius, (floor, top),
+                          (int(round(radius / CELL)), int(round((top - floor) / CELL))), angles=ANGLES)
+    kernel = Kernel("gaussian", WIDTH)
+    fields = [ring_fields(rings, a.box, a.periodic, kernel, *state_of_frame(a, c, PAIR, FORCE))
+              for a, c in zip(atoms, contacts)]
+    return time_average(fields), len(fields)
+
+
+def section_profile(fields: RingFields, radius: float, floor: float, loads: WallLoads, frames: int) -> Profile:
+    """Area means over r < radius - WALL_GAP of the density and the stress's zz and rr components."""
+    rings = fields.rings
+    inside = rings.radii < radius - WALL_GAP
+    weights = rings.radii[inside]
+
+    def section(values: np.ndarray) -> list[float]:
+        layers = values.reshape(len(rings.heights), len(rings.radii))[:, inside]
+        return [float(v) for v in (layers * weights).sum(axis=1) / weights.sum()]
+
+    stress = fields.stress
+    return Profile([float(h) for h in rings.heights], section(fields.density), section(stress[:, 2, 2]),
+                   section(stress[:, 0, 0]), radius, floor, loads, frames)
+
+
+def measure(folder: Path, stage: str, log: Path, radius: float, floor: float) -> Profile:
+    """The profile of a silo run with -var fields 1 (its dumps in folder, its log)."""
+    fields, frames = ring_state(folder, stage, radius, floor)
+    return section_profile(fields, radius, floor, wall_loads(log), frames)
 
 
 def janssen_law(h: np.ndarray, lam: float, h0: float, rho_g: float) -> np.ndarray:
     return rho_g * lam * (1.0 - np.exp(-(h - h0) / lam))
 
 
-def fit(silo: SiloState) -> Janssen:
-    """The core's profiles, the fill height, the Janssen fit and its consistency check."""
-    f, rings = silo.fields, silo.fields.rings
-    r, z = rings.points.T
-    nr = len(rings.radii)
-    core = (rings.radii < 0.5 * silo.radius)
-    wall_ring = int(np.argmin(np.abs(rings.radii - (silo.radius - WALL_GAP))))
-    weights = rings.radii[core]
-
-    def core_mean(values: np.ndarray) -> np.ndarray:
-        return (values.reshape(-1, nr)[:, core] * weights).sum(axis=1) / weights.sum()
-
-    density = core_mean(f.density)
-    stress = f.stress
-    szz, srr = core_mean(stress[:, 2, 2]), core_mean(stress[:, 0, 0])
-    wall_srr = stress[:, 0, 0].reshape(-1, nr)[:, wall_ring]
-    heights = rings.heights
+def depth_of(profile: Profile) -> tuple[np.ndarray, float, float]:
+    """Depth below the free surface per layer, the surface's height and the bulk density."""
+    heights, density = np.array(profile.heights), np.array(profile.density)
     bulk = float(np.median(density[density > 0.5 * density.max()]))
-    filled = np.nonzero(density >= SURFACE_DENSITY * bulk)[0]
-    surface = float(heights[filled.max()])
-    depth = surface - heights
-    band = (depth > END_LAYERS) & (heights - silo.floor > END_LAYERS)
+    surface = float(heights[np.nonzero(density >= SURFACE_DENSITY * bulk)[0].max()])
+    return surface - heights, surface, bulk
+
+
+def fit(profile: Profile) -> Janssen:
+    """Janssen's law fitted to a profile and its consistency with the side wall's loads."""
+    heights, szz, srr = (np.array(v) for v in (profile.heights, profile.sigma_zz, profile.sigma_rr))
+    depth, surface, _ = depth_of(profile)
+    band = (depth > END_LAYERS) & (heights - profile.floor > END_LAYERS)
     if band.sum() < 5:
-        raise AnalysisError(f"janssen: the fill ({surface - silo.floor:.1f} d) is too shallow to fit")
-    rho_b = float(density[band].mean())
+        raise AnalysisError(f"janssen: the fill ({surface - profile.floor:.1f} d) is too shallow to fit")
+    rho_b = float(np.mean(np.array(profile.density)[band]))
     (lam, h0), cov = curve_fit(lambda h, lam, h0: janssen_law(h, lam, h0, rho_b), depth[band], szz[band],
-                               p0=(surface - silo.floor, 0.0))
-    K = float(np.mean(srr[band] / szz[band]))
-    in_fill = (depth >= 0) & (heights >= silo.floor)
-    dz = heights[1] - heights[0]
-    normal = float(np.sum(wall_srr[in_fill]) * dz * 2 * np.pi * silo.radius)
-    wall_load = -silo.side_force_z                 # the weight the side wall carries
-    mu_w = wall_load / normal
-    balance = -(silo.side_force_z + silo.floor_force_z) / silo.weight
-    return Janssen(depth, szz, srr, density, wall_srr, surface - silo.floor, rho_b, float(lam),
-                   float(np.sqrt(cov[0, 0])), K, mu_w, wall_load / silo.weight, balance, silo.radius)
+                               p0=(surface - profile.floor, 0.0))
+    filled = (depth >= 0) & (heights >= profile.floor)
+    dz = float(heights[1] - heights[0])
+    loads, radius = profile.loads, profile.radius
+    K_wall = loads.side_normal / (2 * np.pi * radius * float(szz[filled].sum()) * dz)
+    mu_w = -loads.side_z / loads.side_normal
+    deepest = int(np.nonzero(band)[0].min())
+    return Janssen(surface - profile.floor, rho_b, float(lam), float(np.sqrt(cov[0, 0])),
+                   float(np.mean(srr[band] / szz[band])), float(K_wall), float(mu_w),
+                   float(radius / (2 * mu_w * K_wall)), -loads.side_z / loads.weight,
+                   -(loads.side_z + loads.floor_z) / loads.weight, float(szz[deepest] / (rho_b * depth[deepest])))
+
+
+STAGES = {"fill": "filled, at rest", "flow": "discharging through D = 8 (steady, 10 time units averaged)"}
+COLUMNS = ("H", "ρ_b", "λ", "± λ", "K_section", "K_wall", "μ_w mobilised", "λ predicted", "λ / λ predicted",
+           "side wall's share", "walls / weight", "σ_zz deep / ρ_b g h")
+
+
+def fit_row(j: Janssen) -> dict[str, float]:
+    return dict(zip(COLUMNS, (j.fill_height, j.bulk_density, j.lam, j.lam_error, j.K_section, j.K_wall, j.mu_w,
+                              j.lam_predicted, j.lam / j.lam_predicted, j.wall_share, j.weight_balance,
+                              j.deep_over_hydrostatic)))
+
+
+def write_products(out: Path, runs: dict[str, tuple[dict[str, str], Profile]], provenance: dict) -> list[Path]:
+    """table.md (per stage and wall friction the seeds' means and standard errors, then each run)
+    and janssen.png (sigma_zz against depth, the seeds' mean, with the hydrostatic line and the
+    fits) from the runs' knobs and profiles."""
+    from luding_analysis.physics.stats import seed_mean
+    from luding_analysis.presentation.figures import plt, save
+    from luding_analysis.presentation.tables import markdown
+
+    fits = {run: fit(p) for run, (_, p) in runs.items()}
+    groups: dict[tuple[str, str], list[str]] = {}
+    for run, (knobs, _) in sorted(runs.items()):
+        groups.setdefault((knobs["stage"], knobs["muw"]), []).append(run)
+    summary = []
+    for (stage, muw), members in sorted(groups.items(), key=lambda g: (g[0][0], float(g[0][1]))):
+        rows = [fit_row(fits[r]) for r in members]
+        row: dict = {"state": stage, "μ_w set": float(muw), "seeds": len(members)}
+        for c in COLUMNS:
+            if c == "± λ":
+                continue
+            mean, err = seed_mean([r[c] for r in rows])
+            row[c], row[f"± {c}"] = mean, err
+        summary.append(row)
+    per_run = [{"run": r, "state": runs[r][0]["stage"], "μ_w set": float(runs[r][0]["muw"]),
+                "seed": int(runs[r][0]["seed"]), **fit_row(fits[r])} for r in sorted(runs)]
+    summary_cols = ["state", "μ_w set", "seeds"] + [x for c in COLUMNS if c != "± λ" for x in (c, f"± {c}")]
+    lines = ["# Janssen's law in the silo (inputs/hopper/janssen.py; deck inputs/hopper/in.hopper -var fields 1)", "",
+             "Silo of radius R = 12 d on a closed floor (filled) or discharging through D = 8 d with the outflow recycled "
+             "onto the free surface; spheres d = 0.9–1.1, μ = 0.5 between grains, the side wall's sliding friction μ_w "
+             "set as given, Table 2's k1/k2, φ_f and damping ratio with k2 = 10⁴ in gravity units (d = ρ = g = 1), no "
+             "adhesion (k_c = 0: the `coulomb` readings coincide; the deck's default `repulsive`); 2 MPI ranks. Stresses "
+             f"are coarse-grained (Gaussian, w = {WIDTH:g} d, rings {CELL:g} d apart, luding_analysis.physics."
+             "axisymmetric), area means over r < R − 2; σ_zz fitted with ρ_b g λ (1 − exp(−(h − h₀)/λ)) between "
+             f"{END_LAYERS:g} d below the surface and {END_LAYERS:g} d above the floor. From the side wall's forces "
+             "(fix wall/luding's vector): μ_w mobilised = its load along the axis over its normal load N; "
+             "K_wall = N / (2πR ∫σ_zz dh); λ predicted = R / (2 μ_w K_wall), Janssen's λ; K_section = σ_rr / σ_zz "
+             "inside. Side wall's share: its load over the weight (negative: it pushes the grains down); walls / "
+             "weight: what side wall and floor carry over the weight (1 at rest; discharging the rim and the "
+             "outflow take the rest). Means ± standard errors over the seeds (4711, 4712, 4713). Every run's "
+             "command, commit and machine: its provenance.json; the profiles: profiles.json.", "",
+             "## Per state and wall friction", "", markdown(summary, summary_cols), "", "## Per run", "",
+             markdown(per_run, ["run", "state", "μ_w set", "seed", *COLUMNS]), ""]
+    table = out / "table.md"
+    table.write_text("\n".join(lines))
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
+    for ax, stage in zip(axes, STAGES):
+        for k, ((s, muw), members) in enumerate(sorted((g for g in groups.items() if g[0][0] == stage),
+                                                       key=lambda g: float(g[0][1]))):
+            color = f"C{k}"
+            depths, values = [], []
+            for r in members:
+                depth, _, _ = depth_of(runs[r][1])
+                keep = depth >= 0
+                depths.append(depth[keep])
+                values.append(np.array(runs[r][1].sigma_zz)[keep])
+            n = min(len(d) for d in depths)
+            depth = np.mean([d[-n:] for d in depths], axis=0)
+            mean = np.mean([v[-n:] for v in values], axis=0)
+            ax.plot(mean, depth, color=color, label=f"μ_w = {muw}")
+            fits_here = [fits[r] for r in members]
+            lam, rho_b = np.mean([f.lam for f in fits_here]), np.mean([f.bulk_density for f in fits_here])
+            ax.plot(janssen_law(depth, lam, 0.0, rho_b).clip(min=0), depth, color=color, ls="--", lw=0.8)
+        rho_b = np.mean([f.bulk_density for r, f in fits.items() if runs[r][0]["stage"] == stage])
+        h = np.linspace(0, max(f.fill_height for f in fits.values()), 50)
+        ax.plot(rho_b * h, h, color="k", lw=0.8, ls=":", label="hydrostatic ρ_b g h")
+        ax.set_title(STAGES[stage])
+        ax.set_xlabel("σ_zz (ρ g d)")
+        ax.invert_yaxis()
+        ax.legend(fontsize=8)
+    axes[0].set_ylabel("depth below the free surface h (d)")
+    caption = ("The section's vertical stress σ_zz against depth in the silo, filled (left) and discharging (right), "
+               "per side-wall friction μ_w: the seeds' mean (solid), Janssen's law with the mean fitted λ (dashed), "
+               "the hydrostatic line (dotted). See table.md.")
+    return [table, *save(fig, out, "janssen", caption, provenance, pdf=False)]
