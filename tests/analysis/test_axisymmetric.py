@@ -10,7 +10,7 @@ import pytest
 from scipy.special import i0e
 
 from luding_analysis.errors import AnalysisError
-from luding_analysis.physics.axisymmetric import Rings, ring_fields
+from luding_analysis.physics.axisymmetric import Rings, ring_fields, section_fields
 from luding_analysis.physics.coarse_grain import Kernel
 
 RNG = np.random.default_rng(4711)
@@ -74,3 +74,55 @@ def test_a_radial_contact_is_radial_stress_and_integrates_to_its_virial():
 def test_rings_refuse_an_empty_range():
     with pytest.raises(AnalysisError, match="radius"):
         Rings.regular(CENTRE, 0.0, (0.0, 1.0), (4, 4))
+
+
+# ------------------------------------------------------------ section means
+
+def test_a_section_integrates_to_its_mass_its_contacts_virial_and_turns_each_contact():
+    """section_fields: A int rho dz is the mass inside the section; A int sigma dz is the virial
+    sum of the contacts inside, each in the basis at its midpoint: a radial contact is rr stress
+    at any angle, a tangential one theta-theta, a vertical one zz; particles outside count nothing."""
+    heights = np.linspace(-4.0, 6.0, 41)
+    dz, area = heights[1] - heights[0], np.pi * 3.0**2
+    kernel = Kernel("gaussian", 0.5)
+    # three contacts on a circle of radius 2 (inside the section of radius 3), one outside at 4
+    angles = (0.3, 2.0, 4.0, 1.0)
+    radii = (2.0, 2.0, 2.0, 4.0)
+    e_r = [np.array([np.cos(a), np.sin(a), 0.0]) for a in angles]
+    e_t = [np.array([-np.sin(a), np.cos(a), 0.0]) for a in angles]
+    branches = [0.2 * e_r[0], 0.2 * e_t[1], np.array([0.0, 0.0, 0.2]), 0.2 * e_r[3]]
+    forces = [-3.0 * e_r[0], -5.0 * e_t[1], np.array([0.0, 0.0, -7.0]), -11.0 * e_r[3]]
+    x, pairs = [], []
+    for a, r, b in zip(angles, radii, branches):
+        mid = np.array([CENTRE[0] + r * np.cos(a), CENTRE[1] + r * np.sin(a), 1.0])
+        pairs.append((len(x), len(x) + 1))
+        x += [mid + 0.5 * b, mid - 0.5 * b]
+    x = np.array(x)
+    i, j = (np.array(k) for k in zip(*pairs))
+    m = np.arange(1.0, len(x) + 1)
+    f = section_fields(heights, 3.0, CENTRE, BOX, OPEN, kernel, x, np.zeros_like(x), m, (i, j, np.array(forces)))
+    assert f.density.sum() * dz * area == pytest.approx(m[:6].sum(), rel=1e-6)   # the cut at 5 w: 6e-7
+    virial = f.contact.sum(axis=0) * dz * area
+    expected = np.zeros((3, 3))
+    expected[0, 0], expected[1, 1], expected[2, 2] = 0.2 * -3.0, 0.2 * -5.0, 0.2 * -7.0
+    np.testing.assert_allclose(virial, expected, rtol=0, atol=1e-6)
+
+
+def test_a_section_of_a_rigid_rotation_moves_only_round_and_a_falling_one_only_down():
+    """v = omega x r: the section's momentum is only theta's, its integral omega sum m r; a
+    uniform fall is only z's; no kinetic stress in either (no fluctuation)."""
+    x = cylinder_of_particles(500, 3.0, 4.0)
+    m = RNG.uniform(0.5, 1.5, len(x))
+    omega, heights = 0.7, np.linspace(-3.0, 7.0, 41)
+    r = x[:, :2] - CENTRE
+    v = omega * np.stack([-r[:, 1], r[:, 0], np.zeros(len(x))], axis=1)
+    f = section_fields(heights, 3.5, CENTRE, BOX, OPEN, Kernel("gaussian", 0.5), x, v, m)
+    dz, area = heights[1] - heights[0], np.pi * 3.5**2
+    momentum = f.momentum.sum(axis=0) * dz * area
+    assert momentum[1] == pytest.approx(omega * np.sum(m * np.hypot(*r.T)), rel=1e-6)
+    assert abs(momentum[0]) < 1e-10 * momentum[1] and abs(momentum[2]) < 1e-10 * momentum[1]
+    fall = section_fields(heights, 3.5, CENTRE, BOX, OPEN, Kernel("gaussian", 0.5), x,
+                          np.tile([0.0, 0.0, -2.0], (len(x), 1)), m)
+    moving = fall.velocity[fall.density > 1e-3 * fall.density.max()]
+    np.testing.assert_allclose(moving, np.tile([0.0, 0.0, -2.0], (len(moving), 1)), rtol=0, atol=1e-12)
+    assert np.abs(fall.kinetic).max() < 1e-20

@@ -18,7 +18,7 @@ from typing import Sequence
 import numpy as np
 
 from luding_analysis.errors import AnalysisError
-from luding_analysis.physics.coarse_grain import Grid, Kernel, velocity_from, coarse_grain
+from luding_analysis.physics.coarse_grain import Fields, Grid, Kernel, branches, coarse_grain, points_near, velocity_from
 
 
 @dataclass(frozen=True)
@@ -58,9 +58,7 @@ class Rings:
         x[..., 0] = self.centre[0] + rz[:, :1] * c
         x[..., 1] = self.centre[1] + rz[:, :1] * s
         x[..., 2] = rz[:, 1:]
-        zero, one = np.zeros_like(c), np.ones_like(c)
-        basis = np.stack([np.stack([c, s, zero], -1), np.stack([-s, c, zero], -1), np.stack([zero, zero, one], -1)], -2)
-        return x, np.broadcast_to(basis, (len(rz), self.angles, 3, 3))
+        return x, np.broadcast_to(bases_at_angles(c, s), (len(rz), self.angles, 3, 3))
 
 
 @dataclass
@@ -100,3 +98,58 @@ def ring_fields(rings: Rings, box: Sequence[Sequence[float]], periodic: Sequence
     turn = lambda t: np.einsum("mab,mbc,mdc->mad", q, t, q).reshape(*shape, 3, 3).mean(axis=1)  # noqa: E731
     momentum = np.einsum("mab,mb->ma", q, f.momentum).reshape(*shape, 3).mean(axis=1)
     return RingFields(rings, f.density.reshape(shape).mean(axis=1), momentum, turn(f.kinetic), turn(f.contact))
+
+
+def cylindrical_bases(points: np.ndarray, centre: Sequence[float]) -> np.ndarray:
+    """The local bases (rows e_r, e_theta, e_z) at points (N, 3) about the vertical axis through
+    centre; on the axis e_r is taken along x."""
+    theta = np.arctan2(points[:, 1] - centre[1], points[:, 0] - centre[0])
+    return bases_at_angles(np.cos(theta), np.sin(theta))
+
+
+def bases_at_angles(c: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Rows e_r, e_theta, e_z at the angles of cosines c and sines s: (len(c), 3, 3)."""
+    zero, one = np.zeros_like(c), np.ones_like(c)
+    return np.stack([np.stack([c, s, zero], -1), np.stack([-s, c, zero], -1), np.stack([zero, zero, one], -1)], -2)
+
+
+def section_fields(heights: np.ndarray, radius: float, centre: Sequence[float], box: Sequence[Sequence[float]],
+                   periodic: Sequence[bool], kernel: Kernel, positions: np.ndarray, velocities: np.ndarray,
+                   masses: np.ndarray, contacts: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> Fields:
+    """The means over the section r < radius of the fields at heights, in cylindrical components:
+    the 1-D fields along z (the kernel integrated over the section's plane) of the particles inside
+    the section and of the contacts whose midpoint is inside, each turned into the basis at its
+    particle or midpoint.  So A sigma_zz(z), A the section's area, is the force that the slice at z
+    transmits, exactly; the turn at a contact's midpoint instead of along its branch errs by
+    (d / r)^2, d the branch, r its distance from the axis.  Much cheaper than the ring means (no
+    angles): what a silo's slice balance (Janssen) needs."""
+    positions, velocities, masses = (np.asarray(a, float) for a in (positions, velocities, masses))
+    grid = Grid(np.asarray(box, dtype=float), tuple(bool(p) for p in periodic), (2,), np.asarray(heights, float)[:, None])
+    scale, m_points = 1.0 / (np.pi * radius * radius), len(heights)
+    inside = np.hypot(positions[:, 0] - centre[0], positions[:, 1] - centre[1]) < radius
+    x, m = positions[inside], masses[inside]
+    v = np.einsum("nab,nb->na", cylindrical_bases(x, centre), velocities[inside])
+    gi, pi, delta = points_near(grid, x, kernel.cutoff)
+    weight = kernel.value(delta[:, 0] ** 2, 1) * scale * m[pi]
+
+    def summed(values: np.ndarray) -> np.ndarray:
+        flat = values.reshape(len(gi), -1)
+        return np.stack([np.bincount(gi, flat[:, k], minlength=m_points) for k in range(flat.shape[1])], -1)
+
+    density = np.bincount(gi, weight, minlength=m_points)
+    momentum = summed(weight[:, None] * v[pi])
+    fluctuation = v[pi] - velocity_from(density, momentum)[gi]
+    kinetic = summed(weight[:, None, None] * fluctuation[:, :, None] * fluctuation[:, None, :]).reshape(-1, 3, 3)
+    contact = np.zeros((m_points, 3, 3))
+    if contacts is not None and len(contacts[0]):
+        i, j, force = (np.asarray(c) for c in contacts)
+        d = branches(grid, positions[i] - positions[j])            # from j to i, minimum image
+        mid = positions[j] + 0.5 * d
+        keep = np.hypot(mid[:, 0] - centre[0], mid[:, 1] - centre[1]) < radius
+        d, mid, force = d[keep], mid[keep], np.asarray(force, float)[keep]
+        q = cylindrical_bases(mid, centre)
+        d_c, f_c = np.einsum("nab,nb->na", q, d), np.einsum("nab,nb->na", q, force)
+        gi, ki, delta = points_near(grid, mid, kernel.cutoff + 0.5 * np.abs(d[:, 2]))
+        w = kernel.along(delta + 0.5 * d[ki][:, 2:], d[ki][:, 2:], 1) * scale
+        contact = summed(w[:, None, None] * d_c[ki][:, :, None] * f_c[ki][:, None, :]).reshape(-1, 3, 3)
+    return Fields(grid, density, momentum, kinetic, contact)

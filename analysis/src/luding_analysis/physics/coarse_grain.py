@@ -128,7 +128,7 @@ def velocity_from(density: np.ndarray, momentum: np.ndarray) -> np.ndarray:
     return np.where(density[:, None] > 0, momentum / np.where(density > 0, density, 1.0)[:, None], 0.0)
 
 
-def _near(grid: Grid, centres: np.ndarray, reach: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def points_near(grid: Grid, centres: np.ndarray, reach: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(grid index, centre index, grid point minus centre by the minimum image) for every grid point
     within reach of a centre (along the grid's axes)."""
     axes = list(grid.axes)
@@ -166,7 +166,7 @@ def coarse_grain(grid: Grid, kernel: Kernel, positions: np.ndarray, velocities: 
     scale = 1.0 / grid.averaged_measure
     density = np.zeros(m_points)
     momentum = np.zeros((m_points, 3))
-    gi, pi, delta = _near(grid, positions, kernel.cutoff)
+    gi, pi, delta = points_near(grid, positions, kernel.cutoff)
     weight = kernel.value(np.sum(delta * delta, axis=1), dim) * scale * masses[pi]
     np.add.at(density, gi, weight)
     np.add.at(momentum, gi, weight[:, None] * velocities[pi])
@@ -176,9 +176,9 @@ def coarse_grain(grid: Grid, kernel: Kernel, positions: np.ndarray, velocities: 
     contact = np.zeros((m_points, 3, 3))
     if contacts is not None and len(contacts[0]):
         i, j, force = (np.asarray(c) for c in contacts)
-        d = _branch(grid, positions[i] - positions[j])          # from j to i, minimum image
+        d = branches(grid, positions[i] - positions[j])          # from j to i, minimum image
         mid = positions[j] + 0.5 * d
-        gi, ki, delta = _near(grid, mid, kernel.cutoff + 0.5 * np.linalg.norm(d[:, list(grid.axes)], axis=1))
+        gi, ki, delta = points_near(grid, mid, kernel.cutoff + 0.5 * np.linalg.norm(d[:, list(grid.axes)], axis=1))
         axes = list(grid.axes)
         u = delta + 0.5 * d[ki][:, axes]                        # grid point minus the branch's start r_j
         w = kernel.along(u, d[ki][:, axes], dim) * scale
@@ -186,7 +186,7 @@ def coarse_grain(grid: Grid, kernel: Kernel, positions: np.ndarray, velocities: 
     return Fields(grid, density, momentum, kinetic, contact)
 
 
-def _branch(grid: Grid, d: np.ndarray) -> np.ndarray:
+def branches(grid: Grid, d: np.ndarray) -> np.ndarray:
     """Branch vectors by the minimum image along periodic axes."""
     size = grid.box[:, 1] - grid.box[:, 0]
     periodic = np.array(grid.periodic)

@@ -1,17 +1,21 @@
 """Janssen's law in the silo (inputs/hopper/in.hopper -var fields 1): the vertical and radial
-stress against depth from coarse-grained ring fields, filled and discharging, the saturation
+stress against depth from coarse-grained section fields, filled and discharging, the saturation
 length fitted, and its consistency with the load and the friction the side wall takes.
 
 Janssen: a slice of a cylinder of radius R carries d sigma_zz / dh = rho_b g - 2 mu_w K sigma_zz / R,
 with h the depth below the free surface, sigma_zz the mean over the cross-section, K the wall's
 normal stress over it and mu_w the friction the wall mobilises (its shear over its normal stress),
 so sigma_zz = rho_b g lambda (1 - exp(-h / lambda)) with lambda = R / (2 mu_w K) = D / (4 mu_w K).
+Fitted and compared is kappa = 1 / lambda: near 0 where the wall carries little (hydrostatic,
+kappa -> 0, is then its limit, not a divergence), and negative where the wall pushes the grains
+down (mu_w < 0: the stress grows faster than hydrostatic).
 
-Measured here (g = 1, the deck's units): sigma_zz and sigma_rr as area means over the section
-r < R - WALL_GAP (the kernel does not reach through the wall there), lambda fitted to sigma_zz;
+Measured here (g = 1, the deck's units): sigma_zz and sigma_rr as means over the whole section
+(physics.axisymmetric.section_fields: pi R^2 sigma_zz is the force the slice transmits; the wall's
+forces act on it from outside), kappa fitted to sigma_zz;
 from the side wall's own forces (fix wall/luding's vector): mu_w = its load along the axis over its
 normal load N, and K_wall = N / (2 pi R integral of sigma_zz dh), the K that the wall's total normal
-load implies; lambda predicted = R / (2 mu_w K_wall); K_section = sigma_rr / sigma_zz inside.
+load implies; kappa predicted = 2 mu_w K_wall / R; K_section = sigma_rr / sigma_zz in the section.
 """
 
 from __future__ import annotations
@@ -25,13 +29,11 @@ from scipy.optimize import curve_fit
 
 from luding_analysis.errors import AnalysisError
 from luding_analysis.io.dumps import read_tables
-from luding_analysis.physics.axisymmetric import RingFields, Rings, ring_fields
-from luding_analysis.physics.coarse_grain import Kernel, state_of_frame, time_average
+from luding_analysis.physics.axisymmetric import section_fields
+from luding_analysis.physics.coarse_grain import Fields, Kernel, state_of_frame, time_average
 
 WIDTH = 1.0            # the Gaussian's width: one mean diameter
-CELL = 0.5             # ring and layer spacing
-ANGLES = 64            # 1.2 w apart on the silo's wall (R = 12)
-WALL_GAP = 2.0         # the section's means stop this far from the wall (the kernel's reach)
+CELL = 0.5             # layer spacing
 SURFACE_DENSITY = 0.5  # the free surface: where the section's density falls to this share of the bulk's
 END_LAYERS = 3.0       # the fit leaves out this many diameters below the surface and above the floor
 PAIR, FORCE = ("c_pairs[1]", "c_pairs[2]"), ("c_forces[1]", "c_forces[2]", "c_forces[3]")
@@ -72,19 +74,20 @@ class Profile:
 
 @dataclass(frozen=True)
 class Janssen:
-    """One silo's fit: the fill height H, the bulk density, lambda fitted (and its error), K in the
-    section and from the wall's load, the mobilised wall friction, lambda predicted from them, the
+    """One silo's fit: the fill height H, the bulk density, kappa = 1 / lambda fitted (and its
+    error), K in the section and from the wall's load, the mobilised wall friction, kappa predicted
+    from them, the
     side wall's share of the weight, what the walls carry over the weight (1 at rest), and sigma_zz
     at the fit's deepest layer over the hydrostatic rho_b g h there."""
 
     fill_height: float
     bulk_density: float
-    lam: float
-    lam_error: float
+    kappa: float
+    kappa_error: float
     K_section: float
     K_wall: float
     mu_w: float
-    lam_predicted: float
+    kappa_predicted: float
     wall_share: float
     weight_balance: float
     deep_over_hydrostatic: float
@@ -109,45 +112,39 @@ def wall_loads(log: Path) -> WallLoads:
     return WallLoads(side[2], side[3], checks["floor_force"][2], checks["weight"][0])
 
 
-def ring_state(folder: Path, stage: str, radius: float, floor: float) -> tuple[RingFields, int]:
-    """The time-averaged ring fields of the dumps atoms.<stage>.dump and contacts.<stage>.dump in
-    folder (every frame of each, matched by step) over the silo, up to a diameter above its highest
-    grain, and the number of frames."""
+def section_state(folder: Path, stage: str, radius: float, floor: float) -> tuple[Fields, int]:
+    """The time-averaged section fields (r < radius) of the dumps atoms.<stage>.dump and
+    contacts.<stage>.dump in folder (every frame of each, matched by step) at layers CELL apart from
+    the floor to a diameter above the highest grain, and the number of frames."""
     atoms, contacts = read_tables(folder / f"atoms.{stage}.dump"), read_tables(folder / f"contacts.{stage}.dump")
     if len(atoms) != len(contacts):
         raise AnalysisError(f"{folder}: {len(atoms)} frames of atoms but {len(contacts)} of contacts")
     top = float(atoms[0].column("z").max()) + 1.0
-    rings = Rings.regular((0.0, 0.0), radius, (floor, top),
-                          (int(round(radius / CELL)), int(round((top - floor) / CELL))), angles=ANGLES)
+    heights = floor + CELL * (np.arange(int(np.ceil((top - floor) / CELL))) + 0.5)
     kernel = Kernel("gaussian", WIDTH)
-    fields = [ring_fields(rings, a.box, a.periodic, kernel, *state_of_frame(a, c, PAIR, FORCE))
+    fields = [section_fields(heights, radius, (0.0, 0.0), a.box, a.periodic, kernel, *state_of_frame(a, c, PAIR, FORCE))
               for a, c in zip(atoms, contacts)]
     return time_average(fields), len(fields)
 
 
-def section_profile(fields: RingFields, radius: float, floor: float, loads: WallLoads, frames: int) -> Profile:
-    """Area means over r < radius - WALL_GAP of the density and the stress's zz and rr components."""
-    rings = fields.rings
-    inside = rings.radii < radius - WALL_GAP
-    weights = rings.radii[inside]
-
-    def section(values: np.ndarray) -> list[float]:
-        layers = values.reshape(len(rings.heights), len(rings.radii))[:, inside]
-        return [float(v) for v in (layers * weights).sum(axis=1) / weights.sum()]
-
+def section_profile(fields: Fields, radius: float, floor: float, loads: WallLoads, frames: int) -> Profile:
     stress = fields.stress
-    return Profile([float(h) for h in rings.heights], section(fields.density), section(stress[:, 2, 2]),
-                   section(stress[:, 0, 0]), radius, floor, loads, frames)
+    return Profile([float(h) for h in fields.grid.points[:, 0]], [float(v) for v in fields.density],
+                   [float(v) for v in stress[:, 2, 2]], [float(v) for v in stress[:, 0, 0]], radius, floor, loads, frames)
 
 
 def measure(folder: Path, stage: str, log: Path, radius: float, floor: float) -> Profile:
     """The profile of a silo run with -var fields 1 (its dumps in folder, its log)."""
-    fields, frames = ring_state(folder, stage, radius, floor)
+    fields, frames = section_state(folder, stage, radius, floor)
     return section_profile(fields, radius, floor, wall_loads(log), frames)
 
 
-def janssen_law(h: np.ndarray, lam: float, h0: float, rho_g: float) -> np.ndarray:
-    return rho_g * lam * (1.0 - np.exp(-(h - h0) / lam))
+def janssen_law(h: np.ndarray, kappa: float, h0: float, rho_g: float) -> np.ndarray:
+    """rho g (1 - exp(-kappa (h - h0))) / kappa: Janssen's sigma_zz, hydrostatic at kappa = 0."""
+    x = np.asarray(h, dtype=float) - h0
+    if abs(kappa) < 1e-12:
+        return rho_g * x
+    return rho_g * -np.expm1(-kappa * x) / kappa
 
 
 def depth_of(profile: Profile) -> tuple[np.ndarray, float, float]:
@@ -166,29 +163,28 @@ def fit(profile: Profile) -> Janssen:
     if band.sum() < 5:
         raise AnalysisError(f"janssen: the fill ({surface - profile.floor:.1f} d) is too shallow to fit")
     rho_b = float(np.mean(np.array(profile.density)[band]))
-    (lam, h0), cov = curve_fit(lambda h, lam, h0: janssen_law(h, lam, h0, rho_b), depth[band], szz[band],
-                               p0=(surface - profile.floor, 0.0))
+    (kappa, h0), cov = curve_fit(lambda h, kappa, h0: janssen_law(h, kappa, h0, rho_b), depth[band], szz[band],
+                                 p0=(1.0 / (surface - profile.floor), 0.0))
     filled = (depth >= 0) & (heights >= profile.floor)
     dz = float(heights[1] - heights[0])
     loads, radius = profile.loads, profile.radius
     K_wall = loads.side_normal / (2 * np.pi * radius * float(szz[filled].sum()) * dz)
     mu_w = -loads.side_z / loads.side_normal
     deepest = int(np.nonzero(band)[0].min())
-    return Janssen(surface - profile.floor, rho_b, float(lam), float(np.sqrt(cov[0, 0])),
+    return Janssen(surface - profile.floor, rho_b, float(kappa), float(np.sqrt(cov[0, 0])),
                    float(np.mean(srr[band] / szz[band])), float(K_wall), float(mu_w),
-                   float(radius / (2 * mu_w * K_wall)), -loads.side_z / loads.weight,
+                   float(2 * mu_w * K_wall / radius), -loads.side_z / loads.weight,
                    -(loads.side_z + loads.floor_z) / loads.weight, float(szz[deepest] / (rho_b * depth[deepest])))
 
 
 STAGES = {"fill": "filled, at rest", "flow": "discharging through D = 8 (steady, 10 time units averaged)"}
-COLUMNS = ("H", "ρ_b", "λ", "± λ", "K_section", "K_wall", "μ_w mobilised", "λ predicted", "λ / λ predicted",
+COLUMNS = ("H", "ρ_b", "1/λ fitted", "± 1/λ", "K_section", "K_wall", "μ_w mobilised", "1/λ predicted",
            "side wall's share", "walls / weight", "σ_zz deep / ρ_b g h")
 
 
 def fit_row(j: Janssen) -> dict[str, float]:
-    return dict(zip(COLUMNS, (j.fill_height, j.bulk_density, j.lam, j.lam_error, j.K_section, j.K_wall, j.mu_w,
-                              j.lam_predicted, j.lam / j.lam_predicted, j.wall_share, j.weight_balance,
-                              j.deep_over_hydrostatic)))
+    return dict(zip(COLUMNS, (j.fill_height, j.bulk_density, j.kappa, j.kappa_error, j.K_section, j.K_wall, j.mu_w,
+                              j.kappa_predicted, j.wall_share, j.weight_balance, j.deep_over_hydrostatic)))
 
 
 def write_products(out: Path, runs: dict[str, tuple[dict[str, str], Profile]], provenance: dict) -> list[Path]:
@@ -208,25 +204,27 @@ def write_products(out: Path, runs: dict[str, tuple[dict[str, str], Profile]], p
         rows = [fit_row(fits[r]) for r in members]
         row: dict = {"state": stage, "μ_w set": float(muw), "seeds": len(members)}
         for c in COLUMNS:
-            if c == "± λ":
+            if c == "± 1/λ":
                 continue
             mean, err = seed_mean([r[c] for r in rows])
             row[c], row[f"± {c}"] = mean, err
         summary.append(row)
     per_run = [{"run": r, "state": runs[r][0]["stage"], "μ_w set": float(runs[r][0]["muw"]),
                 "seed": int(runs[r][0]["seed"]), **fit_row(fits[r])} for r in sorted(runs)]
-    summary_cols = ["state", "μ_w set", "seeds"] + [x for c in COLUMNS if c != "± λ" for x in (c, f"± {c}")]
+    summary_cols = ["state", "μ_w set", "seeds"] + [x for c in COLUMNS if c != "± 1/λ" for x in (c, f"± {c}")]
     lines = ["# Janssen's law in the silo (inputs/hopper/janssen.py; deck inputs/hopper/in.hopper -var fields 1)", "",
              "Silo of radius R = 12 d on a closed floor (filled) or discharging through D = 8 d with the outflow recycled "
              "onto the free surface; spheres d = 0.9–1.1, μ = 0.5 between grains, the side wall's sliding friction μ_w "
              "set as given, Table 2's k1/k2, φ_f and damping ratio with k2 = 10⁴ in gravity units (d = ρ = g = 1), no "
              "adhesion (k_c = 0: the `coulomb` readings coincide; the deck's default `repulsive`); 2 MPI ranks. Stresses "
-             f"are coarse-grained (Gaussian, w = {WIDTH:g} d, rings {CELL:g} d apart, luding_analysis.physics."
-             "axisymmetric), area means over r < R − 2; σ_zz fitted with ρ_b g λ (1 − exp(−(h − h₀)/λ)) between "
+             f"are coarse-grained (Gaussian, w = {WIDTH:g} d, layers {CELL:g} d apart), means over the whole "
+             "section (luding_analysis.physics.axisymmetric.section_fields: πR² σ_zz is the force the slice "
+             "transmits); σ_zz fitted with ρ_b g λ (1 − exp(−(h − h₀)/λ)) between "
              f"{END_LAYERS:g} d below the surface and {END_LAYERS:g} d above the floor. From the side wall's forces "
              "(fix wall/luding's vector): μ_w mobilised = its load along the axis over its normal load N; "
-             "K_wall = N / (2πR ∫σ_zz dh); λ predicted = R / (2 μ_w K_wall), Janssen's λ; K_section = σ_rr / σ_zz "
-             "inside. Side wall's share: its load over the weight (negative: it pushes the grains down); walls / "
+             "K_wall = N / (2πR ∫σ_zz dh); 1/λ predicted = 2 μ_w K_wall / R, Janssen's; 1/λ is fitted (0: "
+             "hydrostatic; negative: the stress grows faster, the wall pushing the grains down); K_section = σ_rr / σ_zz "
+             "over the section. Side wall's share: its load over the weight (negative: it pushes the grains down); walls / "
              "weight: what side wall and floor carry over the weight (1 at rest; discharging the rim and the "
              "outflow take the rest). Means ± standard errors over the seeds (4711, 4712, 4713). Every run's "
              "command, commit and machine: its provenance.json; the profiles: profiles.json.", "",
@@ -251,8 +249,8 @@ def write_products(out: Path, runs: dict[str, tuple[dict[str, str], Profile]], p
             mean = np.mean([v[-n:] for v in values], axis=0)
             ax.plot(mean, depth, color=color, label=f"μ_w = {muw}")
             fits_here = [fits[r] for r in members]
-            lam, rho_b = np.mean([f.lam for f in fits_here]), np.mean([f.bulk_density for f in fits_here])
-            ax.plot(janssen_law(depth, lam, 0.0, rho_b).clip(min=0), depth, color=color, ls="--", lw=0.8)
+            kappa, rho_b = np.mean([f.kappa for f in fits_here]), np.mean([f.bulk_density for f in fits_here])
+            ax.plot(janssen_law(depth, kappa, 0.0, rho_b), depth, color=color, ls="--", lw=0.8)
         rho_b = np.mean([f.bulk_density for r, f in fits.items() if runs[r][0]["stage"] == stage])
         h = np.linspace(0, max(f.fill_height for f in fits.values()), 50)
         ax.plot(rho_b * h, h, color="k", lw=0.8, ls=":", label="hydrostatic ρ_b g h")
