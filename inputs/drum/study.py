@@ -79,14 +79,11 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
     if knobs.get("program") == "liggghts":
         cmd = liggghts_command(work, knobs)
     else:
-        cmd = ["mpirun", "-np", str(RANKS), "lmp", "-in", DECK, "-var", "out", str(work), "-log", str(work / "log.lammps"),
-               "-screen", "none", "-nocite"]
-        for k, v in knobs.items():
-            cmd += ["-var", k, v]
-    proc = subprocess.run(cmd, cwd=ROOT, env=child_env(), capture_output=True, text=True)
+        cmd = lammps_command(DECK, work, knobs, RANKS)
     log = work / "log.lammps"
-    if proc.returncode != 0:
-        return f"{run}: FAILED\n{log.read_text()[-1500:] if log.is_file() else proc.stderr[-1500:]}"
+    failed = failure(cmd, ROOT, log)
+    if failed:
+        return f"{run}: FAILED\n{failed}"
     dest = RESULTS / run
     dest.mkdir(parents=True, exist_ok=True)
     write_angles(dest / "angles.csv", drum_angles(work / "dump.rotation.lammpstrj"))

@@ -16,14 +16,13 @@ from __future__ import annotations
 
 import json
 import shutil
-import subprocess
 import sys
 import threading
 from pathlib import Path
 
+from luding_analysis.io.logs import read_log
 from luding_analysis.jobs import scene_study
-from luding_analysis.jobs.launch import child_env
-from luding_analysis.jobs.scene_study import figure_provenance, is_kept, keep_run
+from luding_analysis.jobs.scene_study import failure, figure_provenance, is_kept, keep_run, lammps_command
 from luding_analysis.studies import janssen
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -65,17 +64,13 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
         print(run_one(fill_name, catalogue()[fill_name]), flush=True)
     shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True)
-    cmd = ["mpirun", "-np", str(RANKS), "lmp", "-in", DECK, "-var", "out", str(work), "-log", str(work / "log.lammps"),
-           "-screen", "none", "-nocite"] + (["-var", "start", str(fill)] if knobs["stage"] == "flow" else [])
-    for k, v in knobs.items():
-        cmd += ["-var", k, v]
-    proc = subprocess.run(cmd, cwd=ROOT, env=child_env(), capture_output=True, text=True)
+    cmd = lammps_command(DECK, work, knobs, RANKS, *(["-var", "start", str(fill)] if knobs["stage"] == "flow" else []))
     log = work / "log.lammps"
-    if proc.returncode != 0:
-        return f"{run}: FAILED\n{log.read_text()[-1500:] if log.is_file() else proc.stderr[-1500:]}"
-    version = next((line.split("(")[1].rstrip(")\n") for line in log.open(errors="replace") if line.startswith("LAMMPS (")), "")
+    failed = failure(cmd, ROOT, log)
+    if failed:
+        return f"{run}: FAILED\n{failed}"
     profile = janssen.measure(work, knobs["stage"], log, RADIUS, FLOOR)
-    keep_run(RESULTS / run, log, root=ROOT, deck=DECK, knobs=knobs, command=cmd, ranks=RANKS, version=version)
+    keep_run(RESULTS / run, log, root=ROOT, deck=DECK, knobs=knobs, command=cmd, ranks=RANKS, version=read_log(log).version)
     with SAVING:
         saved = profiles()
         saved[run] = profile.as_dict()

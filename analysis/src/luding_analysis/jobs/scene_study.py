@@ -35,6 +35,25 @@ def data_from_restart(restart: Path, data: Path) -> Path:
     return data
 
 
+def lammps_command(deck: str, work: Path, knobs: Mapping[str, str], ranks: int, *extra: str) -> list[str]:
+    """A study's LAMMPS run: deck on ranks MPI ranks, its log in work (no screen), extra
+    arguments and then the knobs as -var NAME VALUE."""
+    cmd = ["mpirun", "-np", str(ranks), "lmp", "-in", deck, "-var", "out", str(work), "-log", str(work / "log.lammps"),
+           "-screen", "none", "-nocite", *extra]
+    for k, v in knobs.items():
+        cmd += ["-var", k, v]
+    return cmd
+
+
+def failure(cmd: Sequence[str], root: Path, log: Path) -> str | None:
+    """Run a study's command in root: None when it succeeds, else the tail of its log (or of its
+    standard error when it wrote no log)."""
+    proc = subprocess.run(list(cmd), cwd=root, env=child_env(), capture_output=True, text=True)
+    if proc.returncode == 0:
+        return None
+    return log.read_text()[-1500:] if log.is_file() else proc.stderr[-1500:]
+
+
 def keep_run(dest: Path, log: Path, *, root: Path, deck: str, knobs: Mapping[str, str], command: Sequence[str],
              ranks: int, version: str) -> None:
     """Copy a finished run's log (gzip) into dest with its provenance.json: deck, commit, program
