@@ -29,7 +29,7 @@ from luding_analysis.jobs import scene_study
 from luding_analysis.jobs.launch import child_env
 from luding_analysis.io.logs import read_log
 from luding_analysis.io.meshes import closed_cylinder, write_stl
-from luding_analysis.jobs.scene_study import data_from_restart, is_kept, keep_run
+from luding_analysis.jobs.scene_study import data_from_restart, failure, is_kept, keep_run, lammps_command
 from luding_analysis.presentation.tables import markdown
 
 ROOT = Path(__file__).resolve().parents[2]
