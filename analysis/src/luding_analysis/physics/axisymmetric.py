@@ -18,7 +18,8 @@ from typing import Sequence
 import numpy as np
 
 from luding_analysis.errors import AnalysisError
-from luding_analysis.physics.coarse_grain import Fields, Grid, Kernel, branches, coarse_grain, points_near, velocity_from
+from luding_analysis.physics.coarse_grain import (DerivedFields, Fields, Grid, Kernel, branches, coarse_grain, points_near,
+                                                  velocity_from)
 
 
 @dataclass(frozen=True)
@@ -62,7 +63,7 @@ class Rings:
 
 
 @dataclass
-class RingFields:
+class RingFields(DerivedFields):
     """Azimuthal means at the rings' points: density (M), momentum density (M, 3) and the kinetic
     and contact parts of the pressure tensor (M, 3, 3), all in the components (r, theta, z)."""
 
@@ -71,14 +72,6 @@ class RingFields:
     momentum: np.ndarray
     kinetic: np.ndarray
     contact: np.ndarray
-
-    @property
-    def velocity(self) -> np.ndarray:
-        return velocity_from(self.density, self.momentum)
-
-    @property
-    def stress(self) -> np.ndarray:
-        return self.kinetic + self.contact
 
     def volume_integral(self, values: np.ndarray, dr: float, dz: float) -> np.ndarray:
         """sum of values * 2 pi r dr dz over the rings (values: one row per ring)."""

@@ -103,16 +103,8 @@ class Kernel:
         return total
 
 
-@dataclass
-class Fields:
-    """Coarse-grained fields at a grid's points: density (M), momentum density (M, 3), kinetic and
-    contact parts of the pressure tensor (M, 3, 3); velocity = momentum / density."""
-
-    grid: Grid
-    density: np.ndarray
-    momentum: np.ndarray
-    kinetic: np.ndarray
-    contact: np.ndarray
+class DerivedFields:
+    """What fields holding density, momentum, kinetic and contact (Fields, RingFields) derive."""
 
     @property
     def velocity(self) -> np.ndarray:
@@ -121,6 +113,18 @@ class Fields:
     @property
     def stress(self) -> np.ndarray:
         return self.kinetic + self.contact
+
+
+@dataclass
+class Fields(DerivedFields):
+    """Coarse-grained fields at a grid's points: density (M), momentum density (M, 3), kinetic and
+    contact parts of the pressure tensor (M, 3, 3); velocity = momentum / density."""
+
+    grid: Grid
+    density: np.ndarray
+    momentum: np.ndarray
+    kinetic: np.ndarray
+    contact: np.ndarray
 
 
 def velocity_from(density: np.ndarray, momentum: np.ndarray) -> np.ndarray:
