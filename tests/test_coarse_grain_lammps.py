@@ -17,7 +17,7 @@ from lammps_helpers import close_all, new_lammps
 from luding_analysis.cli import main
 from luding_analysis.errors import AnalysisError
 from luding_analysis.io.csvtable import read_csv
-from luding_analysis.physics.axisymmetric import Rings, ring_fields
+from luding_analysis.physics.axisymmetric import Rings, ring_fields, section_fields
 from luding_analysis.physics.coarse_grain import Grid, Kernel, coarse_grain
 
 A = 5e-4
@@ -122,6 +122,18 @@ def test_the_box_mean_is_lammps_pressure_tensor(tmp_path: Path, monkeypatch: pyt
     for name, (a, b) in {"Pc_rr": (0, 0), "Pc_tt": (1, 1), "Pc_zz": (2, 2), "Pc_rz": (0, 2)}.items():
         np.testing.assert_allclose(table[name], direct.contact[:, a, b], rtol=1e-9, atol=1e-12 * np.abs(tensor).max())
     assert direct.contact[:, 2, 2].mean() == pytest.approx(tensor[2, 2], rel=0.3)    # a packing, sampled on rings
+    # the section's means along z: the library's through the command line, about the pressure
+    assert main(["fields", "atoms.dump", "--contacts", "contacts.dump", "--section", str(cx), str(cy), str(radius),
+                 "--cells", "6", "--width", str(A), "--out", "section.csv"]) == 0
+    heights = state.box[2][0] + (np.arange(6) + 0.5) * (state.box[2][1] - state.box[2][0]) / 6
+    section = section_fields(heights, radius, (cx, cy), state.box, [True] * 3, Kernel("gaussian", A), state.x,
+                             np.zeros_like(state.x), state.m, (state.pairs[touching, 0], state.pairs[touching, 1],
+                                                              force[touching]))
+    table = read_csv(tmp_path / "section.csv")
+    np.testing.assert_allclose(table["z"], heights)
+    for name, (a, b) in {"Pc_rr": (0, 0), "Pc_tt": (1, 1), "Pc_zz": (2, 2), "Pc_rz": (0, 2)}.items():
+        np.testing.assert_allclose(table[name], section.contact[:, a, b], rtol=1e-9, atol=1e-12 * np.abs(tensor).max())
+    assert section.contact[:, 2, 2].mean() == pytest.approx(tensor[2, 2], rel=0.3)
 
 
 def test_frictional_contacts_give_the_pressure_through_their_whole_force():

@@ -276,7 +276,7 @@ def cmd_packing(args: argparse.Namespace) -> int:
 def cmd_fields(args: argparse.Namespace) -> int:
     from luding_analysis.io.csvtable import write_csv
     from luding_analysis.io.dumps import read_tables
-    from luding_analysis.physics.axisymmetric import Rings, ring_fields
+    from luding_analysis.physics.axisymmetric import Rings, ring_fields, section_fields
     from luding_analysis.physics.coarse_grain import Grid, Kernel, coarse_grain, state_of_frame, time_average
 
     frames = read_tables(args.atoms)
@@ -287,6 +287,12 @@ def cmd_fields(args: argparse.Namespace) -> int:
         rings = Rings.regular((cx, cy), radius, (box[2][0], box[2][1]), (args.cells, args.cells))
         coordinates = [dict(zip("rz", point)) for point in rings.points]
         grain = lambda state: ring_fields(rings, box, periodic, kernel, *state)  # noqa: E731
+        components = "rtz"
+    elif args.section:  # means over the section r < RADIUS about the vertical axis through (cx, cy), along z
+        cx, cy, radius = args.section
+        heights = box[2][0] + (np.arange(args.cells) + 0.5) * (box[2][1] - box[2][0]) / args.cells
+        coordinates = [{"z": h} for h in heights]
+        grain = lambda state: section_fields(heights, radius, (cx, cy), box, periodic, kernel, *state)  # noqa: E731
         components = "rtz"
     else:
         if not args.axes or set(args.axes) - set("xyz") or len(set(args.axes)) != len(args.axes):
@@ -479,9 +485,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", nargs=3, metavar="COLUMN", default=["c_pl[1]", "c_pl[2]", "c_pl[3]"],
                    help="its columns of the force on the first atom (default c_pl[1] c_pl[2] c_pl[3])")
     p.add_argument("--axes", default="z", help="the grid's axes, e.g. z, xz or xyz (default z)")
-    p.add_argument("--rings", nargs=3, type=float, metavar=("CX", "CY", "RADIUS"),
-                   help="instead of --axes: rings (r, z) about the vertical axis through (CX, CY) out to RADIUS, over "
-                        "the box's heights, azimuthal means in the components r, t (theta), z (a silo, a round die)")
+    about = p.add_mutually_exclusive_group()
+    about.add_argument("--rings", nargs=3, type=float, metavar=("CX", "CY", "RADIUS"),
+                       help="instead of --axes: rings (r, z) about the vertical axis through (CX, CY) out to RADIUS, over "
+                            "the box's heights, azimuthal means in the components r, t (theta), z (a silo, a round die)")
+    about.add_argument("--section", nargs=3, type=float, metavar=("CX", "CY", "RADIUS"),
+                       help="instead of --axes: means over the section r < RADIUS about the vertical axis through "
+                            "(CX, CY), along z, in the components r, t, z (a silo's slices: pi RADIUS^2 Pzz is the "
+                            "force a slice transmits)")
     p.add_argument("--cells", type=int, default=40, help="grid cells along each axis (rings: along r and z; default 40)")
     p.add_argument("--kernel", choices=("gaussian", "lucy"), default="gaussian")
     p.add_argument("--width", type=float, required=True, help="kernel width (gaussian: its standard deviation)")
