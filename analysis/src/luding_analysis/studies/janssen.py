@@ -84,6 +84,7 @@ class Janssen:
     bulk_density: float
     kappa: float
     kappa_error: float
+    depth_offset: float       # h0 of the fit: where the fitted sigma_zz is 0 (the raining grains press the surface)
     K_section: float
     K_wall: float
     mu_w: float
@@ -171,7 +172,7 @@ def fit(profile: Profile) -> Janssen:
     K_wall = loads.side_normal / (2 * np.pi * radius * float(szz[filled].sum()) * dz)
     mu_w = -loads.side_z / loads.side_normal
     deepest = int(np.nonzero(band)[0].min())
-    return Janssen(surface - profile.floor, rho_b, float(kappa), float(np.sqrt(cov[0, 0])),
+    return Janssen(surface - profile.floor, rho_b, float(kappa), float(np.sqrt(cov[0, 0])), float(h0),
                    float(np.mean(srr[band] / szz[band])), float(K_wall), float(mu_w),
                    float(2 * mu_w * K_wall / radius), -loads.side_z / loads.weight,
                    -(loads.side_z + loads.floor_z) / loads.weight, float(szz[deepest] / (rho_b * depth[deepest])))
@@ -180,6 +181,9 @@ def fit(profile: Profile) -> Janssen:
 STAGES = {"fill": "filled, at rest", "flow": "discharging through D = 8 (steady, 10 time units averaged)"}
 COLUMNS = ("H", "ρ_b", "1/λ fitted", "± 1/λ", "K_section", "K_wall", "μ_w mobilised", "1/λ predicted",
            "side wall's share", "walls / weight", "σ_zz deep / ρ_b g h")
+
+
+SUMMARY = tuple(c for c in COLUMNS if c != "± 1/λ")
 
 
 def fit_row(j: Janssen) -> dict[str, float]:
@@ -203,15 +207,13 @@ def write_products(out: Path, runs: dict[str, tuple[dict[str, str], Profile]], p
     for (stage, muw), members in sorted(groups.items(), key=lambda g: (g[0][0], float(g[0][1]))):
         rows = [fit_row(fits[r]) for r in members]
         row: dict = {"state": stage, "μ_w set": float(muw), "seeds": len(members)}
-        for c in COLUMNS:
-            if c == "± 1/λ":
-                continue
+        for c in SUMMARY:
             mean, err = seed_mean([r[c] for r in rows])
-            row[c], row[f"± {c}"] = mean, err
+            row[c] = f"{mean:.3g} ± {err:.1g}" if len(rows) > 1 else f"{mean:.3g}"
         summary.append(row)
     per_run = [{"run": r, "state": runs[r][0]["stage"], "μ_w set": float(runs[r][0]["muw"]),
                 "seed": int(runs[r][0]["seed"]), **fit_row(fits[r])} for r in sorted(runs)]
-    summary_cols = ["state", "μ_w set", "seeds"] + [x for c in COLUMNS if c != "± 1/λ" for x in (c, f"± {c}")]
+    summary_cols = ["state", "μ_w set", "seeds", *SUMMARY]
     lines = ["# Janssen's law in the silo (inputs/hopper/janssen.py; deck inputs/hopper/in.hopper -var fields 1)", "",
              "Silo of radius R = 12 d on a closed floor (filled) or discharging through D = 8 d with the outflow recycled "
              "onto the free surface; spheres d = 0.9–1.1, μ = 0.5 between grains, the side wall's sliding friction μ_w "
@@ -247,19 +249,22 @@ def write_products(out: Path, runs: dict[str, tuple[dict[str, str], Profile]], p
             n = min(len(d) for d in depths)
             depth = np.mean([d[-n:] for d in depths], axis=0)
             mean = np.mean([v[-n:] for v in values], axis=0)
-            ax.plot(mean, depth, color=color, label=f"μ_w = {muw}")
+            band = (depth > END_LAYERS) & (depth < depth.max() - END_LAYERS)
+            ax.plot(mean, depth, color=color, lw=0.6)
+            ax.plot(mean[band], depth[band], color=color, lw=1.8, label=f"μ_w = {muw}")
             fits_here = [fits[r] for r in members]
-            kappa, rho_b = np.mean([f.kappa for f in fits_here]), np.mean([f.bulk_density for f in fits_here])
-            ax.plot(janssen_law(depth, kappa, 0.0, rho_b), depth, color=color, ls="--", lw=0.8)
+            kappa, h0, rho_b = (np.mean([getattr(f, a) for f in fits_here]) for a in ("kappa", "depth_offset", "bulk_density"))
+            ax.plot(janssen_law(depth[band], kappa, h0, rho_b), depth[band], color=color, ls="--", lw=0.8)
         rho_b = np.mean([f.bulk_density for r, f in fits.items() if runs[r][0]["stage"] == stage])
         h = np.linspace(0, max(f.fill_height for f in fits.values()), 50)
         ax.plot(rho_b * h, h, color="k", lw=0.8, ls=":", label="hydrostatic ρ_b g h")
         ax.set_title(STAGES[stage])
         ax.set_xlabel("σ_zz (ρ g d)")
-        ax.invert_yaxis()
         ax.legend(fontsize=8)
+    axes[0].invert_yaxis()            # the axes share it: the surface on top
     axes[0].set_ylabel("depth below the free surface h (d)")
     caption = ("The section's vertical stress σ_zz against depth in the silo, filled (left) and discharging (right), "
-               "per side-wall friction μ_w: the seeds' mean (solid), Janssen's law with the mean fitted λ (dashed), "
+               "per side-wall friction μ_w: the seeds' mean (solid; thick where fitted: the kernel reaches into the "
+               "floor below), Janssen's law with the seeds' mean fitted 1/λ and h₀ (dashed), "
                "the hydrostatic line (dotted). See table.md.")
     return [table, *save(fig, out, "janssen", caption, provenance, pdf=False)]
