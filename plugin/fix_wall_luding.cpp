@@ -172,8 +172,6 @@ FixWallLuding::FixWallLuding(LAMMPS *lmp, int narg, char **arg) :
 
   width = restart_width = nslot * SLOT;
   create_rows();
-  for (double &w : wall_local) w = 0.0;
-  for (double &w : wall_total) w = 0.0;
 }
 
 int FixWallLuding::parse_scheme_keyword(int iarg, int narg, char **arg)

@@ -97,8 +97,8 @@ class FixWallLuding : public FixAtomRows, public Luding::TimestepGuarded {
   int nslot;
   void fresh_row(int i) override;
 
-  // the wall's force and contact count this step (summed over ranks when asked)
-  double wall_local[5], wall_total[5];
+  // the wall's force, contact count and normal load this step (summed over ranks when asked)
+  double wall_local[5] = {}, wall_total[5] = {};
   bool wall_summed;
 
   // the planes (or the cylinder) this step: position and velocity of each bound

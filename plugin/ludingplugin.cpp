@@ -23,126 +23,74 @@
 using namespace LAMMPS_NS;
 
 namespace {
-Pair *luding_creator(LAMMPS *lmp)
+template <class Style> void *pair_creator(void *lmp)
 {
-  return new PairLuding(lmp);
+  return new Style(static_cast<LAMMPS *>(lmp));
 }
-#ifdef LUDING_OPENMP
-Pair *luding_omp_creator(LAMMPS *lmp)
+template <class Style> void *fix_creator(void *lmp, int argc, char **argv)
 {
-  return new PairLudingOMP(lmp);
+  return new Style(static_cast<LAMMPS *>(lmp), argc, argv);
 }
-#endif
-#ifdef LUDING_KOKKOS
-template <class DeviceType> Pair *luding_kokkos_creator(LAMMPS *lmp)
-{
-  return new PairLudingKokkos<DeviceType>(lmp);
-}
-template <class DeviceType> Fix *grow_kokkos_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixGrowKokkos<DeviceType>(lmp, argc, argv);
-}
-template <class DeviceType> Fix *wall_luding_kokkos_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixWallLudingKokkos<DeviceType>(lmp, argc, argv);
-}
-template <class DeviceType> Fix *history_kokkos_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixNeighHistoryLudingKokkos<DeviceType>(lmp, argc, argv);
-}
-#endif
-Fix *grow_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixGrow(lmp, argc, argv);
-}
-Fix *wall_luding_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixWallLuding(lmp, argc, argv);
-}
-Fix *dt_contact_creator(LAMMPS *lmp, int argc, char **argv)
-{
-  return new FixDtContact(lmp, argc, argv);
-}
+
+// registers styles under names that LAMMPS keeps (string literals: it stores the pointers)
+struct Registry {
+  lammpsplugin_regfunc add;
+  void *lmp;
+  lammpsplugin_t plugin;
+
+  void pair(const char *name, const char *info, lammpsplugin_factory1 *creator)
+  {
+    plugin.style = "pair";
+    plugin.name = name;
+    plugin.info = info;
+    plugin.creator.v1 = creator;
+    add(&plugin, lmp);
+  }
+  void fix(const char *name, const char *info, lammpsplugin_factory2 *creator)
+  {
+    plugin.style = "fix";
+    plugin.name = name;
+    plugin.info = info;
+    plugin.creator.v2 = creator;
+    add(&plugin, lmp);
+  }
+};
 }    // namespace
 
 extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void *lmp, void *handle,
                                                                        void *regfunc)
 {
-  auto register_plugin = (lammpsplugin_regfunc) regfunc;
-  lammpsplugin_t plugin;
-  plugin.version = LAMMPS_VERSION;
-  plugin.author = "luding-lammps developers";
-  plugin.handle = handle;
+  Registry r{(lammpsplugin_regfunc) regfunc, lmp, {}};
+  r.plugin.version = LAMMPS_VERSION;
+  r.plugin.author = "luding-lammps developers";
+  r.plugin.handle = handle;
 
-  plugin.style = "pair";
-  plugin.name = "luding";
-  plugin.info = "Luding elasto-plastic adhesive contact with sliding, rolling, torsion";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &luding_creator;
-  (*register_plugin)(&plugin, lmp);
-
+  r.pair("luding", "Luding elasto-plastic adhesive contact with sliding, rolling, torsion", &pair_creator<PairLuding>);
 #ifdef LUDING_OPENMP
-  plugin.name = "luding/omp";
-  plugin.info = "Luding contact model, OpenMP threaded";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &luding_omp_creator;
-  (*register_plugin)(&plugin, lmp);
+  r.pair("luding/omp", "Luding contact model, OpenMP threaded", &pair_creator<PairLudingOMP>);
 #endif
-
 #ifdef LUDING_KOKKOS
-  // as LAMMPS' own kk styles: luding/kk and luding/kk/device on the device, luding/kk/host on the host
-  plugin.name = "luding/kk";
-  plugin.info = "Luding contact model, KOKKOS";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &luding_kokkos_creator<LMPDeviceType>;
-  (*register_plugin)(&plugin, lmp);
-  plugin.name = "luding/kk/device";
-  (*register_plugin)(&plugin, lmp);
-  plugin.name = "luding/kk/host";
-  plugin.creator.v1 = (lammpsplugin_factory1 *) &luding_kokkos_creator<LMPHostType>;
-  (*register_plugin)(&plugin, lmp);
+  // as LAMMPS' own kk styles: NAME/kk and NAME/kk/device on the device, NAME/kk/host on the host
+  const char *pair_kk = "Luding contact model, KOKKOS";
+  r.pair("luding/kk", pair_kk, &pair_creator<PairLudingKokkos<LMPDeviceType>>);
+  r.pair("luding/kk/device", pair_kk, &pair_creator<PairLudingKokkos<LMPDeviceType>>);
+  r.pair("luding/kk/host", pair_kk, &pair_creator<PairLudingKokkos<LMPHostType>>);
 #endif
-
-  plugin.style = "fix";
-  plugin.name = "grow";
-  plugin.info = "Exponential growth of particle radii at fixed density";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &grow_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.name = "wall/luding";
-  plugin.info = "Luding contact law between particles and planes, a cylinder or a region";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &wall_luding_creator;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.name = "dt/contact";
-  plugin.info = "Time step following the contact duration of pair luding";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &dt_contact_creator;
-  (*register_plugin)(&plugin, lmp);
-
+  r.fix("grow", "Exponential growth of particle radii at fixed density", &fix_creator<FixGrow>);
+  r.fix("wall/luding", "Luding contact law between particles and planes, a cylinder or a region",
+        &fix_creator<FixWallLuding>);
+  r.fix("dt/contact", "Time step following the contact duration of pair luding", &fix_creator<FixDtContact>);
 #ifdef LUDING_KOKKOS
-  plugin.name = "grow/kk";
-  plugin.info = "Exponential growth of particle radii at fixed density, KOKKOS";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &grow_kokkos_creator<LMPDeviceType>;
-  (*register_plugin)(&plugin, lmp);
-  plugin.name = "grow/kk/device";
-  (*register_plugin)(&plugin, lmp);
-  plugin.name = "grow/kk/host";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &grow_kokkos_creator<LMPHostType>;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.name = "wall/luding/kk";
-  plugin.info = "Luding contact law between particles and walls, KOKKOS (regions on the host)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &wall_luding_kokkos_creator<LMPDeviceType>;
-  (*register_plugin)(&plugin, lmp);
-  plugin.name = "wall/luding/kk/device";
-  (*register_plugin)(&plugin, lmp);
-  plugin.name = "wall/luding/kk/host";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &wall_luding_kokkos_creator<LMPHostType>;
-  (*register_plugin)(&plugin, lmp);
-
-  plugin.name = "NEIGH_HISTORY/LUDING/KK/DEVICE";
-  plugin.info = "Contact histories of pair luding/kk (made by the pair style)";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &history_kokkos_creator<LMPDeviceType>;
-  (*register_plugin)(&plugin, lmp);
-  plugin.name = "NEIGH_HISTORY/LUDING/KK/HOST";
-  plugin.creator.v2 = (lammpsplugin_factory2 *) &history_kokkos_creator<LMPHostType>;
-  (*register_plugin)(&plugin, lmp);
+  const char *grow_kk = "Exponential growth of particle radii at fixed density, KOKKOS";
+  r.fix("grow/kk", grow_kk, &fix_creator<FixGrowKokkos<LMPDeviceType>>);
+  r.fix("grow/kk/device", grow_kk, &fix_creator<FixGrowKokkos<LMPDeviceType>>);
+  r.fix("grow/kk/host", grow_kk, &fix_creator<FixGrowKokkos<LMPHostType>>);
+  const char *wall_kk = "Luding contact law between particles and walls, KOKKOS (regions on the host)";
+  r.fix("wall/luding/kk", wall_kk, &fix_creator<FixWallLudingKokkos<LMPDeviceType>>);
+  r.fix("wall/luding/kk/device", wall_kk, &fix_creator<FixWallLudingKokkos<LMPDeviceType>>);
+  r.fix("wall/luding/kk/host", wall_kk, &fix_creator<FixWallLudingKokkos<LMPHostType>>);
+  const char *history_kk = "Contact histories of pair luding/kk (made by the pair style)";
+  r.fix("NEIGH_HISTORY/LUDING/KK/DEVICE", history_kk, &fix_creator<FixNeighHistoryLudingKokkos<LMPDeviceType>>);
+  r.fix("NEIGH_HISTORY/LUDING/KK/HOST", history_kk, &fix_creator<FixNeighHistoryLudingKokkos<LMPHostType>>);
 #endif
 }
