@@ -79,13 +79,11 @@ def run_one(run: str, knobs: dict[str, str]) -> str:
 
 
 def table() -> list[Path]:
-    saved = profiles()
-    kept = {r: k for r, k in catalogue().items() if r in saved and is_kept(RESULTS / r, k)}
+    catalogued = catalogue()
+    kept = {r: v for r, v in janssen.kept_runs(RESULTS).items() if r in catalogued and is_kept(RESULTS / r, catalogued[r])}
     if not kept:
         return []
-    provenance = figure_provenance(ROOT, RESULTS, list(kept), "inputs/hopper/janssen.py")
-    return janssen.write_products(RESULTS, {r: (k, janssen.Profile.from_dict(saved[r])) for r, k in kept.items()},
-                                  provenance)
+    return janssen.write_products(RESULTS, kept, figure_provenance(ROOT, RESULTS, list(kept), "inputs/hopper/janssen.py"))
 
 
 if __name__ == "__main__":

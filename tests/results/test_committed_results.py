@@ -99,6 +99,16 @@ def test_the_study_reports_come_back(tmp_path: Path):
     assert not differ, f"made again, these say something else than the committed: {differ}"
 
 
+def test_the_janssen_table_comes_back(tmp_path: Path):
+    """results/janssen/table.md made again from its profiles.json and its runs' knobs."""
+    from luding_analysis.studies.janssen import kept_runs, write_products
+
+    runs = kept_runs(RESULTS / "janssen")
+    assert len(runs) >= 6
+    write_products(tmp_path, runs, {"made_by": "tests/results"})
+    assert report_differences(tmp_path / "table.md", RESULTS / "janssen" / "table.md") == []
+
+
 def test_a_determined_number_that_moved_is_caught(tmp_path: Path):
     """One seed's void ratio raised by 0.5 % (about its seed scatter; the mean of three moves by
     half its standard error) in the drivers study: its table made again no longer matches."""

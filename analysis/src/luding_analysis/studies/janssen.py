@@ -178,6 +178,16 @@ def fit(profile: Profile) -> Janssen:
                    -(loads.side_z + loads.floor_z) / loads.weight, float(szz[deepest] / (rho_b * depth[deepest])))
 
 
+def kept_runs(results: Path) -> dict[str, tuple[dict[str, str], Profile]]:
+    """The study's kept runs in results (results/janssen/): each run's knobs (its provenance.json)
+    and profile (profiles.json, the study's one data file)."""
+    import json
+
+    saved = json.loads((results / "profiles.json").read_text()) if (results / "profiles.json").is_file() else {}
+    return {run: (json.loads((results / run / "provenance.json").read_text())["params"], Profile.from_dict(p))
+            for run, p in sorted(saved.items()) if (results / run / "provenance.json").is_file()}
+
+
 STAGES = {"fill": "filled, at rest", "flow": "discharging through D = 8 (steady, 10 time units averaged)"}
 COLUMNS = ("H", "ρ_b", "1/λ fitted", "± 1/λ", "K_section", "K_wall", "μ_w mobilised", "1/λ predicted",
            "side wall's share", "walls / weight", "σ_zz deep / ρ_b g h")
