@@ -18,10 +18,11 @@ from luding_analysis.io.provenance import analysis_commit
 
 
 def checkout_commit(root: Path) -> str:
-    """HEAD of the checkout at root, marked '(modified)' when tracked files differ from it."""
+    """HEAD of the checkout at root, marked '(modified)' when tracked files outside results/ differ
+    from it (the record is what the studies write while they run, not the code they run)."""
     def git(*args: str) -> str:
         return subprocess.run(["git", *args], cwd=root, capture_output=True, text=True).stdout.strip()
-    dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+    dirty = bool(git("status", "--porcelain", "--untracked-files=no", "--", ".", ":!results"))
     return git("rev-parse", "HEAD") + (" (modified)" if dirty else "")
 
 
