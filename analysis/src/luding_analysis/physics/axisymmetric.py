@@ -19,7 +19,7 @@ import numpy as np
 
 from luding_analysis.errors import AnalysisError
 from luding_analysis.physics.coarse_grain import (DerivedFields, Fields, Grid, Kernel, branches, coarse_grain, points_near,
-                                                  velocity_from)
+                                                  sum_at, velocity_from)
 
 
 @dataclass(frozen=True)
@@ -124,15 +124,10 @@ def section_fields(heights: np.ndarray, radius: float, centre: Sequence[float], 
     v = np.einsum("nab,nb->na", cylindrical_bases(x, centre), velocities[inside])
     gi, pi, delta = points_near(grid, x, kernel.cutoff)
     weight = kernel.value(delta[:, 0] ** 2, 1) * scale * m[pi]
-
-    def summed(values: np.ndarray) -> np.ndarray:
-        flat = values.reshape(len(gi), -1)
-        return np.stack([np.bincount(gi, flat[:, k], minlength=m_points) for k in range(flat.shape[1])], -1)
-
     density = np.bincount(gi, weight, minlength=m_points)
-    momentum = summed(weight[:, None] * v[pi])
+    momentum = sum_at(gi, weight[:, None] * v[pi], m_points)
     fluctuation = v[pi] - velocity_from(density, momentum)[gi]
-    kinetic = summed(weight[:, None, None] * fluctuation[:, :, None] * fluctuation[:, None, :]).reshape(-1, 3, 3)
+    kinetic = sum_at(gi, weight[:, None, None] * fluctuation[:, :, None] * fluctuation[:, None, :], m_points)
     contact = np.zeros((m_points, 3, 3))
     if contacts is not None and len(contacts[0]):
         i, j, force = (np.asarray(c) for c in contacts)
@@ -144,5 +139,5 @@ def section_fields(heights: np.ndarray, radius: float, centre: Sequence[float], 
         d_c, f_c = np.einsum("nab,nb->na", q, d), np.einsum("nab,nb->na", q, force)
         gi, ki, delta = points_near(grid, mid, kernel.cutoff + 0.5 * np.abs(d[:, 2]))
         w = kernel.along(delta + 0.5 * d[ki][:, 2:], d[ki][:, 2:], 1) * scale
-        contact = summed(w[:, None, None] * d_c[ki][:, :, None] * f_c[ki][:, None, :]).reshape(-1, 3, 3)
+        contact = sum_at(gi, w[:, None, None] * d_c[ki][:, :, None] * f_c[ki][:, None, :], m_points)
     return Fields(grid, density, momentum, kinetic, contact)

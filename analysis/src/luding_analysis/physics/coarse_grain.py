@@ -141,17 +141,26 @@ def points_near(grid: Grid, centres: np.ndarray, reach: np.ndarray | float) -> t
     periodic = np.array([grid.periodic[a] for a in axes])
     # a periodic tree wants coordinates in [0, L): shift by lo and wrap
     boxsize = np.where(periodic, size, 1e300)
-    tree = cKDTree(np.where(periodic, np.mod(grid.points - lo, size), grid.points - lo), boxsize=boxsize)
+    points = cKDTree(np.where(periodic, np.mod(grid.points - lo, size), grid.points - lo), boxsize=boxsize)
     c = centres[:, axes] - lo
-    c = np.where(periodic, np.mod(c, size), c)
     reach = np.broadcast_to(np.asarray(reach, dtype=float), (len(c),))
-    lists = [tree.query_ball_point(ci, ri) for ci, ri in zip(c, reach)]
-    counts = np.fromiter((len(l) for l in lists), dtype=int, count=len(lists))
-    gi = np.fromiter((g for l in lists for g in l), dtype=int, count=int(counts.sum()))
-    ci = np.repeat(np.arange(len(c)), counts)
+    if not len(c):
+        return np.zeros(0, dtype=int), np.zeros(0, dtype=int), np.zeros((0, len(axes)))
+    # every pair within the largest reach at once (arrays, no lists), then each centre's own reach
+    near = cKDTree(np.where(periodic, np.mod(c, size), c), boxsize=boxsize).sparse_distance_matrix(
+        points, float(reach.max()) * (1 + 1e-12), output_type="ndarray")
+    near = near[near["v"] <= reach[near["i"]]]
+    ci, gi = near["i"].astype(int), near["j"].astype(int)
     delta = grid.points[gi] - centres[ci][:, axes]
     delta = np.where(periodic, delta - size * np.round(delta / size), delta)
     return gi, ci, delta
+
+
+def sum_at(index: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
+    """values (K, ...) summed into size rows by index (K): np.add.at's result, by bincount."""
+    flat = values.reshape(len(index), -1)
+    summed = [np.bincount(index, flat[:, k], minlength=size) for k in range(flat.shape[1])]
+    return np.stack(summed, -1).reshape(size, *values.shape[1:])
 
 
 def coarse_grain(grid: Grid, kernel: Kernel, positions: np.ndarray, velocities: np.ndarray, masses: np.ndarray,
@@ -168,15 +177,12 @@ def coarse_grain(grid: Grid, kernel: Kernel, positions: np.ndarray, velocities: 
                                 f"below {half / (kernel.cutoff / kernel.width):g}")
     dim, m_points = len(grid.axes), len(grid.points)
     scale = 1.0 / grid.averaged_measure
-    density = np.zeros(m_points)
-    momentum = np.zeros((m_points, 3))
     gi, pi, delta = points_near(grid, positions, kernel.cutoff)
     weight = kernel.value(np.sum(delta * delta, axis=1), dim) * scale * masses[pi]
-    np.add.at(density, gi, weight)
-    np.add.at(momentum, gi, weight[:, None] * velocities[pi])
+    density = np.bincount(gi, weight, minlength=m_points)
+    momentum = sum_at(gi, weight[:, None] * velocities[pi], m_points)
     fluctuation = velocities[pi] - velocity_from(density, momentum)[gi]
-    kinetic = np.zeros((m_points, 3, 3))
-    np.add.at(kinetic, gi, weight[:, None, None] * fluctuation[:, :, None] * fluctuation[:, None, :])
+    kinetic = sum_at(gi, weight[:, None, None] * fluctuation[:, :, None] * fluctuation[:, None, :], m_points)
     contact = np.zeros((m_points, 3, 3))
     if contacts is not None and len(contacts[0]):
         i, j, force = (np.asarray(c) for c in contacts)
@@ -186,7 +192,7 @@ def coarse_grain(grid: Grid, kernel: Kernel, positions: np.ndarray, velocities: 
         axes = list(grid.axes)
         u = delta + 0.5 * d[ki][:, axes]                        # grid point minus the branch's start r_j
         w = kernel.along(u, d[ki][:, axes], dim) * scale
-        np.add.at(contact, gi, w[:, None, None] * d[ki][:, :, None] * np.asarray(force, float)[ki][:, None, :])
+        contact = sum_at(gi, w[:, None, None] * d[ki][:, :, None] * np.asarray(force, float)[ki][:, None, :], m_points)
     return Fields(grid, density, momentum, kinetic, contact)
 
 
