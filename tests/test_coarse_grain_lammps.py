@@ -110,10 +110,14 @@ def test_the_box_mean_is_lammps_pressure_tensor(tmp_path: Path, monkeypatch: pyt
     np.testing.assert_allclose(table["Pc_zz"], slabs.contact[:, 2, 2], rtol=1e-9)
     np.testing.assert_allclose(table["z"], slabs.grid.points[:, 0])
     assert main(["fields", "atoms.dump", "--axes", "w", "--width", "1", "--out", "x.csv"]) == 1
+    assert main(["fields", "atoms.dump", "--axes", "xyz", "--cells", "2", "--width", str(A), "--out", "x.csv",
+                 "--plot", "x.png"]) == 1                               # a 3-D grid: no picture, a clear error
     # rings about the box's vertical centre line, from the dumps as from the state
     (cx, cy), radius = np.mean(state.box[:2], axis=1), 0.4 * (state.box[0][1] - state.box[0][0])
     assert main(["fields", "atoms.dump", "--contacts", "contacts.dump", "--rings", str(cx), str(cy), str(radius),
-                 "--cells", "4", "--width", str(A), "--out", "rings.csv"]) == 0
+                 "--cells", "4", "--width", str(A), "--out", "rings.csv", "--plot", "rings.png"]) == 0
+    assert (tmp_path / "rings.png").stat().st_size > 0
+    assert "contacts.dump" in (tmp_path / "rings.caption.md").read_text()   # what it was made from
     rings = Rings.regular((cx, cy), radius, tuple(state.box[2]), (4, 4))
     direct = ring_fields(rings, state.box, [True] * 3, Kernel("gaussian", A), state.x, np.zeros_like(state.x), state.m,
                          (state.pairs[touching, 0], state.pairs[touching, 1], force[touching]))

@@ -279,6 +279,8 @@ def cmd_fields(args: argparse.Namespace) -> int:
     from luding_analysis.physics.axisymmetric import Rings, ring_fields, section_fields
     from luding_analysis.physics.coarse_grain import Grid, Kernel, coarse_grain, state_of_frame, time_average
 
+    if args.plot and not (args.rings or args.section) and len(args.axes) == 3:
+        raise AnalysisError("--plot draws lines over one axis or maps over two (or rings), not a grid along --axes xyz")
     frames = read_tables(args.atoms)
     contacts = {t.step: t for t in read_tables(args.contacts)} if args.contacts else {}
     box, periodic = frames[0].box, frames[0].periodic
@@ -312,6 +314,7 @@ def cmd_fields(args: argparse.Namespace) -> int:
                                            args.material_density)))
     mean = time_average(fields)
     pairs = [(components[a] + components[b], a, b) for a, b in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))]
+    coordinate_names = list(coordinates[0])
     rows = []
     for k, row in enumerate(coordinates):
         row["density"] = mean.density[k]
@@ -321,6 +324,13 @@ def cmd_fields(args: argparse.Namespace) -> int:
         rows.append(row)
     out = write_csv(rows, Path(args.out))
     print(f"wrote {out}: {len(rows)} points, {len(frames)} frames averaged, {args.kernel} kernel of width {args.width:g}")
+    if args.plot:
+        from luding_analysis.io.provenance import product_provenance
+        from luding_analysis.presentation.field_maps import draw
+
+        inputs = {"atoms": str(args.atoms), "contacts": str(args.contacts or ""), "frames": len(frames)}
+        for path in draw(rows, coordinate_names, components, Path(args.plot), product_provenance([], inputs)):
+            print(f"wrote {path}")
     return 0
 
 
@@ -498,6 +508,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--width", type=float, required=True, help="kernel width (gaussian: its standard deviation)")
     p.add_argument("--material-density", type=float, help="for masses from the radius column (no mass column)")
     p.add_argument("--out", required=True, metavar="CSV")
+    p.add_argument("--plot", metavar="PNG", help="also draw density, speed and pressure: lines over one coordinate, "
+                                                   "maps over two (rings: r and z)")
     p.set_defaults(func=cmd_fields)
 
     p = sub.add_parser("knobs", help="the decks' knob tables (run ids, provenance names, defaults) for the docs",
