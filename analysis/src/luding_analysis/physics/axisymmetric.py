@@ -18,8 +18,8 @@ from typing import Sequence
 import numpy as np
 
 from luding_analysis.errors import AnalysisError
-from luding_analysis.physics.coarse_grain import (DerivedFields, Fields, Grid, Kernel, branches, coarse_grain, points_near,
-                                                  sum_at, velocity_from)
+from luding_analysis.physics.coarse_grain import (DerivedFields, Fields, Grid, Kernel, branches, coarse_grain,
+                                                  particle_sums, points_near, sum_at)
 
 
 @dataclass(frozen=True)
@@ -124,10 +124,7 @@ def section_fields(heights: np.ndarray, radius: float, centre: Sequence[float], 
     v = np.einsum("nab,nb->na", cylindrical_bases(x, centre), velocities[inside])
     gi, pi, delta = points_near(grid, x, kernel.cutoff)
     weight = kernel.value(delta[:, 0] ** 2, 1) * scale * m[pi]
-    density = np.bincount(gi, weight, minlength=m_points)
-    momentum = sum_at(gi, weight[:, None] * v[pi], m_points)
-    fluctuation = v[pi] - velocity_from(density, momentum)[gi]
-    kinetic = sum_at(gi, weight[:, None, None] * fluctuation[:, :, None] * fluctuation[:, None, :], m_points)
+    density, momentum, kinetic = particle_sums(gi, weight, v[pi], m_points)
     contact = np.zeros((m_points, 3, 3))
     if contacts is not None and len(contacts[0]):
         i, j, force = (np.asarray(c) for c in contacts)

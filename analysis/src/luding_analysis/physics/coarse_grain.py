@@ -163,6 +163,16 @@ def sum_at(index: np.ndarray, values: np.ndarray, size: int) -> np.ndarray:
     return np.stack(summed, -1).reshape(size, *values.shape[1:])
 
 
+def particle_sums(points: np.ndarray, weight: np.ndarray, velocity: np.ndarray,
+                  size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Density, momentum and kinetic stress at size points from pairs (point index, kernel weight
+    times mass, the particle's velocity): the fluctuations about the points' mean velocity."""
+    density = np.bincount(points, weight, minlength=size)
+    momentum = sum_at(points, weight[:, None] * velocity, size)
+    fluctuation = velocity - velocity_from(density, momentum)[points]
+    return density, momentum, sum_at(points, weight[:, None, None] * fluctuation[:, :, None] * fluctuation[:, None, :], size)
+
+
 def coarse_grain(grid: Grid, kernel: Kernel, positions: np.ndarray, velocities: np.ndarray, masses: np.ndarray,
                  contacts: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> Fields:
     """The fields of one state.  positions, velocities (N, 3), masses (N); contacts: (i, j, f) with
@@ -179,10 +189,7 @@ def coarse_grain(grid: Grid, kernel: Kernel, positions: np.ndarray, velocities: 
     scale = 1.0 / grid.averaged_measure
     gi, pi, delta = points_near(grid, positions, kernel.cutoff)
     weight = kernel.value(np.sum(delta * delta, axis=1), dim) * scale * masses[pi]
-    density = np.bincount(gi, weight, minlength=m_points)
-    momentum = sum_at(gi, weight[:, None] * velocities[pi], m_points)
-    fluctuation = velocities[pi] - velocity_from(density, momentum)[gi]
-    kinetic = sum_at(gi, weight[:, None, None] * fluctuation[:, :, None] * fluctuation[:, None, :], m_points)
+    density, momentum, kinetic = particle_sums(gi, weight, velocities[pi], m_points)
     contact = np.zeros((m_points, 3, 3))
     if contacts is not None and len(contacts[0]):
         i, j, force = (np.asarray(c) for c in contacts)
