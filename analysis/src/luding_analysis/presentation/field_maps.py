@@ -29,7 +29,9 @@ def draw(rows: Sequence[dict[str, float]], coordinates: Sequence[str], component
         raise AnalysisError(f"fields --plot draws grids of one or two coordinates, not {len(coordinates)} "
                             f"({', '.join(coordinates)}): give --axes with one or two axes, or --rings")
     values = quantities(rows, components)
-    fig, axes = plt.subplots(1, len(values), figsize=(4.2 * len(values), 3.8))
+    span = [np.ptp([r[c] for r in rows]) or 1.0 for c in coordinates]
+    width = 4.2 if len(coordinates) == 1 else 1.4 + 4.0 * min(max(span[0] / span[1], 0.25), 2.0)
+    fig, axes = plt.subplots(1, len(values), figsize=(width * len(values), 4.0), constrained_layout=True)
     if len(coordinates) == 1:
         x = np.array([r[coordinates[0]] for r in rows])
         for ax, (name, v) in zip(axes, values.items()):
