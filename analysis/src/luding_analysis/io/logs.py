@@ -325,3 +325,13 @@ def finite_rows(columns: Mapping[str, np.ndarray], names: Iterable[str]) -> np.n
     for name in names:
         mask &= np.isfinite(np.asarray(columns[name], dtype=float))
     return mask
+
+
+def check_lines(path: str | os.PathLike[str]) -> dict[str, list[float]]:
+    """The CHECK lines a deck prints (`CHECK name v1 v2 ...`: name -> numbers) from a LAMMPS log,
+    plain or gzip; the last of each name."""
+    path = Path(path)
+    opener = gzip.open if path.suffix == ".gz" else open
+    with opener(path, "rt", errors="replace") as text:
+        return {fields[1]: [float(v) for v in fields[2:]] for fields in (line.split() for line in text)
+                if len(fields) > 1 and fields[0] == "CHECK"}

@@ -20,7 +20,6 @@ load implies; kappa predicted = 2 mu_w K_wall / R; K_section = sigma_rr / sigma_
 
 from __future__ import annotations
 
-import gzip
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -29,6 +28,7 @@ from scipy.optimize import curve_fit
 
 from luding_analysis.errors import AnalysisError
 from luding_analysis.io.dumps import read_tables
+from luding_analysis.io.logs import check_lines
 from luding_analysis.physics.axisymmetric import section_fields
 from luding_analysis.physics.coarse_grain import Fields, Kernel, state_of_frame, time_average
 
@@ -92,14 +92,6 @@ class Janssen:
     wall_share: float
     weight_balance: float
     deep_over_hydrostatic: float
-
-
-def check_lines(log: Path) -> dict[str, list[float]]:
-    """The deck's CHECK lines (name -> numbers) from a LAMMPS log (plain or gzip)."""
-    opener = gzip.open if log.suffix == ".gz" else open
-    with opener(log, "rt", errors="replace") as text:
-        return {fields[1]: [float(v) for v in fields[2:]] for fields in (line.split() for line in text)
-                if len(fields) > 1 and fields[0] == "CHECK"}
 
 
 def wall_loads(log: Path) -> WallLoads:
