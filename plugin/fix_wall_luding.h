@@ -34,7 +34,6 @@ class FixWallLuding : public FixAtomRows, public Luding::TimestepGuarded {
   // this (collective)
   void check_timestep() override;
 
-
  protected:    // fix wall/luding/kk runs the planes and the cylinder on the device
   enum Style { XPLANE, YPLANE, ZPLANE, ZCYLINDER, REGION };
   Style wallstyle;

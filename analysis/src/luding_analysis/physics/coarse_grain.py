@@ -139,13 +139,15 @@ def points_near(grid: Grid, centres: np.ndarray, reach: np.ndarray | float) -> t
     lo = grid.box[axes, 0]
     size = grid.box[axes, 1] - lo
     periodic = np.array([grid.periodic[a] for a in axes])
-    # a periodic tree wants coordinates in [0, L): shift by lo and wrap
-    boxsize = np.where(periodic, size, 1e300)
-    points = cKDTree(np.where(periodic, np.mod(grid.points - lo, size), grid.points - lo), boxsize=boxsize)
-    c = centres[:, axes] - lo
-    reach = np.broadcast_to(np.asarray(reach, dtype=float), (len(c),))
-    if not len(c):
+    reach = np.broadcast_to(np.asarray(reach, dtype=float), (len(centres),))
+    if not len(centres):
         return np.zeros(0, dtype=int), np.zeros(0, dtype=int), np.zeros((0, len(axes)))
+    # the trees want coordinates in [0, L): along periodic axes shifted by lo and wrapped, along the
+    # others shifted by the lowest of points and centres (a centre may lie outside the box)
+    origin = np.where(periodic, lo, np.minimum(grid.points.min(axis=0), centres[:, axes].min(axis=0)))
+    boxsize = np.where(periodic, size, 1e300)
+    points = cKDTree(np.where(periodic, np.mod(grid.points - origin, size), grid.points - origin), boxsize=boxsize)
+    c = centres[:, axes] - origin
     # every pair within the largest reach at once (arrays, no lists), then each centre's own reach
     near = cKDTree(np.where(periodic, np.mod(c, size), c), boxsize=boxsize).sparse_distance_matrix(
         points, float(reach.max()) * (1 + 1e-12), output_type="ndarray")
